@@ -1,0 +1,42 @@
+// Projection between WGS84 lon/lat (degrees) and local planar metres.
+//
+// The frame is the UTM zone (or UPS cap) of a reference point, as computed by
+// GeographicLib: grid metres (scale error under 0.04 % inside a zone),
+// easting/northing with no false origin shift applied by us. The zone is the
+// standard zone of the reference point, so the frame changes only when the
+// data moves to another zone. `Units::metres` skips the projection: input
+// coordinates are already planar metres and are written back unchanged.
+#pragma once
+
+#include <string>
+
+#include "geo/polygon.h"
+
+namespace gf::geo {
+
+enum class Units { lonlat, metres };
+
+class Projection {
+ public:
+  // Identity frame: coordinates are metres already.
+  Projection() = default;
+  // UTM/UPS frame of the point (lon, lat) in degrees.
+  static Projection for_lonlat(double lon, double lat);
+
+  Units units() const { return units_; }
+  // lon/lat (degrees) -> metres; identity for Units::metres.
+  Vec2 forward(double lon, double lat) const;
+  // metres -> lon/lat (degrees); identity for Units::metres.
+  Vec2 reverse(Vec2 p) const;
+  // e.g. "UTM zone 33N (WGS84)", "local metres".
+  std::string describe() const;
+  int zone() const { return zone_; }
+  bool north() const { return north_; }
+
+ private:
+  Units units_ = Units::metres;
+  int zone_ = 0;
+  bool north_ = true;
+};
+
+}  // namespace gf::geo

@@ -1,0 +1,291 @@
+#include "io/geojson.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <map>
+
+#include "core/error.h"
+#include "core/output.h"
+
+namespace gf::io {
+
+namespace {
+
+std::string feature_where(const std::string& path, std::size_t index, const Json& feature) {
+  std::string w = path + ": feature " + std::to_string(index);
+  const Json* id = nullptr;
+  if (feature.contains("id")) id = &feature["id"];
+  else if (feature.contains("properties") && feature["properties"].is_object() && feature["properties"].contains("id"))
+    id = &feature["properties"]["id"];
+  if (id && id->is_string()) w += " (id '" + id->get<std::string>() + "')";
+  else if (id && id->is_number()) w += " (id " + id->dump() + ")";
+  return w;
+}
+
+// Calls f(position) for every position array in a geometry's coordinates.
+template <class F>
+void for_each_position(const Json& coords, int depth, F&& f) {
+  if (!coords.is_array()) return;
+  if (depth == 0) {
+    f(coords);
+    return;
+  }
+  for (const Json& c : coords) for_each_position(c, depth - 1, f);
+}
+
+int position_depth(const std::string& type) {
+  if (type == "Point") return 0;
+  if (type == "MultiPoint" || type == "LineString") return 1;
+  if (type == "MultiLineString" || type == "Polygon") return 2;
+  if (type == "MultiPolygon") return 3;
+  return -1;
+}
+
+const Json& features_of(const Json& root) { return root["features"]; }
+
+template <class F>
+void for_each_geometry(const GeoJsonDocument& doc, F&& f) {
+  for (const Json& feature : features_of(doc.root)) {
+    if (!feature.contains("geometry") || !feature["geometry"].is_object()) continue;
+    const Json& g = feature["geometry"];
+    if (!g.contains("type") || !g["type"].is_string() || !g.contains("coordinates")) continue;
+    const int depth = position_depth(g["type"].get<std::string>());
+    if (depth >= 0) f(g["coordinates"], depth);
+  }
+}
+
+}  // namespace
+
+GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) {
+  GeoJsonDocument doc;
+  doc.path = path;
+  try {
+    doc.root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann's message carries the byte offset; keep only its explanation.
+    std::string what = e.what();
+    const auto colon = what.find("] ");
+    throw InputError(path, "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  }
+  if (!doc.root.is_object() || !doc.root.contains("type") || !doc.root["type"].is_string())
+    throw InputError(path, "not GeoJSON: the top level must be an object with a \"type\"");
+  const std::string type = doc.root["type"];
+  if (type == "Feature") {
+    Json fc = {{"type", "FeatureCollection"}, {"features", Json::array({doc.root})}};
+    doc.root = std::move(fc);
+  } else if (type != "FeatureCollection") {
+    throw InputError(path, "unsupported GeoJSON type '" + type + "' at the top level (FeatureCollection or Feature)");
+  }
+  if (!doc.root.contains("features") || !doc.root["features"].is_array())
+    throw InputError(path, "FeatureCollection without a \"features\" array");
+  std::size_t i = 0;
+  for (const Json& f : doc.root["features"]) {
+    if (!f.is_object() || f.value("type", "") != "Feature")
+      throw InputError(path + ": feature " + std::to_string(i), "not a GeoJSON Feature object");
+    ++i;
+  }
+  return doc;
+}
+
+GeoJsonDocument load_geojson(const std::string& path) { return parse_geojson(read_file(path), path); }
+
+geo::Box coordinate_bounds(const GeoJsonDocument& doc) {
+  geo::Box box;
+  for_each_geometry(doc, [&](const Json& coords, int depth) {
+    for_each_position(coords, depth, [&](const Json& p) {
+      if (p.size() >= 2 && p[0].is_number() && p[1].is_number()) box.extend(geo::Vec2{p[0].get<double>(), p[1].get<double>()});
+    });
+  });
+  return box;
+}
+
+int coordinate_decimals(const GeoJsonDocument& doc) {
+  std::map<int, std::size_t> histogram;
+  for_each_geometry(doc, [&](const Json& coords, int depth) {
+    for_each_position(coords, depth, [&](const Json& p) {
+      for (std::size_t k = 0; k < std::min<std::size_t>(p.size(), 2); ++k) {
+        if (!p[k].is_number()) continue;
+        std::array<char, 64> buf{};
+        const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), p[k].get<double>());
+        const std::string s(buf.data(), r.ptr);
+        const auto dot = s.find('.');
+        const int decimals = (dot == std::string::npos || s.find('e') != std::string::npos)
+                                 ? 0
+                                 : static_cast<int>(s.size() - dot - 1);
+        ++histogram[decimals];
+      }
+    });
+  });
+  int best = 0;
+  std::size_t count = 0;
+  for (const auto& [d, n] : histogram)
+    if (n > count) {
+      best = d;
+      count = n;
+    }
+  return best;
+}
+
+const char* geometry_kind_name(GeometryKind kind) {
+  switch (kind) {
+    case GeometryKind::none: return "none";
+    case GeometryKind::point: return "Point";
+    case GeometryKind::multipoint: return "MultiPoint";
+    case GeometryKind::linestring: return "LineString";
+    case GeometryKind::multilinestring: return "MultiLineString";
+    case GeometryKind::polygon: return "Polygon";
+    case GeometryKind::multipolygon: return "MultiPolygon";
+  }
+  return "none";
+}
+
+namespace {
+
+struct Converter {
+  const geo::Projection& projection;
+  const std::string& where;
+
+  geo::Vec2 position(const Json& p) const {
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(where, "a position must be an array of at least two numbers");
+    const double x = p[0].get<double>(), y = p[1].get<double>();
+    if (!std::isfinite(x) || !std::isfinite(y)) throw InputError(where, "non-finite coordinate");
+    return projection.forward(x, y);
+  }
+
+  std::vector<geo::Vec2> positions(const Json& a) const {
+    if (!a.is_array()) throw InputError(where, "coordinates must be an array of positions");
+    std::vector<geo::Vec2> out;
+    out.reserve(a.size());
+    for (const Json& p : a) out.push_back(position(p));
+    return out;
+  }
+
+  geo::Ring ring(const Json& a) const {
+    geo::Ring r = positions(a);
+    if (r.size() >= 2 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
+    if (r.size() < 3) throw InputError(where, "a polygon ring needs at least 3 distinct positions");
+    return r;
+  }
+
+  geo::Polygon polygon(const Json& a) const {
+    if (!a.is_array() || a.empty()) throw InputError(where, "a Polygon needs at least one ring");
+    geo::Polygon poly;
+    poly.outer = ring(a[0]);
+    for (std::size_t i = 1; i < a.size(); ++i) poly.holes.push_back(ring(a[i]));
+    return poly;
+  }
+};
+
+}  // namespace
+
+std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projection& projection) {
+  std::vector<Feature> out;
+  const Json& features = features_of(doc.root);
+  out.reserve(features.size());
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const Json& f = features[i];
+    Feature feature;
+    feature.index = i;
+    feature.where = feature_where(doc.path, i, f);
+    if (f.contains("properties") && f["properties"].is_object()) feature.properties = f["properties"];
+    const Json* id = f.contains("id") ? &f["id"] : (feature.properties.contains("id") ? &feature.properties["id"] : nullptr);
+    if (id && id->is_string()) feature.id = id->get<std::string>();
+    else if (id && id->is_number_integer()) feature.id = std::to_string(id->get<long long>());
+    else if (id && id->is_number()) feature.id = id->dump();
+
+    if (!f.contains("geometry") || f["geometry"].is_null()) {
+      out.push_back(std::move(feature));
+      continue;
+    }
+    const Json& g = f["geometry"];
+    if (!g.is_object() || !g.contains("type") || !g["type"].is_string())
+      throw InputError(feature.where, "geometry must be an object with a \"type\"");
+    const std::string type = g["type"];
+    if (!g.contains("coordinates")) throw InputError(feature.where, type + " without \"coordinates\"");
+    const Json& c = g["coordinates"];
+    const Converter conv{projection, feature.where};
+    if (type == "Point") {
+      feature.kind = GeometryKind::point;
+      feature.points.push_back(conv.position(c));
+    } else if (type == "MultiPoint") {
+      feature.kind = GeometryKind::multipoint;
+      feature.points = conv.positions(c);
+    } else if (type == "LineString") {
+      feature.kind = GeometryKind::linestring;
+      feature.lines.push_back(conv.positions(c));
+    } else if (type == "MultiLineString") {
+      feature.kind = GeometryKind::multilinestring;
+      if (!c.is_array()) throw InputError(feature.where, "MultiLineString coordinates must be an array");
+      for (const Json& l : c) feature.lines.push_back(conv.positions(l));
+    } else if (type == "Polygon") {
+      feature.kind = GeometryKind::polygon;
+      feature.polygons.push_back(conv.polygon(c));
+    } else if (type == "MultiPolygon") {
+      feature.kind = GeometryKind::multipolygon;
+      if (!c.is_array() || c.empty()) throw InputError(feature.where, "MultiPolygon needs at least one polygon");
+      for (const Json& p : c) feature.polygons.push_back(conv.polygon(p));
+    } else {
+      throw InputError(feature.where, "unsupported geometry type '" + type + "'");
+    }
+    out.push_back(std::move(feature));
+  }
+  return out;
+}
+
+geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units) {
+  if (units == geo::Units::metres) return geo::Projection();
+  geo::Box box;
+  for (const GeoJsonDocument* d : docs) box.extend(coordinate_bounds(*d));
+  if (box.empty()) return geo::Projection::for_lonlat(0.0, 0.0);
+  if (box.min.x < -180.0 || box.max.x > 180.0 || box.min.y < -90.0 || box.max.y > 90.0)
+    throw InputError(docs.front()->path, "coordinates are outside lon/lat range; for data in metres use --units metres");
+  return geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y));
+}
+
+double round_to(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(v * scale) / scale;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
+}
+
+namespace {
+Json position_json(geo::Vec2 p, const geo::Projection& projection, int decimals) {
+  const geo::Vec2 q = projection.reverse(p);
+  return Json::array({round_to(q.x, decimals), round_to(q.y, decimals)});
+}
+Json ring_json(const geo::Ring& ring, const geo::Projection& projection, int decimals) {
+  Json r = Json::array();
+  for (geo::Vec2 p : ring) r.push_back(position_json(p, projection, decimals));
+  if (!ring.empty()) r.push_back(position_json(ring.front(), projection, decimals));
+  return r;
+}
+}  // namespace
+
+Json point_geometry(geo::Vec2 p, const geo::Projection& projection, int decimals) {
+  return {{"type", "Point"}, {"coordinates", position_json(p, projection, decimals)}};
+}
+
+Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& projection, int decimals) {
+  Json all = Json::array();
+  for (const geo::Polygon& poly : polygons) {
+    Json rings = Json::array({ring_json(poly.outer, projection, decimals)});
+    for (const geo::Ring& h : poly.holes) rings.push_back(ring_json(h, projection, decimals));
+    all.push_back(std::move(rings));
+  }
+  if (all.size() == 1) return {{"type", "Polygon"}, {"coordinates", all[0]}};
+  return {{"type", "MultiPolygon"}, {"coordinates", all}};
+}
+
+std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator) {
+  std::string out = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n\"features\":[\n";
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    out += features[i].dump();
+    out += i + 1 < features.size() ? ",\n" : "\n";
+  }
+  out += "]}\n";
+  return out;
+}
+
+}  // namespace gf::io

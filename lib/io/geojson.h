@@ -1,0 +1,75 @@
+// GeoJSON (RFC 7946) reading and writing.
+//
+// Reading is two steps so that all input files share one frame: load and
+// check the structure of each file, choose the projection from their lon/lat
+// bounds, then convert features to local metres (geo/projection.h).
+// Supported geometries: Point, MultiPoint, LineString, MultiLineString,
+// Polygon, MultiPolygon (with holes). A repeated closing vertex is dropped.
+// Malformed structure throws InputError naming the file and feature.
+//
+// Writing rounds coordinates to a fixed number of decimals (by default the
+// most common precision of the input) and prints objects with sorted keys,
+// so output is byte-stable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geo/polygon.h"
+#include "geo/projection.h"
+
+namespace gf::io {
+
+using Json = nlohmann::json;
+
+struct GeoJsonDocument {
+  std::string path;
+  Json root;
+};
+
+// Parses a file and checks it is a FeatureCollection or a Feature.
+GeoJsonDocument load_geojson(const std::string& path);
+// Parses text (for tests and standard input); `path` is used in messages.
+GeoJsonDocument parse_geojson(const std::string& text, const std::string& path);
+
+// Bounds of the raw coordinates, before any projection.
+geo::Box coordinate_bounds(const GeoJsonDocument& doc);
+// The most common number of decimals among the coordinates (0 if none).
+int coordinate_decimals(const GeoJsonDocument& doc);
+
+enum class GeometryKind { none, point, multipoint, linestring, multilinestring, polygon, multipolygon };
+const char* geometry_kind_name(GeometryKind kind);
+
+struct Feature {
+  std::size_t index = 0;  // position in the file
+  std::string where;      // "file: feature 12 (id 'x')" for messages
+  std::string id;         // the feature's "id", else properties.id, else ""
+  Json properties = Json::object();
+  GeometryKind kind = GeometryKind::none;
+  geo::MultiPolygon polygons;                  // polygon, multipolygon
+  std::vector<geo::Vec2> points;               // point, multipoint
+  std::vector<std::vector<geo::Vec2>> lines;   // linestring, multilinestring
+};
+
+// Converts every feature to local metres. Unsupported geometry types
+// (GeometryCollection) and malformed coordinates throw InputError.
+std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projection& projection);
+
+// Projection for a set of documents: UTM of their common bounds' centre,
+// or identity when `units` is metres. Throws InputError when lon/lat data
+// is out of range.
+geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units);
+
+// Rounds to `decimals` places (a value that prints short and exact).
+double round_to(double v, int decimals);
+
+// A GeoJSON Point/Polygon geometry object for local-metre input.
+Json point_geometry(geo::Vec2 p, const geo::Projection& projection, int decimals);
+Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& projection, int decimals);
+
+// Serialises a FeatureCollection: {"type", "features", "generator"}; one feature per line.
+std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator);
+
+}  // namespace gf::io

@@ -1,0 +1,127 @@
+#include "ppm/osm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "geo/street_blocks.h"
+#include "geo/validate.h"
+
+namespace gf::ppm {
+
+using Json = nlohmann::json;
+
+std::string zone_for_osm_tags(const Json& props) {
+  const std::string landuse = props.value("landuse", "");
+  if (landuse == "residential") return "residential";
+  if (landuse == "commercial" || landuse == "retail") return "commercial";
+  if (landuse == "industrial") return "industrial";
+  if (!landuse.empty() || props.contains("leisure") || props.contains("natural") || props.contains("amenity"))
+    return "other";
+  return "";
+}
+
+namespace {
+
+bool is_block_road(const Json& props) {
+  static const std::set<std::string> roads = {
+      "motorway", "trunk", "primary", "secondary", "tertiary", "unclassified", "residential", "living_street",
+      "pedestrian", "service", "motorway_link", "trunk_link", "primary_link", "secondary_link", "tertiary_link"};
+  const Json& h = props.contains("highway") ? props["highway"] : Json();
+  return h.is_string() && roads.count(h.get<std::string>());
+}
+
+std::optional<double> osm_height(const Json& props) {
+  auto number = [](const Json& v) -> std::optional<double> {
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (end != s.c_str()) return d;
+    }
+    return std::nullopt;
+  };
+  if (props.contains("height"))
+    if (const auto h = number(props["height"]); h && *h > 0 && *h < 1000) return h;
+  if (props.contains("building:levels"))
+    if (const auto l = number(props["building:levels"]); l && *l > 0 && *l < 300) return 3.0 * *l;
+  return std::nullopt;
+}
+
+}  // namespace
+
+void site_from_osm(Site& site, const OsmLayers& layers,
+                   const std::function<void(const std::string&, const std::string&)>& warn) {
+  std::vector<geo::Polyline> roads;
+  for (const io::Feature& f : layers.highways)
+    if (is_block_road(f.properties))
+      for (const auto& line : f.lines) roads.push_back(line);
+  const std::vector<geo::Polygon> blocks = geo::street_blocks(roads);
+
+  // Zone areas with their boxes, for a vote of sample points in each block.
+  struct Area {
+    const geo::MultiPolygon* shape;
+    geo::Box box;
+    std::string zone;
+    double area;
+  };
+  std::vector<Area> areas;
+  for (const io::Feature& f : layers.areas) {
+    if (f.polygons.empty()) continue;
+    const std::string zone = zone_for_osm_tags(f.properties);
+    if (zone.empty()) continue;
+    areas.push_back({&f.polygons, geo::bounds(f.polygons), zone, geo::area(f.polygons)});
+  }
+
+  int n = 0;
+  for (const geo::Polygon& block : blocks) {
+    Lot lot;
+    lot.id = "block-" + std::to_string(n++);
+    lot.where = "street block " + lot.id;
+    lot.shape = {block};
+    lot.area = geo::area(lot.shape);
+    lot.box = geo::bounds(lot.shape);
+    lot.centre = geo::centroid(lot.shape);
+    // Vote on a 9 x 9 grid of points inside the block; a point inside
+    // several areas counts for the smallest (the most specific tag).
+    std::map<std::string, int> votes;
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 9; ++i) {
+        const geo::Vec2 p{lot.box.min.x + (i + 0.5) / 9.0 * lot.box.width(), lot.box.min.y + (j + 0.5) / 9.0 * lot.box.height()};
+        if (!geo::contains(lot.shape, p)) continue;
+        const Area* best = nullptr;
+        for (const Area& a : areas)
+          if (a.box.contains(p) && geo::contains(*a.shape, p) && (!best || a.area < best->area)) best = &a;
+        if (best) ++votes[best->zone];
+      }
+    lot.zone = "other";
+    int top = 0;
+    for (const auto& [zone, count] : votes)
+      if (count > top) {
+        top = count;
+        lot.zone = zone;
+      }
+    site.lots.push_back(std::move(lot));
+  }
+
+  for (const io::Feature& f : layers.buildings) {
+    if (f.polygons.empty()) continue;
+    Building b;
+    b.id = f.id;
+    b.where = f.where;
+    b.footprint = f.polygons;
+    for (geo::Polygon& p : b.footprint) geo::remove_duplicate_vertices(p);
+    if (const std::string problem = geo::multipolygon_problem(b.footprint); !problem.empty()) {
+      warn(f.where, "building footprint invalid (" + problem + "); skipped");
+      continue;
+    }
+    b.height = osm_height(f.properties);
+    b.box = geo::bounds(b.footprint);
+    site.buildings.push_back(std::move(b));
+  }
+}
+
+}  // namespace gf::ppm

@@ -1,0 +1,36 @@
+// Lots from OpenStreetMap layers exported as GeoJSON (osmium export):
+// the street blocks polygonised from the highway centre lines (CGAL, see
+// geo/street_blocks.h) become lots, zoned by the landuse/leisure areas that
+// cover most of each block; OSM buildings become buildings (height from
+// "height", else 3 m per "building:levels").
+//
+// Highway classes used as block edges: motorway, trunk, primary, secondary,
+// tertiary, unclassified, residential, living_street, pedestrian, service
+// and their _link roads; footways, paths, cycleways and steps are ignored.
+// Zones: landuse=residential -> residential; commercial, retail ->
+// commercial; industrial -> industrial; everything else (parks, grass,
+// no area) -> other. Block ids are "block-N" in a deterministic order.
+#pragma once
+
+#include <vector>
+
+#include "io/geojson.h"
+#include "ppm/site.h"
+
+namespace gf::ppm {
+
+struct OsmLayers {
+  std::vector<io::Feature> buildings;
+  std::vector<io::Feature> areas;
+  std::vector<io::Feature> highways;
+};
+
+// Fills `site` with the blocks and buildings; skips (and reports through
+// warn) buildings with invalid footprints.
+void site_from_osm(Site& site, const OsmLayers& layers,
+                   const std::function<void(const std::string&, const std::string&)>& warn);
+
+// The zone for a feature's OSM tags, or "" when its tags name no zone.
+std::string zone_for_osm_tags(const nlohmann::json& properties);
+
+}  // namespace gf::ppm

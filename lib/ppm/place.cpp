@@ -1,0 +1,159 @@
+#include "ppm/place.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "ppm/context.h"
+#include "ppm/strategies.h"
+#include "ppm/structure.h"
+
+namespace gf::ppm {
+
+std::vector<LotPlan> plan_lots(const Site& site, const Presets& presets, const SpeciesCatalogue& catalogue,
+                               const PlacementOptions& options) {
+  std::vector<LotPlan> plans(site.lots.size());
+  std::vector<Params> raw(site.lots.size());
+  for (std::size_t i = 0; i < site.lots.size(); ++i) {
+    const Lot& lot = site.lots[i];
+    const ZoneSettings& zone = presets.zone(lot.zone);
+    LotPlan& plan = plans[i];
+    plan.layers = lot.layers ? *lot.layers : zone.layers;
+    plan.params = zone.params;
+    lot.patch.apply_to(plan.params);
+    raw[i] = plan.params;
+    plan.envelope = zone.envelope;
+    const std::vector<std::string>& ids = lot.species.empty() ? zone.species : lot.species;
+    for (const std::string& id : ids) {
+      const int s = catalogue.find(id);
+      if (s < 0) throw InputError(lot.where, "unknown species '" + id + "' (not in the species catalogue)");
+      plan.species.push_back(s);
+    }
+  }
+  if (options.context) {
+    std::vector<geo::Vec2> centres;
+    std::vector<std::string> ids;
+    for (const Lot& lot : site.lots) {
+      centres.push_back(lot.centre);
+      ids.push_back(lot.id);
+    }
+    const std::vector<Params> smoothed = smooth_context(centres, raw, ids);
+    for (std::size_t i = 0; i < plans.size(); ++i) plans[i].params = smoothed[i];
+  }
+  return plans;
+}
+
+Params layer_params(const LotPlan& plan, std::size_t layer) {
+  Params p = plan.params;
+  plan.layers[layer].patch.apply_to(p);
+  return p;
+}
+
+std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans) {
+  std::vector<std::vector<std::uint32_t>> near(site.lots.size());
+  if (site.buildings.empty()) return near;
+  // Buildings bucketed in 100 m cells by their boxes.
+  const double cell = 100.0;
+  auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::uint32_t b = 0; b < site.buildings.size(); ++b) {
+    const geo::Box& box = site.buildings[b].box;
+    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
+      for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i)
+        grid[key(i, j)].push_back(b);
+  }
+  for (std::size_t l = 0; l < site.lots.size(); ++l) {
+    const Envelope& e = plans[l].envelope;
+    const geo::Box box = site.lots[l].box.inflated(std::max({e.walls, e.doors, e.windows}));
+    std::vector<std::uint32_t>& out = near[l];
+    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
+      for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i) {
+        const auto it = grid.find(key(i, j));
+        if (it == grid.end()) continue;
+        for (std::uint32_t b : it->second)
+          if (site.buildings[b].box.overlaps(box)) out.push_back(b);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+  return near;
+}
+
+namespace {
+
+std::vector<Plant> place_lot(const Lot& lot, const LotPlan& plan, const std::vector<const Building*>& buildings,
+                             const SpeciesCatalogue& catalogue, std::uint64_t seed) {
+  const std::uint64_t lot_seed = derive_seed(seed, lot.id);
+  double cell = 0.5, reach = 0.0;
+  bool needs_axis = false;
+  for (std::size_t k = 0; k < plan.layers.size(); ++k) {
+    const Params p = layer_params(plan, k);
+    if (k == 0) cell = std::max(0.5, p[Param::mu]);
+    reach = std::max(reach, p[Param::mu] + 3.0 * p[Param::sigma]);
+    needs_axis = needs_axis || plan.layers[k].strategy == Strategy::equidistant;
+  }
+  std::vector<geo::MedialBranch> axis;
+  if (needs_axis) axis = lot_medial_axis(lot);
+
+  PlantIndex index(lot.box.inflated(reach), cell);
+  std::vector<std::vector<PlantTraits>> traits(plan.layers.size());
+  for (std::size_t k = 0; k < plan.layers.size(); ++k) {
+    const Params p = layer_params(plan, k);
+    Rng rng(derive_seed(lot_seed, k));
+    const LayerInput input{lot, buildings, plan.envelope, p, plan.layers[k].strategy, static_cast<int>(k),
+                           needs_axis ? &axis : nullptr};
+    place_layer(input, index, rng);
+  }
+  // Structure is drawn from streams of its own, so positions do not move
+  // when only structural parameters change.
+  std::vector<std::size_t> per_layer(plan.layers.size(), 0);
+  for (const PlacedPlant& p : index.plants()) ++per_layer[static_cast<std::size_t>(p.layer)];
+  for (std::size_t k = 0; k < plan.layers.size(); ++k) {
+    Rng rng(derive_seed(lot_seed, "structure:" + std::to_string(k)));
+    traits[k] = assign_structure(per_layer[k], layer_params(plan, k), plan.species, catalogue, rng);
+  }
+  std::vector<Plant> out;
+  out.reserve(index.plants().size());
+  std::vector<std::size_t> used(plan.layers.size(), 0);
+  for (const PlacedPlant& p : index.plants()) {
+    const std::size_t k = static_cast<std::size_t>(p.layer);
+    const PlantTraits& t = traits[k][used[k]++];
+    Plant plant;
+    plant.position = p.position;
+    plant.radius = p.radius;
+    plant.layer = p.layer;
+    plant.strategy = plan.layers[k].strategy;
+    plant.species = t.species;
+    plant.tree = t.tree;
+    plant.age = t.age;
+    plant.height = t.height;
+    plant.crown_radius = t.crown_radius;
+    plant.pruning = t.pruning;
+    out.push_back(plant);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector<LotPlan>& plans,
+                                             const SpeciesCatalogue& catalogue, const PlacementOptions& options,
+                                             Progress& progress) {
+  const std::vector<std::vector<std::uint32_t>> near = buildings_near_lots(site, plans);
+  std::vector<std::vector<Plant>> out(site.lots.size());
+  progress.begin("place", site.lots.size());
+  tbb::parallel_for(std::size_t{0}, site.lots.size(), [&](std::size_t l) {
+    std::vector<const Building*> buildings;
+    for (std::uint32_t b : near[l]) buildings.push_back(&site.buildings[b]);
+    out[l] = place_lot(site.lots[l], plans[l], buildings, catalogue, options.seed);
+    progress.advance();
+  });
+  progress.finish();
+  return out;
+}
+
+}  // namespace gf::ppm

@@ -1,0 +1,64 @@
+// ppm-place's engine: from lots, buildings and presets to plants.
+//
+//   plan_lots     resolves every lot's layers, parameters (zone preset, then
+//                 the lot's own values, then context smoothing, eq. 5.4),
+//                 envelope and allowed species;
+//   place_plants  runs each lot's layers in order into one PlantIndex (the
+//                 spacing rule holds across layers), then assigns structure.
+//
+// Determinism: a lot's plants depend only on its geometry, the buildings
+// near it, its (smoothed) parameters and the seed: the lot's random stream
+// is derived from the seed and the lot id. Lots run in parallel (TBB); the
+// result does not depend on the thread count.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "ppm/params.h"
+#include "ppm/presets.h"
+#include "ppm/site.h"
+#include "ppm/species.h"
+
+namespace gf::ppm {
+
+struct LotPlan {
+  std::vector<Layer> layers;  // layer patches are applied on top of `params`
+  Params params;              // after context smoothing
+  Envelope envelope;
+  std::vector<int> species;   // allowed catalogue indices (empty = all)
+};
+
+struct Plant {
+  geo::Vec2 position;
+  double radius = 0.0;
+  int layer = 0;
+  Strategy strategy = Strategy::random;
+  int species = 0;
+  bool tree = true;
+  double age = 0.0, height = 0.0, crown_radius = 0.0, pruning = 1.0;
+};
+
+struct PlacementOptions {
+  std::uint64_t seed = 1;
+  bool context = true;  // apply eq. 5.4 (lots with xi > 0)
+};
+
+// Throws InputError for species ids that are not in the catalogue.
+std::vector<LotPlan> plan_lots(const Site& site, const Presets& presets, const SpeciesCatalogue& catalogue,
+                               const PlacementOptions& options);
+
+// The parameters of one layer of a plan.
+Params layer_params(const LotPlan& plan, std::size_t layer);
+
+// One vector of plants per lot, in lot order.
+std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector<LotPlan>& plans,
+                                             const SpeciesCatalogue& catalogue, const PlacementOptions& options,
+                                             Progress& progress);
+
+// Buildings whose envelope may reach into each lot (indices into site.buildings).
+std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans);
+
+}  // namespace gf::ppm

@@ -1,0 +1,121 @@
+#include "ppm/site.h"
+
+#include <set>
+
+#include "core/error.h"
+#include "geo/validate.h"
+#include "ppm/presets.h"
+
+namespace gf::ppm {
+
+using Json = nlohmann::json;
+
+namespace {
+
+std::vector<geo::Vec2> parse_openings(const Json& v, const geo::Projection& projection, const std::string& where,
+                                      const char* name) {
+  std::vector<geo::Vec2> out;
+  if (!v.is_array()) throw InputError(where, std::string("\"") + name + "\" must be a list of positions");
+  for (const Json& p : v) {
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(where, std::string("\"") + name + "\" must be a list of [x, y] positions");
+    out.push_back(projection.forward(p[0].get<double>(), p[1].get<double>()));
+  }
+  return out;
+}
+
+void check_geometry(geo::MultiPolygon& shape, const std::string& where) {
+  for (geo::Polygon& p : shape) geo::remove_duplicate_vertices(p);
+  if (const std::string problem = geo::multipolygon_problem(shape); !problem.empty())
+    throw InputError(where, "invalid polygon: " + problem);
+}
+
+Building make_building(const io::Feature& f, const geo::Projection& projection) {
+  Building b;
+  b.id = f.id;
+  b.where = f.where;
+  if (f.kind != io::GeometryKind::polygon && f.kind != io::GeometryKind::multipolygon)
+    throw InputError(f.where, std::string("a building needs a Polygon or MultiPolygon footprint, not ") +
+                                  io::geometry_kind_name(f.kind));
+  b.footprint = f.polygons;
+  check_geometry(b.footprint, f.where);
+  const Json& props = f.properties;
+  if (props.contains("height") && !props["height"].is_null()) {
+    if (!props["height"].is_number() || props["height"].get<double>() <= 0.0 || props["height"].get<double>() > 1000.0)
+      throw InputError(f.where, "building height must be a number of metres in (0, 1000]");
+    b.height = props["height"].get<double>();
+  }
+  if (props.contains("doors")) b.doors = parse_openings(props["doors"], projection, f.where, "doors");
+  if (props.contains("windows")) b.windows = parse_openings(props["windows"], projection, f.where, "windows");
+  b.box = geo::bounds(b.footprint);
+  return b;
+}
+
+Lot make_lot(const io::Feature& f, const SiteOptions& options) {
+  Lot lot;
+  lot.id = f.id;
+  lot.where = f.where;
+  if (lot.id.empty()) throw InputError(f.where, "a lot needs an \"id\" (feature id or properties.id)");
+  if (f.kind != io::GeometryKind::polygon && f.kind != io::GeometryKind::multipolygon)
+    throw InputError(f.where, std::string("unsupported geometry for a lot: ") + io::geometry_kind_name(f.kind) +
+                                  " (Polygon or MultiPolygon)");
+  const Json& props = f.properties;
+  if (props.contains("zone") && !props["zone"].is_null()) {
+    if (!props["zone"].is_string()) throw InputError(f.where, "\"zone\" must be a string");
+    lot.zone = props["zone"].get<std::string>();
+  } else if (!options.default_zone.empty()) {
+    lot.zone = options.default_zone;
+  } else {
+    throw InputError(f.where, "lot has no \"zone\" (residential, commercial, industrial, street, other; or "
+                              "give --default-zone)");
+  }
+  if (!is_zone(lot.zone))
+    throw InputError(f.where,
+                     "unknown zone '" + lot.zone + "' (residential, commercial, industrial, street, other)");
+  if (props.contains("strategy") && !props["strategy"].is_null()) lot.layers = parse_layers(props["strategy"], f.where);
+  if (props.contains("ppm") && !props["ppm"].is_null()) lot.patch = parse_param_patch(props["ppm"], f.where);
+  if (props.contains("species")) {
+    if (!props["species"].is_array()) throw InputError(f.where, "\"species\" must be a list of species ids");
+    for (const Json& s : props["species"]) {
+      if (!s.is_string()) throw InputError(f.where, "\"species\" must be a list of species ids");
+      lot.species.push_back(s.get<std::string>());
+    }
+  }
+  lot.shape = f.polygons;
+  check_geometry(lot.shape, f.where);
+  lot.area = geo::area(lot.shape);
+  if (!(lot.area > 1e-6)) throw InputError(f.where, "invalid polygon: zero area");
+  lot.box = geo::bounds(lot.shape);
+  lot.centre = geo::centroid(lot.shape);
+  return lot;
+}
+
+}  // namespace
+
+void add_features(Site& site, const std::vector<io::Feature>& features, const io::GeoJsonDocument&,
+                  const geo::Projection& projection, const SiteOptions& options,
+                  const std::function<void(const std::string&, const std::string&)>& warn) {
+  for (const io::Feature& f : features) {
+    std::string kind = "lot";
+    if (f.properties.contains("kind")) {
+      if (!f.properties["kind"].is_string()) throw InputError(f.where, "\"kind\" must be a string");
+      kind = f.properties["kind"].get<std::string>();
+    }
+    try {
+      if (kind == "building") site.buildings.push_back(make_building(f, projection));
+      else if (kind == "lot") site.lots.push_back(make_lot(f, options));
+      else throw InputError(f.where, "unknown kind '" + kind + "' (lot or building)");
+    } catch (const InputError& e) {
+      if (!options.skip_invalid) throw;
+      warn(e.where(), std::string(e.what()) + "; skipped");
+    }
+  }
+}
+
+void check_unique_lot_ids(const Site& site) {
+  std::set<std::string> seen;
+  for (const Lot& lot : site.lots)
+    if (!seen.insert(lot.id).second) throw InputError(lot.where, "duplicate lot id '" + lot.id + "'");
+}
+
+}  // namespace gf::ppm

@@ -1,0 +1,67 @@
+// Lots and buildings read from GeoJSON features (io/geojson.h).
+//
+// A feature with property kind = "building" is a building: a Polygon or
+// MultiPolygon footprint, optional "height" (m), optional "doors" and
+// "windows" as lists of positions in the file's coordinates. Any other
+// polygon feature (kind absent or "lot") is a lot: "id", "zone", optional
+// "strategy" (name, list of names, or list of {"strategy", "ppm"} layers),
+// optional "ppm" parameter object, optional "species" list. Lot holes are
+// part of the lot geometry; buildings are subtracted wherever they overlap
+// a lot (a building may cross lots).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geo/polygon.h"
+#include "io/geojson.h"
+#include "ppm/params.h"
+
+namespace gf::ppm {
+
+struct Building {
+  std::string id;
+  std::string where;
+  geo::MultiPolygon footprint;
+  std::optional<double> height;  // metres, when given
+  std::vector<geo::Vec2> doors;
+  std::vector<geo::Vec2> windows;
+  geo::Box box;
+};
+
+struct Lot {
+  std::string id;
+  std::string where;
+  std::string zone;
+  geo::MultiPolygon shape;
+  std::optional<std::vector<Layer>> layers;  // the lot's own strategy, if any
+  ParamPatch patch;                          // the lot's own parameters
+  std::vector<std::string> species;          // the lot's own species list, if any
+  geo::Box box;
+  double area = 0.0;
+  geo::Vec2 centre;
+};
+
+struct Site {
+  std::vector<Lot> lots;
+  std::vector<Building> buildings;
+};
+
+struct SiteOptions {
+  std::string default_zone;   // zone for lots without one ("" = a missing zone is an error)
+  bool skip_invalid = false;  // skip a bad lot with a warning instead of failing
+};
+
+// Adds the features' lots and buildings to `site`. Problems throw InputError
+// naming the feature; with skip_invalid, a bad lot or building is reported
+// through `warn(where, what)` and skipped instead.
+void add_features(Site& site, const std::vector<io::Feature>& features, const io::GeoJsonDocument& doc,
+                  const geo::Projection& projection, const SiteOptions& options,
+                  const std::function<void(const std::string&, const std::string&)>& warn);
+
+// Fails when two lots share an id (ids name lots in the output).
+void check_unique_lot_ids(const Site& site);
+
+}  // namespace gf::ppm

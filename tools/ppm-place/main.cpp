@@ -1,0 +1,212 @@
+// ppm-place: fills city lots with plants by procedural placement models
+// (thesis 5.3-5.4). Reads lots and buildings (GeoJSON) or OpenStreetMap
+// layers, writes one GeoJSON point per plant and optionally a preview PNG.
+#include <cstdio>
+#include <tbb/global_control.h>
+
+#include "core/error.h"
+#include "core/output.h"
+#include "core/paths.h"
+#include "core/tool.h"
+#include "io/geojson.h"
+#include "ppm/osm.h"
+#include "ppm/place.h"
+#include "ppm/preview.h"
+
+namespace {
+
+using gf::io::Json;
+
+struct Flags {
+  std::string input, buildings, output, preview, lots_output;
+  std::string osm_buildings, osm_areas, osm_highways;
+  std::string units = "lonlat";
+  std::string default_zone;
+  std::string species;
+  bool skip_invalid = false;
+  bool no_context = false;
+  int threads = 0;
+  int preview_size = 1600;
+};
+
+void print_params() {
+  std::printf("%-8s %-9s %-6s %s\n", "name", "range", "unit", "meaning (thesis Table 5.1)");
+  for (gf::ppm::Param p : gf::ppm::all_params()) {
+    const auto& i = gf::ppm::param_info(p);
+    char range[32];
+    std::snprintf(range, sizeof range, "%g-%g", i.lo, i.hi);
+    std::printf("%-8s %-9s %-6s %s%s\n", i.name, range, i.unit, i.meaning, i.integer ? " (whole number)" : "");
+  }
+}
+
+Json plant_feature(const gf::ppm::Lot& lot, std::size_t n, const gf::ppm::Plant& p,
+                   const gf::ppm::SpeciesCatalogue& catalogue, const gf::geo::Projection& projection, int decimals) {
+  using gf::io::round_to;
+  Json props = {
+      {"id", lot.id + "/" + std::to_string(n)},
+      {"lot_id", lot.id},
+      {"strategy", gf::ppm::strategy_name(p.strategy)},
+      {"layer", p.layer},
+      {"species", catalogue.species[static_cast<std::size_t>(p.species)].id},
+      {"kind", p.tree ? "tree" : "shrub"},
+      {"radius", round_to(p.radius, 3)},
+      {"crown_radius", round_to(p.crown_radius, 3)},
+      {"height", round_to(p.height, 3)},
+      {"age", round_to(p.age, 1)},
+      {"pruning", round_to(p.pruning, 3)},
+  };
+  return {{"type", "Feature"}, {"geometry", gf::io::point_geometry(p.position, projection, decimals)},
+          {"properties", std::move(props)}};
+}
+
+Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf::geo::Projection& projection,
+                 int decimals) {
+  Json ppm = Json::object();
+  for (gf::ppm::Param p : gf::ppm::all_params()) ppm[gf::ppm::param_info(p).name] = gf::io::round_to(plan.params[p], 4);
+  Json layers = Json::array();
+  for (const gf::ppm::Layer& l : plan.layers) {
+    Json layer = {{"strategy", gf::ppm::strategy_name(l.strategy)}};
+    for (gf::ppm::Param p : gf::ppm::all_params())
+      if (l.patch[p]) layer["ppm"][gf::ppm::param_info(p).name] = *l.patch[p];
+    layers.push_back(std::move(layer));
+  }
+  return {{"type", "Feature"},
+          {"geometry", gf::io::polygon_geometry(lot.shape, projection, decimals)},
+          {"properties", {{"id", lot.id}, {"zone", lot.zone}, {"strategy", layers}, {"ppm", ppm}}}};
+}
+
+Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& projection, int decimals) {
+  Json props = {{"kind", "building"}};
+  if (!b.id.empty()) props["id"] = b.id;
+  if (b.height) props["height"] = *b.height;
+  return {{"type", "Feature"}, {"geometry", gf::io::polygon_geometry(b.footprint, projection, decimals)},
+          {"properties", std::move(props)}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags f;
+  return gf::run_tool(
+      "ppm-place",
+      "Places urban vegetation in city lots with procedural placement models.\n"
+      "Lots: a GeoJSON of lot polygons (id, zone, optional strategy and ppm parameters) and buildings\n"
+      "(kind: building), or OpenStreetMap layers (--osm-*), whose street blocks become the lots.",
+      argc, argv,
+      [&](CLI::App& app, gf::CommonOptions&) {
+        const std::string io = "Input and output";
+        app.add_option("-i,--input", f.input, "Lots GeoJSON (may also hold the buildings)")->group(io);
+        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (polygons; height, doors, windows)")->group(io);
+        app.add_option("--osm-highways", f.osm_highways, "OSM highways GeoJSON: street blocks become lots")->group(io);
+        app.add_option("--osm-areas", f.osm_areas, "OSM landuse/leisure areas GeoJSON: zones of the blocks")->group(io);
+        app.add_option("--osm-buildings", f.osm_buildings, "OSM buildings GeoJSON")->group(io);
+        app.add_option("-o,--output", f.output, "Plants GeoJSON to write ('-' = standard output)")->required()->group(io);
+        app.add_option("--preview", f.preview, "Also write a top-down PNG of lots, envelopes and plants")->group(io);
+        app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
+            ->check(CLI::Range(64, 16384))->group(io);
+        app.add_option("--lots-output", f.lots_output,
+                       "Also write the lots as placed (zone, layers, smoothed ppm) and the buildings")->group(io);
+        app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
+            ->check(CLI::IsMember({"lonlat", "metres"}))->group(io);
+        const std::string pl = "Placement";
+        app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")->group(pl);
+        app.add_option("--default-zone", f.default_zone, "Zone for lots that have none (default: such a lot is an error)")
+            ->check(CLI::IsMember({"residential", "commercial", "industrial", "street", "other"}))->group(pl);
+        app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")->group(pl);
+        app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")->group(pl);
+        app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
+            ->check(CLI::Range(0, 1024))->group(pl);
+        app.add_flag_callback("--help-params", [] {
+          print_params();
+          throw CLI::Success();
+        }, "List the PPM parameters with their ranges and exit")->group(pl);
+      },
+      [&](gf::CommonOptions& common) {
+        const bool osm = !f.osm_highways.empty();
+        if (osm == !f.input.empty())
+          throw gf::UsageError("", "give either -i LOTS.geojson or --osm-highways (with --osm-areas, --osm-buildings)");
+        if (!osm && (!f.osm_areas.empty() || !f.osm_buildings.empty()))
+          throw gf::UsageError("", "--osm-areas and --osm-buildings need --osm-highways");
+        if (f.output == "-") common.quiet = true;
+        auto warn = [&](const std::string& where, const std::string& what) { common.warn(where, what); };
+        std::unique_ptr<tbb::global_control> threads;
+        if (f.threads > 0)
+          threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
+
+        // Presets and species.
+        const std::string zones_path = gf::config_file("zones.json");
+        const Json builtin = Json::parse(gf::read_file(zones_path));
+        Json user;
+        if (!common.config.empty()) {
+          try {
+            user = Json::parse(gf::read_file(common.config));
+          } catch (const Json::parse_error& e) {
+            throw gf::InputError(common.config, std::string("invalid JSON: ") + e.what());
+          }
+        }
+        const gf::ppm::Presets presets =
+            gf::ppm::make_presets(builtin, common.config.empty() ? nullptr : &user, common.config, common.sets);
+        const gf::ppm::SpeciesCatalogue catalogue =
+            gf::ppm::load_species(f.species.empty() ? gf::config_file("species.json") : f.species);
+
+        // Inputs, all in one frame.
+        std::vector<gf::io::GeoJsonDocument> docs;
+        for (const std::string* path : {&f.input, &f.buildings, &f.osm_highways, &f.osm_areas, &f.osm_buildings})
+          if (!path->empty()) docs.push_back(gf::io::load_geojson(*path));
+        std::vector<const gf::io::GeoJsonDocument*> doc_ptrs;
+        for (const auto& d : docs) doc_ptrs.push_back(&d);
+        const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
+        const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units);
+        const int decimals = std::max(0, std::min(12, gf::io::coordinate_decimals(docs.front())));
+        common.info("frame: " + projection.describe() + ", output with " + std::to_string(decimals) + " decimals");
+
+        gf::ppm::Site site;
+        gf::ppm::SiteOptions site_options{f.default_zone, f.skip_invalid};
+        if (osm) {
+          gf::ppm::OsmLayers layers;
+          std::size_t k = 0;
+          layers.highways = gf::io::read_features(docs[k++], projection);
+          if (!f.osm_areas.empty()) layers.areas = gf::io::read_features(docs[k++], projection);
+          if (!f.osm_buildings.empty()) layers.buildings = gf::io::read_features(docs[k++], projection);
+          gf::ppm::site_from_osm(site, layers, warn);
+        } else {
+          for (const auto& d : docs)
+            gf::ppm::add_features(site, gf::io::read_features(d, projection), d, projection, site_options, warn);
+        }
+        gf::ppm::check_unique_lot_ids(site);
+        if (site.lots.empty()) throw gf::InputError(docs.front().path, "no lots to plant");
+
+        gf::ppm::PlacementOptions options;
+        options.seed = common.seed;
+        options.context = !f.no_context;
+        const auto plans = gf::ppm::plan_lots(site, presets, catalogue, options);
+        gf::Progress progress(common.progress_mode());
+        const auto plants = gf::ppm::place_plants(site, plans, catalogue, options, progress);
+
+        std::vector<Json> features;
+        std::size_t total = 0;
+        for (std::size_t l = 0; l < site.lots.size(); ++l)
+          for (std::size_t n = 0; n < plants[l].size(); ++n, ++total)
+            features.push_back(plant_feature(site.lots[l], n, plants[l][n], catalogue, projection, decimals));
+        const Json generator = {{"tool", "ppm-place"},   {"version", gf::version_string()},
+                                {"args", common.command_line}, {"seed", common.seed},
+                                {"frame", projection.describe()}};
+        gf::OutputSet outputs;
+        outputs.add(f.output, gf::io::dump_feature_collection(features, generator));
+        if (!f.lots_output.empty()) {
+          std::vector<Json> lots;
+          for (std::size_t l = 0; l < site.lots.size(); ++l)
+            lots.push_back(lot_feature(site.lots[l], plans[l], projection, decimals));
+          for (const auto& b : site.buildings) lots.push_back(building_feature(b, projection, decimals));
+          outputs.add(f.lots_output, gf::io::dump_feature_collection(lots, generator));
+        }
+        if (!f.preview.empty()) {
+          gf::ppm::PreviewOptions po;
+          po.max_side = f.preview_size;
+          po.title = "ppm-place";
+          outputs.add(f.preview, gf::ppm::render_preview(site, plans, plants, catalogue, po));
+        }
+        outputs.commit();
+        common.info("placed " + std::to_string(total) + " plants in " + std::to_string(site.lots.size()) + " lots");
+      });
+}
