@@ -77,7 +77,7 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
   const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
 
   geo::for_each_edge(lot, [&](Vec2 a, Vec2 b) { edges_.push_back({a, b}); });
-  const double band = active_.kind == ActiveArea::Kind::band ? active_.band_width : 0.0;
+  const double band = envelope_.lot_edge + (active_.kind == ActiveArea::Kind::band ? active_.band_width : 0.0);
   bucket(
       edges_.size(),
       [&](std::size_t k) {
@@ -158,11 +158,10 @@ bool FreeSpace::in_active(std::size_t cell, Vec2 p) const {
   switch (active_.kind) {
     case ActiveArea::Kind::whole: return true;
     case ActiveArea::Kind::band: {
-      const double b2 = active_.band_width * active_.band_width;
+      const double b = envelope_.lot_edge + active_.band_width;
       for (std::uint32_t k = edge_start_[cell]; k < edge_start_[cell + 1]; ++k) {
         const Segment& s = edges_[edge_list_[k]];
-        const double d = geo::distance_to_segment(p, s.a, s.b);
-        if (d * d <= b2) return true;
+        if (geo::distance_to_segment(p, s.a, s.b) <= b) return true;
       }
       return false;
     }
@@ -186,6 +185,11 @@ bool FreeSpace::is_free(Vec2 p) const {
   }
   if (!in_active(c, p)) return false;
   if (!in_lot(c, p)) return false;
+  if (envelope_.lot_edge > 0.0)
+    for (std::uint32_t k = edge_start_[c]; k < edge_start_[c + 1]; ++k) {
+      const Segment& s = edges_[edge_list_[k]];
+      if (geo::distance_to_segment(p, s.a, s.b) < envelope_.lot_edge) return false;
+    }
   return !near_building(c, p);
 }
 

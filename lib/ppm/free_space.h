@@ -1,7 +1,8 @@
 // Where a plant may stand in one lot: inside the lot polygon, outside every
 // building, outside the building envelope (thesis 5.4.3: clearance from walls,
-// wider at doors and windows) and inside the strategy's active area (whole
-// lot, a band of width beta along the lot edge, or cluster circles).
+// wider at doors and windows), at least envelope.lot_edge from the lot's own
+// edge, and inside the strategy's active area (whole lot, a band of width
+// beta inside that edge clearance, or cluster circles).
 //
 // Queries are answered through a uniform grid over the lot: each cell knows
 // whether its centre is in the lot and which lot edges and buildings come

@@ -53,12 +53,26 @@ std::optional<double> osm_height(const Json& props) {
 
 }  // namespace
 
-void site_from_osm(Site& site, const OsmLayers& layers,
+void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
                    const std::function<void(const std::string&, const std::string&)>& warn) {
   std::vector<geo::Polyline> roads;
   for (const io::Feature& f : layers.highways)
     if (is_block_road(f.properties))
       for (const auto& line : f.lines) roads.push_back(line);
+  // An extract holds the whole ways that cross its box, so roads stick out
+  // of it by different lengths and the blocks along the edge are open. A
+  // frame road around the buildings (else the areas, else the roads) closes
+  // them.
+  geo::Box frame;
+  for (const io::Feature& f : layers.buildings) frame.extend(geo::bounds(f.polygons));
+  if (frame.empty())
+    for (const io::Feature& f : layers.areas) frame.extend(geo::bounds(f.polygons));
+  if (frame.empty())
+    for (const auto& r : roads) frame.extend(geo::bounds(r));
+  if (!roads.empty() && !frame.empty()) {
+    frame = frame.inflated(10.0);
+    roads.push_back({frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}, frame.min});
+  }
   const std::vector<geo::Polygon> blocks = geo::street_blocks(roads);
 
   // Zone areas with their boxes, for a vote of sample points in each block.
@@ -85,6 +99,7 @@ void site_from_osm(Site& site, const OsmLayers& layers,
     lot.area = geo::area(lot.shape);
     lot.box = geo::bounds(lot.shape);
     lot.centre = geo::centroid(lot.shape);
+    lot.edge_clearance = road_clearance;
     // Vote on a 9 x 9 grid of points inside the block; a point inside
     // several areas counts for the smallest (the most specific tag).
     std::map<std::string, int> votes;

@@ -9,7 +9,9 @@
 // and their _link roads; footways, paths, cycleways and steps are ignored.
 // Zones: landuse=residential -> residential; commercial, retail ->
 // commercial; industrial -> industrial; everything else (parks, grass,
-// no area) -> other. Block ids are "block-N" in a deterministic order.
+// no area) -> other. A frame road 10 m outside the box of the buildings
+// (else of the areas, else of the roads) closes the blocks that the
+// extract's edge leaves open. Block ids are "block-N" in a deterministic order.
 #pragma once
 
 #include <vector>
@@ -27,7 +29,9 @@ struct OsmLayers {
 
 // Fills `site` with the blocks and buildings; skips (and reports through
 // warn) buildings with invalid footprints.
-void site_from_osm(Site& site, const OsmLayers& layers,
+// `road_clearance` (m) keeps plants off the road space: block edges are road
+// centre lines.
+void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
                    const std::function<void(const std::string&, const std::string&)>& warn);
 
 // The zone for a feature's OSM tags, or "" when its tags name no zone.

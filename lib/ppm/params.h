@@ -75,6 +75,7 @@ struct Envelope {
   double walls = 2.0;    // no plant closer than this to any wall
   double doors = 6.0;    // nor to a door
   double windows = 3.0;  // nor to a window
+  double lot_edge = 0.0; // nor to the lot's own edge (e.g. half a road where lots are street blocks)
 };
 
 }  // namespace gf::ppm

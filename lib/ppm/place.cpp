@@ -27,6 +27,7 @@ std::vector<LotPlan> plan_lots(const Site& site, const Presets& presets, const S
     lot.patch.apply_to(plan.params);
     raw[i] = plan.params;
     plan.envelope = zone.envelope;
+    if (lot.edge_clearance) plan.envelope.lot_edge = *lot.edge_clearance;
     const std::vector<std::string>& ids = lot.species.empty() ? zone.species : lot.species;
     for (const std::string& id : ids) {
       const int s = catalogue.find(id);

@@ -57,7 +57,8 @@ Envelope parse_envelope(const Json& v, Envelope env, const std::string& where) {
     if (it.key() == "walls") env.walls = d;
     else if (it.key() == "doors") env.doors = d;
     else if (it.key() == "windows") env.windows = d;
-    else throw InputError(where, "unknown envelope clearance '" + it.key() + "' (walls, doors, windows)");
+    else if (it.key() == "lot_edge") env.lot_edge = d;
+    else throw InputError(where, "unknown envelope clearance '" + it.key() + "' (walls, doors, windows, lot_edge)");
   }
   return env;
 }

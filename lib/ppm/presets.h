@@ -6,7 +6,7 @@
 // --set forms:
 //   mu=3                      parameter in every zone and layer
 //   residential.mu=3          parameter in one zone (all its layers)
-//   envelope.walls=3          clearance in every zone (walls, doors, windows)
+//   envelope.walls=3          clearance in every zone (walls, doors, windows, lot_edge)
 //   street.envelope.doors=8   clearance in one zone
 //   strategy=random,boundary  layers of every zone (comma = layered)
 //   other.strategy=cluster    layers of one zone

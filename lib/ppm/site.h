@@ -39,6 +39,7 @@ struct Lot {
   std::optional<std::vector<Layer>> layers;  // the lot's own strategy, if any
   ParamPatch patch;                          // the lot's own parameters
   std::vector<std::string> species;          // the lot's own species list, if any
+  std::optional<double> edge_clearance;      // overrides envelope.lot_edge
   geo::Box box;
   double area = 0.0;
   geo::Vec2 centre;

@@ -1,6 +1,7 @@
 // ppm-place: fills city lots with plants by procedural placement models
 // (thesis 5.3-5.4). Reads lots and buildings (GeoJSON) or OpenStreetMap
 // layers, writes one GeoJSON point per plant and optionally a preview PNG.
+#include <algorithm>
 #include <cstdio>
 #include <tbb/global_control.h>
 
@@ -27,6 +28,7 @@ struct Flags {
   bool no_context = false;
   int threads = 0;
   int preview_size = 1600;
+  double road_clearance = 5.0;
 };
 
 void print_params() {
@@ -100,6 +102,9 @@ int main(int argc, char** argv) {
         app.add_option("--osm-highways", f.osm_highways, "OSM highways GeoJSON: street blocks become lots")->group(io);
         app.add_option("--osm-areas", f.osm_areas, "OSM landuse/leisure areas GeoJSON: zones of the blocks")->group(io);
         app.add_option("--osm-buildings", f.osm_buildings, "OSM buildings GeoJSON")->group(io);
+        app.add_option("--road-clearance", f.road_clearance,
+                       "With --osm-highways: metres kept free on each side of a road centre line")
+            ->check(CLI::Range(0.0, 50.0))->group(io);
         app.add_option("-o,--output", f.output, "Plants GeoJSON to write ('-' = standard output)")->required()->group(io);
         app.add_option("--preview", f.preview, "Also write a top-down PNG of lots, envelopes and plants")->group(io);
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
@@ -157,7 +162,9 @@ int main(int argc, char** argv) {
         for (const auto& d : docs) doc_ptrs.push_back(&d);
         const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
         const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units);
-        const int decimals = std::max(0, std::min(12, gf::io::coordinate_decimals(docs.front())));
+        // The input's precision, but never coarser than 1 cm (lon/lat) or 1 mm (metres).
+        const int decimals = std::clamp(gf::io::coordinate_decimals(docs.front()),
+                                        units == gf::geo::Units::lonlat ? 7 : 3, 12);
         common.info("frame: " + projection.describe() + ", output with " + std::to_string(decimals) + " decimals");
 
         gf::ppm::Site site;
@@ -168,7 +175,7 @@ int main(int argc, char** argv) {
           layers.highways = gf::io::read_features(docs[k++], projection);
           if (!f.osm_areas.empty()) layers.areas = gf::io::read_features(docs[k++], projection);
           if (!f.osm_buildings.empty()) layers.buildings = gf::io::read_features(docs[k++], projection);
-          gf::ppm::site_from_osm(site, layers, warn);
+          gf::ppm::site_from_osm(site, layers, f.road_clearance, warn);
         } else {
           for (const auto& d : docs)
             gf::ppm::add_features(site, gf::io::read_features(d, projection), d, projection, site_options, warn);
