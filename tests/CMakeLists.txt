@@ -22,3 +22,7 @@ target_compile_definitions(cli_tests PRIVATE
   GF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+# Benchmarks are programs, never tests (scripts/bench runs them).
+add_executable(ppm_bench bench/ppm_bench.cpp)
+target_link_libraries(ppm_bench PRIVATE gestalt_forest)

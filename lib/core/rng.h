@@ -1,7 +1,6 @@
 // Explicit, seeded random numbers that are identical on every platform.
 //
-// The engine is std::mt19937_64 (its output sequence is fixed by the C++
-// standard); floats are built from its bits here, never with
+// Floats are built from the engine's bits here, never with
 // std::uniform_*_distribution or std::normal_distribution, whose algorithms
 // differ between standard libraries. A generator is always passed in;
 // nothing in the library owns a global one.
@@ -9,12 +8,11 @@
 
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <string_view>
 
 namespace gf {
 
-// 64-bit FNV-1a, then a SplitMix64 finaliser: stable seeds from names.
+// SplitMix64's finaliser.
 inline std::uint64_t mix64(std::uint64_t z) {
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -22,6 +20,7 @@ inline std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// 64-bit FNV-1a, then the finaliser: stable seeds from names.
 inline std::uint64_t hash_string(std::string_view s) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char c : s) {
@@ -37,20 +36,37 @@ inline std::uint64_t derive_seed(std::uint64_t seed, std::string_view name) {
 }
 inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index) { return mix64(seed ^ mix64(index + 1)); }
 
+// xoshiro256** (Blackman and Vigna 2018), seeded through SplitMix64: its
+// output is fixed by its definition, it is small, and it is much cheaper to
+// seed than a Mersenne twister (every lot and layer seeds its own stream).
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  explicit Rng(std::uint64_t seed) {
+    for (std::uint64_t& w : s_) {
+      seed += 0x9e3779b97f4a7c15ULL;
+      w = mix64(seed);
+    }
+  }
 
-  std::uint64_t bits() { return engine_(); }
+  std::uint64_t bits() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
 
-  // Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return static_cast<double>(bits() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
   // Uniform integer in [0, n); n > 0. Lemire's multiply-shift without the
   // rejection step: the bias is below 2^-32 for any n used here.
   std::uint64_t below(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(engine_()) * n) >> 64);
+    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(bits()) * n) >> 64);
   }
 
   // Standard normal by Box-Muller from two uniforms (no cached pair, so the
@@ -65,7 +81,8 @@ class Rng {
   bool chance(double p) { return uniform() < p; }
 
  private:
-  std::mt19937_64 engine_;
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
 };
 
 }  // namespace gf

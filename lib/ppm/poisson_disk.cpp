@@ -36,16 +36,23 @@ std::size_t poisson_disk_variable_radii(const FreeSpace& space, PlantIndex& inde
     return true;
   };
 
+  // The golden angle spreads any number of attempts evenly round the circle.
+  const double step_cos = std::cos(2.399963229728653), step_sin = std::sin(2.399963229728653);
   auto advance_front = [&] {
     while (!active.empty()) {
       const std::size_t slot = rng.below(active.size());
       const PlacedPlant x = index.plants()[active[slot]];
+      // One radius for the candidate sample, tried in `attempts` directions
+      // stepping round the circle from a random start (no trigonometry per
+      // candidate, and no bias toward small radii from redrawing them).
+      const double r = radius.draw(rng);
+      const double a = 6.283185307179586 * rng.uniform();
+      geo::Vec2 dir{std::cos(a), std::sin(a)};
       bool found = false;
       for (int k = 0; k < options.attempts && !found; ++k) {
-        const double r = radius.draw(rng);
         const double d = (x.radius + r) * (1.0 + options.annulus * rng.uniform());
-        const double a = 6.283185307179586 * rng.uniform();
-        found = try_add({x.position.x + d * std::cos(a), x.position.y + d * std::sin(a)}, r);
+        found = try_add({x.position.x + d * dir.x, x.position.y + d * dir.y}, r);
+        dir = {dir.x * step_cos - dir.y * step_sin, dir.x * step_sin + dir.y * step_cos};
       }
       if (!found) {
         active[slot] = active.back();

@@ -2,10 +2,12 @@
 // thesis 5.4.3): each sample y draws a radius r(y) ~ N(mu, sigma) and is
 // accepted only if |y - x| >= r(x) + r(y) for every accepted x.
 //
-// Implementation: Bridson-style advancing front (candidates just outside
-// r(x) + r(y) around an active sample) started from darts thrown cell by
-// cell over the free space in a random order, so every connected piece of
-// the free space is reached and the result is close to maximal.
+// Implementation: Bridson-style advancing front (for an active sample x, a
+// candidate radius r(y) is drawn and tried at distance just over
+// r(x) + r(y) in directions stepped by the golden angle) started from darts
+// thrown cell by cell over the free space in a random order, so every
+// connected piece of the free space is reached and the result is close to
+// maximal.
 #pragma once
 
 #include "core/rng.h"
@@ -24,7 +26,7 @@ struct RadiusDistribution {
 
 struct PoissonOptions {
   int attempts = 24;       // candidates around an active sample before it retires
-  int darts_per_cell = 2;  // seeding darts per grid cell of the free space
+  int darts_per_cell = 1;  // seeding darts per grid cell of the free space
   double annulus = 0.15;   // candidates at distance (r(x) + r(y)) * (1 + annulus * u)
 };
 
