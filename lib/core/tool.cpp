@@ -37,9 +37,11 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
   app.add_option("--seed", common.seed, "Random seed; same input and seed give identical output")->group(g);
   app.add_flag("-q,--quiet", common.quiet, "Print nothing but errors")->group(g);
   app.add_flag("-v,--verbose", common.verbose, "Say more about what is done")->group(g);
-  app.add_option("--progress", common.progress, "Progress report: auto, none, bar or json")
+  // A bare --progress gives its "default" string, which is json.
+  app.add_option("--progress", common.progress,
+                 "Progress report: auto (the default: a bar on a terminal), none, bar, json (= a bare --progress)")
       ->expected(0, 1)
-      ->default_str("auto")
+      ->default_str("json")
       ->group(g);
 
   try {
@@ -55,7 +57,6 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
     std::fprintf(stderr, "%s: run '%s --help' for the flags\n", tool.c_str(), tool.c_str());
     return static_cast<int>(ExitCode::usage);
   }
-  // "--progress" without a value means json.
   if (common.progress.empty()) common.progress = "json";
 
   try {

@@ -55,7 +55,14 @@ Lot make_lot(const io::Feature& f, const SiteOptions& options) {
   Lot lot;
   lot.id = f.id;
   lot.where = f.where;
-  if (lot.id.empty()) throw InputError(f.where, "a lot needs an \"id\" (feature id or properties.id)");
+  if (!options.id_property.empty()) {
+    const Json& v = f.properties.contains(options.id_property) ? f.properties[options.id_property] : Json();
+    if (v.is_string()) lot.id = v.get<std::string>();
+    else if (v.is_number()) lot.id = v.dump();
+    else lot.id.clear();
+    if (lot.id.empty()) throw InputError(f.where, "lot has no property \"" + options.id_property + "\" for its id");
+  }
+  if (lot.id.empty()) throw InputError(f.where, "a lot needs an \"id\" (feature id or properties.id; or --id-property)");
   if (f.kind != io::GeometryKind::polygon && f.kind != io::GeometryKind::multipolygon)
     throw InputError(f.where, std::string("unsupported geometry for a lot: ") + io::geometry_kind_name(f.kind) +
                                   " (Polygon or MultiPolygon)");

@@ -53,6 +53,7 @@ struct Site {
 struct SiteOptions {
   std::string default_zone;   // zone for lots without one ("" = a missing zone is an error)
   bool skip_invalid = false;  // skip a bad lot with a warning instead of failing
+  std::string id_property;    // take lot ids from this property instead of "id"
 };
 
 // Adds the features' lots and buildings to `site`. Problems throw InputError

@@ -24,6 +24,7 @@ struct Flags {
   std::string units = "lonlat";
   std::string default_zone;
   std::string species;
+  std::string id_property;
   bool skip_invalid = false;
   bool no_context = false;
   int threads = 0;
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
         app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")->group(pl);
         app.add_option("--default-zone", f.default_zone, "Zone for lots that have none (default: such a lot is an error)")
             ->check(CLI::IsMember({"residential", "commercial", "industrial", "street", "other"}))->group(pl);
+        app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")->group(pl);
         app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")->group(pl);
         app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")->group(pl);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
@@ -168,7 +170,7 @@ int main(int argc, char** argv) {
         common.info("frame: " + projection.describe() + ", output with " + std::to_string(decimals) + " decimals");
 
         gf::ppm::Site site;
-        gf::ppm::SiteOptions site_options{f.default_zone, f.skip_invalid};
+        gf::ppm::SiteOptions site_options{f.default_zone, f.skip_invalid, f.id_property};
         if (osm) {
           gf::ppm::OsmLayers layers;
           std::size_t k = 0;
