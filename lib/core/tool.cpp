@@ -52,6 +52,8 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::Success& e) {  // an informational flag (--help-params) has done its work
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), e.what());
     std::fprintf(stderr, "%s: run '%s --help' for the flags\n", tool.c_str(), tool.c_str());

@@ -66,7 +66,7 @@ RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scr
   const std::string base = scratch.path().string() + ".run" + std::to_string(++counter);
   const std::string out = base + ".out", err = base + ".err";
   std::string cmd = "GF_CONFIG_DIR=" + shell_quote(config_dir()) + " " + shell_quote(ppm_place_binary());
-  for (const std::string& a : args) cmd += " " + shell_quote(a);
+  for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
   RunResult r;
   r.command = cmd;
   cmd += " >" + shell_quote(out) + " 2>" + shell_quote(err) + " </dev/null";
@@ -263,12 +263,12 @@ std::string check_building_envelopes(const std::vector<Plant>& plants, const Inp
   return "";
 }
 
-std::string check_spacing(const std::vector<Plant>& plants) {
+std::string check_spacing(const std::vector<Plant>& plants, double tol) {
   for (const auto& [lot, ps] : by_lot(plants))
     for (std::size_t i = 0; i < ps.size(); ++i)
       for (std::size_t j = i + 1; j < ps.size(); ++j) {
         const double d = gf::geo::distance(ps[i].p, ps[j].p);
-        if (d < ps[i].radius + ps[j].radius - kTol) {
+        if (d < ps[i].radius + ps[j].radius - tol) {
           std::ostringstream s;
           s << "plants " << ps[i].id << " (r " << ps[i].radius << ", layer " << ps[i].layer << ") and " << ps[j].id
             << " (r " << ps[j].radius << ", layer " << ps[j].layer << ") are " << d << " m apart, less than "

@@ -100,7 +100,7 @@ Clearances zone_clearances(const std::string& zone);
 inline constexpr double kTol = 3e-3;
 std::string check_inside_lots(const std::vector<Plant>& plants, const Input& input);
 std::string check_building_envelopes(const std::vector<Plant>& plants, const Input& input);
-std::string check_spacing(const std::vector<Plant>& plants);  // all pairs of each lot
+std::string check_spacing(const std::vector<Plant>& plants, double tol = kTol);  // all pairs of each lot
 
 // Minimum enclosing circle radius of the points (Welzl, iterative).
 double enclosing_radius(const std::vector<gf::geo::Vec2>& pts);
