@@ -2,6 +2,7 @@
 // (thesis 5.3-5.4). Reads lots and buildings (GeoJSON) or OpenStreetMap
 // layers, writes one GeoJSON point per plant and optionally a preview PNG.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <tbb/global_control.h>
 
@@ -65,7 +66,12 @@ Json plant_feature(const gf::ppm::Lot& lot, std::size_t n, const gf::ppm::Plant&
 Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf::geo::Projection& projection,
                  int decimals) {
   Json ppm = Json::object();
-  for (gf::ppm::Param p : gf::ppm::all_params()) ppm[gf::ppm::param_info(p).name] = gf::io::round_to(plan.params[p], 4);
+  // Whole-number parameters (pi, lambda) may be fractional after smoothing;
+  // they are written as used, so the file can be read back as lots.
+  for (gf::ppm::Param p : gf::ppm::all_params()) {
+    const auto& info = gf::ppm::param_info(p);
+    ppm[info.name] = info.integer ? std::round(plan.params[p]) : gf::io::round_to(plan.params[p], 4);
+  }
   Json layers = Json::array();
   for (const gf::ppm::Layer& l : plan.layers) {
     Json layer = {{"strategy", gf::ppm::strategy_name(l.strategy)}};
