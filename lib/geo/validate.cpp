@@ -30,6 +30,11 @@ std::string format_number(double v) {
 
 std::string format_point(Vec2 p) { return "(" + format_number(p.x) + ", " + format_number(p.y) + ")"; }
 
+const PointFormat& default_format() {
+  static const PointFormat f = format_point;
+  return f;
+}
+
 // Keeps a vertex unless it is within `tolerance` of the previous kept one
 // (a NaN vertex is always kept), then drops closing repeats.
 void dedupe_ring(Ring& ring, double tolerance) {
@@ -163,25 +168,25 @@ bool doubles_back(Vec2 a, Vec2 b, Vec2 c, double tol) {
 }
 
 // The problem (if any) of two edges of one polygon.
-std::string edge_pair_problem(const Edge& e, const Edge& f, double tol) {
+std::string edge_pair_problem(const Edge& e, const Edge& f, double tol, const PointFormat& fmt) {
   if (e.ring == f.ring) {
     const std::uint32_t n = e.ring_size;
     if ((e.index + 1) % n == f.index || (f.index + 1) % n == e.index) {
       const Edge& first = (e.index + 1) % n == f.index ? e : f;
       const Edge& second = &first == &e ? f : e;
       if (doubles_back(first.a, first.b, second.b, tol))
-        return ring_name(e.ring) + ": self-intersection near " + format_point(first.b);
+        return ring_name(e.ring) + ": self-intersection near " + fmt(first.b);
       return {};
     }
   }
   const Contact c = contact(e.a, e.b, f.a, f.b, tol);
   if (!c.hit) return {};
-  if (e.ring == f.ring) return ring_name(e.ring) + ": self-intersection near " + format_point(c.at);
+  if (e.ring == f.ring) return ring_name(e.ring) + ": self-intersection near " + fmt(c.at);
   const std::uint32_t lo = std::min(e.ring, f.ring), hi = std::max(e.ring, f.ring);
   if (lo == 0)
-    return ring_name(hi) + (c.proper ? " crosses" : " touches") + " the outer ring near " + format_point(c.at);
+    return ring_name(hi) + (c.proper ? " crosses" : " touches") + " the outer ring near " + fmt(c.at);
   return "holes " + std::to_string(lo) + " and " + std::to_string(hi) + (c.proper ? " overlap" : " touch") +
-         " near " + format_point(c.at);
+         " near " + fmt(c.at);
 }
 
 // Whether the triangles fanned out from the first vertex all but vanish.
@@ -192,7 +197,7 @@ bool flat(const Ring& ring) {
 }
 
 // Checks a polygon whose rings are already deduplicated.
-std::string clean_polygon_problem(const Polygon& polygon, double tol) {
+std::string clean_polygon_problem(const Polygon& polygon, double tol, const PointFormat& fmt) {
   const std::size_t rings = 1 + polygon.holes.size();
   auto ring_at = [&](std::size_t k) -> const Ring& { return k == 0 ? polygon.outer : polygon.holes[k - 1]; };
   for (std::size_t k = 0; k < rings; ++k)
@@ -208,7 +213,7 @@ std::string clean_polygon_problem(const Polygon& polygon, double tol) {
   for (std::size_t k = 0; k < rings; ++k) add_ring_edges(edges, ring_at(k), 0, static_cast<std::uint32_t>(k));
   std::string problem;
   for_each_close_pair(edges, tol, [&](std::size_t i, std::size_t j) {
-    problem = edge_pair_problem(edges[i], edges[j], tol);
+    problem = edge_pair_problem(edges[i], edges[j], tol, fmt);
     return !problem.empty();
   });
   if (!problem.empty()) return problem;
@@ -257,9 +262,9 @@ bool polygon_finite(const Polygon& polygon, std::string& problem) {
   return true;
 }
 
-std::string parts_overlap(std::size_t i, std::size_t j, Vec2 at) {
+std::string parts_overlap(std::size_t i, std::size_t j, Vec2 at, const PointFormat& fmt) {
   return "parts " + std::to_string(std::min(i, j)) + " and " + std::to_string(std::max(i, j)) + " overlap near " +
-         format_point(at);
+         fmt(at);
 }
 
 }  // namespace
@@ -269,22 +274,24 @@ void remove_duplicate_vertices(Polygon& polygon, double tolerance) {
   for (Ring& h : polygon.holes) dedupe_ring(h, tolerance);
 }
 
-std::string polygon_problem(const Polygon& polygon, double tolerance) {
+std::string polygon_problem(const Polygon& polygon, double tolerance, const PointFormat& format) {
+  const PointFormat& fmt = format ? format : default_format();
   std::string problem;
   if (!polygon_finite(polygon, problem)) return problem;
   Polygon clean = polygon;
   remove_duplicate_vertices(clean, tolerance);
-  return clean_polygon_problem(clean, tolerance);
+  return clean_polygon_problem(clean, tolerance, fmt);
 }
 
-std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance) {
+std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance, const PointFormat& format) {
+  const PointFormat& fmt = format ? format : default_format();
   const double tol = tolerance;
   MultiPolygon parts = polygons;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     std::string problem;
     if (!polygon_finite(parts[k], problem)) return "part " + std::to_string(k) + ": " + problem;
     remove_duplicate_vertices(parts[k], tol);
-    problem = clean_polygon_problem(parts[k], tol);
+    problem = clean_polygon_problem(parts[k], tol, fmt);
     if (!problem.empty()) return "part " + std::to_string(k) + ": " + problem;
   }
   if (parts.size() < 2) return {};
@@ -319,7 +326,7 @@ std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance)
     const Contact c = contact(e.a, e.b, f.a, f.b, tol);
     if (!c.hit) return false;
     if (c.proper) {
-      problem = parts_overlap(e.part, f.part, c.at);
+      problem = parts_overlap(e.part, f.part, c.at, fmt);
       return true;
     }
     auto record = [&](std::size_t k, const Edge& mine, const Edge& theirs) {
@@ -355,13 +362,13 @@ std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance)
         if (piece <= tol) continue;
         const Vec2 m = e.a + (e.b - e.a) * (0.5 * (cuts[c] + cuts[c + 1]));
         if (distance_to_boundary(theirs, m) > tol) {
-          if (contains(theirs, m)) return parts_overlap(e.part, other, m);
+          if (contains(theirs, m)) return parts_overlap(e.part, other, m, fmt);
           continue;
         }
         const double delta = std::min(probe_base, 0.25 * piece);
         for (double sign : {1.0, -1.0}) {
           const Vec2 probe = m + normal * (sign * delta);
-          if (contains(mine, probe) && contains(theirs, probe)) return parts_overlap(e.part, other, m);
+          if (contains(mine, probe) && contains(theirs, probe)) return parts_overlap(e.part, other, m, fmt);
         }
       }
     }
@@ -384,7 +391,7 @@ std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance)
       for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
         if (outer_touched.count({a, b})) continue;
         const Vec2 p = parts[a].outer.front();
-        if (contains(parts[b], p)) return parts_overlap(a, b, p);
+        if (contains(parts[b], p)) return parts_overlap(a, b, p, fmt);
       }
     }
   return {};

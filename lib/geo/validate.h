@@ -22,6 +22,7 @@
 //  * Orientation is not checked (the library assumes none).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "geo/polygon.h"
@@ -35,12 +36,17 @@ namespace gf::geo {
 // "hole 1 touches the outer ring near (1, 2)", "holes 1 and 3 overlap near (4, 5)",
 // "holes 1 and 3 touch near (4, 5)", "holes 1 and 3 overlap (hole 3 lies inside hole 1)",
 // "outer ring: non-finite coordinate".
-std::string polygon_problem(const Polygon& polygon, double tolerance = 1e-9);
+// How a position is printed in a reason; the default prints local metres
+// "(x, y)" with up to 3 decimals (a caller may print input lon/lat instead).
+using PointFormat = std::function<std::string(Vec2)>;
+
+std::string polygon_problem(const Polygon& polygon, double tolerance = 1e-9, const PointFormat& format = {});
 
 // As polygon_problem() for every part ("part 2: hole 1: zero area"), and
 // also "parts 0 and 2 overlap near (x, y)" when the interiors of two parts
 // share area. Parts may touch each other at points or along edges.
-std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance = 1e-9);
+std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance = 1e-9,
+                                 const PointFormat& format = {});
 
 // Removes consecutive duplicate vertices (closer than or at `tolerance`) and
 // a repeated closing vertex from every ring. Rings may end up with fewer than

@@ -1,5 +1,6 @@
 #include "ppm/site.h"
 
+#include <cstdio>
 #include <set>
 
 #include "core/error.h"
@@ -24,9 +25,19 @@ std::vector<geo::Vec2> parse_openings(const Json& v, const geo::Projection& proj
   return out;
 }
 
-void check_geometry(geo::MultiPolygon& shape, const std::string& where) {
+// Positions in messages are given in the file's own coordinates.
+geo::PointFormat input_format(const geo::Projection& projection) {
+  return [&projection](geo::Vec2 p) {
+    const geo::Vec2 q = projection.reverse(p);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, projection.units() == geo::Units::lonlat ? "(%.7f, %.7f)" : "(%.3f, %.3f)", q.x, q.y);
+    return std::string(buf);
+  };
+}
+
+void check_geometry(geo::MultiPolygon& shape, const std::string& where, const geo::Projection& projection) {
   for (geo::Polygon& p : shape) geo::remove_duplicate_vertices(p);
-  if (const std::string problem = geo::multipolygon_problem(shape); !problem.empty())
+  if (const std::string problem = geo::multipolygon_problem(shape, 1e-9, input_format(projection)); !problem.empty())
     throw InputError(where, "invalid polygon: " + problem);
 }
 
@@ -38,7 +49,7 @@ Building make_building(const io::Feature& f, const geo::Projection& projection) 
     throw InputError(f.where, std::string("a building needs a Polygon or MultiPolygon footprint, not ") +
                                   io::geometry_kind_name(f.kind));
   b.footprint = f.polygons;
-  check_geometry(b.footprint, f.where);
+  check_geometry(b.footprint, f.where, projection);
   const Json& props = f.properties;
   if (props.contains("height") && !props["height"].is_null()) {
     if (!props["height"].is_number() || props["height"].get<double>() <= 0.0 || props["height"].get<double>() > 1000.0)
@@ -51,7 +62,7 @@ Building make_building(const io::Feature& f, const geo::Projection& projection) 
   return b;
 }
 
-Lot make_lot(const io::Feature& f, const SiteOptions& options) {
+Lot make_lot(const io::Feature& f, const SiteOptions& options, const geo::Projection& projection) {
   Lot lot;
   lot.id = f.id;
   lot.where = f.where;
@@ -89,7 +100,7 @@ Lot make_lot(const io::Feature& f, const SiteOptions& options) {
     }
   }
   lot.shape = f.polygons;
-  check_geometry(lot.shape, f.where);
+  check_geometry(lot.shape, f.where, projection);
   lot.area = geo::area(lot.shape);
   if (!(lot.area > 1e-6)) throw InputError(f.where, "invalid polygon: zero area");
   lot.box = geo::bounds(lot.shape);
@@ -110,7 +121,7 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
     }
     try {
       if (kind == "building") site.buildings.push_back(make_building(f, projection));
-      else if (kind == "lot") site.lots.push_back(make_lot(f, options));
+      else if (kind == "lot") site.lots.push_back(make_lot(f, options, projection));
       else throw InputError(f.where, "unknown kind '" + kind + "' (lot or building)");
     } catch (const InputError& e) {
       if (!options.skip_invalid) throw;
