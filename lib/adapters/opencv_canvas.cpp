@@ -72,6 +72,12 @@ void Canvas::stroke_ring(const geo::Ring& ring, Rgb colour, double width_px) {
   impl_->mark([&](cv::Mat& m) { cv::polylines(m, rings, true, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift); });
 }
 
+void Canvas::stroke_polyline(const std::vector<geo::Vec2>& line, Rgb colour, double width_px) {
+  const std::vector<std::vector<cv::Point>> lines{ring_points(*this, line)};
+  const int t = std::max(1, static_cast<int>(std::lround(width_px)));
+  impl_->mark([&](cv::Mat& m) { cv::polylines(m, lines, false, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift); });
+}
+
 void Canvas::stroke_ring_metres(const geo::Ring& ring, Rgb colour, double width_m) {
   stroke_ring(ring, colour, width_m * scale_);
 }

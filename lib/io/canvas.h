@@ -32,6 +32,7 @@ class Canvas {
 
   void fill_polygon(const geo::Polygon& polygon, Rgb colour);
   void stroke_ring(const geo::Ring& ring, Rgb colour, double width_px);
+  void stroke_polyline(const std::vector<geo::Vec2>& line, Rgb colour, double width_px);
   // A stroke of a world width (e.g. a clearance band around a wall).
   void stroke_ring_metres(const geo::Ring& ring, Rgb colour, double width_m);
   void fill_circle(geo::Vec2 centre, double radius_m, Rgb colour);

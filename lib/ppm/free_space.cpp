@@ -54,7 +54,8 @@ void bucket(std::size_t count, BoxOf box_of, Vec2 origin, double cell, int nx, i
 }  // namespace
 
 FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Building*>& buildings,
-                     const Envelope& envelope, ActiveArea active, double cell_hint)
+                     const Envelope& envelope, ActiveArea active, double cell_hint,
+                     const std::vector<KeepOff>& keep_off)
     : lot_(&lot), buildings_(buildings), envelope_(envelope), active_(std::move(active)) {
   box_ = geo::bounds(lot);
   if (active_.kind == ActiveArea::Kind::circles) {
@@ -92,6 +93,23 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
       buildings_.size(), [&](std::size_t k) { return buildings_[k]->box.inflated(reach); }, origin_, cell_, nx_, ny_,
       building_start_, building_list_);
 
+  const geo::Box grid_box{origin_, origin_ + Vec2{nx_ * cell_, ny_ * cell_}};
+  for (const KeepOff& k : keep_off) {
+    geo::Box b;
+    b.extend(k.a);
+    b.extend(k.b);
+    if (k.clearance > 0.0 && b.inflated(k.clearance).overlaps(grid_box)) keep_off_.push_back(k);
+  }
+  bucket(
+      keep_off_.size(),
+      [&](std::size_t k) {
+        geo::Box b;
+        b.extend(keep_off_[k].a);
+        b.extend(keep_off_[k].b);
+        return b.inflated(keep_off_[k].clearance);
+      },
+      origin_, cell_, nx_, ny_, keep_start_, keep_list_);
+
   // Cell centres in or out of the lot, row by row with a scanline.
   centre_in_lot_.assign(cells, 0);
   std::vector<double> xs;
@@ -118,7 +136,8 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
     for (int i = 0; i < nx_; ++i) {
       const std::size_t c = index(i, j);
       const bool has_edges = edge_start_[c + 1] > edge_start_[c];
-      const bool has_buildings = building_start_[c + 1] > building_start_[c];
+      const bool has_buildings =
+          building_start_[c + 1] > building_start_[c] || keep_start_[c + 1] > keep_start_[c];
       if (!has_edges) {
         // No lot edge within the band of this cell: for the band strategy no
         // point here can be close enough to the edge.
@@ -190,6 +209,10 @@ bool FreeSpace::is_free(Vec2 p) const {
       const Segment& s = edges_[edge_list_[k]];
       if (geo::distance_to_segment(p, s.a, s.b) < envelope_.lot_edge) return false;
     }
+  for (std::uint32_t k = keep_start_[c]; k < keep_start_[c + 1]; ++k) {
+    const KeepOff& s = keep_off_[keep_list_[k]];
+    if (geo::distance_to_segment(p, s.a, s.b) < s.clearance) return false;
+  }
   return !near_building(c, p);
 }
 

@@ -1,7 +1,7 @@
 // Where a plant may stand in one lot: inside the lot polygon, outside every
 // building, outside the building envelope (thesis 5.4.3: clearance from walls,
 // wider at doors and windows), at least envelope.lot_edge from the lot's own
-// edge, and inside the strategy's active area (whole lot, a band of width
+// edge and from the lot's keep-off lines (roads), and inside the strategy's active area (whole lot, a band of width
 // beta inside that edge clearance, or cluster circles).
 //
 // Queries are answered through a uniform grid over the lot: each cell knows
@@ -37,7 +37,7 @@ class FreeSpace {
   // anyway). `cell_hint` is the wanted cell size in metres; the grid is
   // coarsened to keep at most about four million cells.
   FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Building*>& buildings, const Envelope& envelope,
-            ActiveArea active, double cell_hint);
+            ActiveArea active, double cell_hint, const std::vector<KeepOff>& keep_off = {});
 
   bool is_free(geo::Vec2 p) const;
 
@@ -73,6 +73,8 @@ class FreeSpace {
   std::vector<std::uint8_t> centre_in_lot_;    // per cell
   std::vector<std::uint32_t> edge_start_, edge_list_;          // CSR: lot edges near a cell
   std::vector<std::uint32_t> building_start_, building_list_;  // CSR: buildings near a cell
+  std::vector<KeepOff> keep_off_;
+  std::vector<std::uint32_t> keep_start_, keep_list_;          // CSR: keep-off lines near a cell
 };
 
 }  // namespace gf::ppm

@@ -25,6 +25,17 @@ std::string zone_for_osm_tags(const Json& props) {
 
 namespace {
 
+// Half the width kept free along a road of this class (0 = not a road):
+// full `road_clearance` for streets, half for service roads and lanes, 1 m
+// for footways, paths and cycleways (which do not bound blocks).
+double road_keep_off(const Json& props, double road_clearance) {
+  if (!props.contains("highway") || !props["highway"].is_string()) return 0.0;
+  const std::string h = props["highway"].get<std::string>();
+  if (h == "service" || h == "living_street" || h == "pedestrian") return 0.5 * road_clearance;
+  if (h == "footway" || h == "path" || h == "cycleway" || h == "steps" || h == "bridleway") return 1.0;
+  return road_clearance;
+}
+
 bool is_block_road(const Json& props) {
   static const std::set<std::string> roads = {
       "motorway", "trunk", "primary", "secondary", "tertiary", "unclassified", "residential", "living_street",
@@ -74,6 +85,7 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     roads.push_back({frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}, frame.min});
   }
   const std::vector<geo::Polygon> blocks = geo::street_blocks(roads);
+  site.roads = roads;
 
   // Zone areas with their boxes, for a vote of sample points in each block.
   struct Area {
@@ -90,6 +102,20 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     areas.push_back({&f.polygons, geo::bounds(f.polygons), zone, geo::area(f.polygons)});
   }
 
+  // Every road segment with its keep-off distance, for the lots it reaches.
+  std::vector<std::pair<KeepOff, geo::Box>> road_boxes;
+  for (const io::Feature& f : layers.highways) {
+    const double c = road_keep_off(f.properties, road_clearance);
+    if (c <= 0.0) continue;
+    for (const auto& line : f.lines)
+      for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        geo::Box b;
+        b.extend(line[i]);
+        b.extend(line[i + 1]);
+        road_boxes.push_back({KeepOff{line[i], line[i + 1], c}, b.inflated(c)});
+      }
+  }
+
   int n = 0;
   for (const geo::Polygon& block : blocks) {
     Lot lot;
@@ -100,6 +126,9 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     lot.box = geo::bounds(lot.shape);
     lot.centre = geo::centroid(lot.shape);
     lot.edge_clearance = road_clearance;
+    const geo::Box reach = lot.box.inflated(road_clearance);
+    for (const auto& [k, box] : road_boxes)
+      if (box.overlaps(reach)) lot.keep_off.push_back(k);
     // Vote on a 9 x 9 grid of points inside the block; a point inside
     // several areas counts for the smallest (the most specific tag).
     std::map<std::string, int> votes;

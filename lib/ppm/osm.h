@@ -30,7 +30,8 @@ struct OsmLayers {
 // Fills `site` with the blocks and buildings; skips (and reports through
 // warn) buildings with invalid footprints.
 // `road_clearance` (m) keeps plants off the road space: block edges are road
-// centre lines.
+// centre lines, and every road inside or along a block is a keep-off line
+// (full clearance for streets, half for service roads, 1 m for footways).
 void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
                    const std::function<void(const std::string&, const std::string&)>& warn);
 

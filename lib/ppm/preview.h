@@ -1,5 +1,5 @@
 // ppm-place --preview: a top-down picture of the lots (outlined, tinted by
-// zone), the building envelopes (light blue), the buildings (grey) and the
+// zone), road centre lines (OSM input), the building envelopes (light blue), the buildings (grey) and the
 // plants (crown disks coloured by species, a dot at each position), with a
 // species legend and a scale bar. PNG bytes.
 #pragma once

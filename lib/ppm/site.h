@@ -31,6 +31,12 @@ struct Building {
   geo::Box box;
 };
 
+// A line plants keep away from, e.g. a road centre line (metres).
+struct KeepOff {
+  geo::Vec2 a, b;
+  double clearance = 0.0;
+};
+
 struct Lot {
   std::string id;
   std::string where;
@@ -40,6 +46,7 @@ struct Lot {
   ParamPatch patch;                          // the lot's own parameters
   std::vector<std::string> species;          // the lot's own species list, if any
   std::optional<double> edge_clearance;      // overrides envelope.lot_edge
+  std::vector<KeepOff> keep_off;             // lines inside or along the lot to keep plants away from
   geo::Box box;
   double area = 0.0;
   geo::Vec2 centre;
@@ -48,6 +55,7 @@ struct Lot {
 struct Site {
   std::vector<Lot> lots;
   std::vector<Building> buildings;
+  std::vector<std::vector<geo::Vec2>> roads;  // centre lines, when lots come from a road network (previews)
 };
 
 struct SiteOptions {

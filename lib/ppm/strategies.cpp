@@ -35,7 +35,7 @@ std::optional<Vec2> random_free_point(const FreeSpace& space, Rng& rng, int trie
 double cell_hint(const Params& params) { return std::max(0.5, params[Param::mu]); }
 
 void place_random(const LayerInput& in, PlantIndex& index, Rng& rng, ActiveArea area) {
-  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, std::move(area), cell_hint(in.params));
+  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, std::move(area), cell_hint(in.params), in.lot.keep_off);
   poisson_disk_variable_radii(space, index, RadiusDistribution::of(in.params[Param::mu], in.params[Param::sigma]),
                               in.layer, rng);
 }
@@ -44,7 +44,7 @@ void place_cluster(const LayerInput& in, PlantIndex& index, Rng& rng) {
   const int max_clusters = static_cast<int>(std::lround(in.params[Param::pi]));
   if (max_clusters <= 0) return;
   const int clusters = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(max_clusters)));
-  const FreeSpace whole(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params));
+  const FreeSpace whole(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params), in.lot.keep_off);
   ActiveArea area;
   area.kind = ActiveArea::Kind::circles;
   for (int c = 0; c < clusters; ++c)
@@ -54,7 +54,7 @@ void place_cluster(const LayerInput& in, PlantIndex& index, Rng& rng) {
 }
 
 void place_single(const LayerInput& in, PlantIndex& index, Rng& rng) {
-  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params));
+  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params), in.lot.keep_off);
   const RadiusDistribution radius = RadiusDistribution::of(in.params[Param::mu], in.params[Param::sigma]);
   for (int t = 0; t < 64; ++t) {
     const auto p = random_free_point(space, rng, 200);
@@ -68,7 +68,7 @@ void place_single(const LayerInput& in, PlantIndex& index, Rng& rng) {
 }
 
 void place_regular(const LayerInput& in, PlantIndex& index, Rng& rng) {
-  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params));
+  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params), in.lot.keep_off);
   const RadiusDistribution radius = RadiusDistribution::of(in.params[Param::mu], in.params[Param::sigma]);
   const double omega = in.params[Param::omega], psi = in.params[Param::psi];
   const double eta = in.params[Param::eta] * kPi / 180.0;
@@ -100,7 +100,7 @@ void place_regular(const LayerInput& in, PlantIndex& index, Rng& rng) {
 
 void place_equidistant(const LayerInput& in, PlantIndex& index, Rng& rng) {
   if (!in.medial_axis) return;
-  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params));
+  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, ActiveArea{}, cell_hint(in.params), in.lot.keep_off);
   const RadiusDistribution radius = RadiusDistribution::of(in.params[Param::mu], in.params[Param::sigma]);
   // After a plant the walk jumps delta; after a refusal (spacing rule,
   // building envelope) it creeps on in small steps until a plant fits.
