@@ -85,7 +85,11 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     roads.push_back({frame.min, {frame.max.x, frame.min.y}, frame.max, {frame.min.x, frame.max.y}, frame.min});
   }
   const std::vector<geo::Polygon> blocks = geo::street_blocks(roads);
-  site.roads = roads;
+  for (const io::Feature& f : layers.highways) {
+    const double c = road_keep_off(f.properties, road_clearance);
+    if (c > 0.0)
+      for (const auto& line : f.lines) site.roads.push_back({line, c});
+  }
 
   // Zone areas with their boxes, for a vote of sample points in each block.
   struct Area {
@@ -102,20 +106,6 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     areas.push_back({&f.polygons, geo::bounds(f.polygons), zone, geo::area(f.polygons)});
   }
 
-  // Every road segment with its keep-off distance, for the lots it reaches.
-  std::vector<std::pair<KeepOff, geo::Box>> road_boxes;
-  for (const io::Feature& f : layers.highways) {
-    const double c = road_keep_off(f.properties, road_clearance);
-    if (c <= 0.0) continue;
-    for (const auto& line : f.lines)
-      for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-        geo::Box b;
-        b.extend(line[i]);
-        b.extend(line[i + 1]);
-        road_boxes.push_back({KeepOff{line[i], line[i + 1], c}, b.inflated(c)});
-      }
-  }
-
   int n = 0;
   for (const geo::Polygon& block : blocks) {
     Lot lot;
@@ -126,9 +116,6 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
     lot.box = geo::bounds(lot.shape);
     lot.centre = geo::centroid(lot.shape);
     lot.edge_clearance = road_clearance;
-    const geo::Box reach = lot.box.inflated(road_clearance);
-    for (const auto& [k, box] : road_boxes)
-      if (box.overlaps(reach)) lot.keep_off.push_back(k);
     // Vote on a 9 x 9 grid of points inside the block; a point inside
     // several areas counts for the smallest (the most specific tag).
     std::map<std::string, int> votes;

@@ -50,7 +50,7 @@ std::string render_preview(const Site& site, const std::vector<LotPlan>& plans,
 
   for (const Lot& lot : site.lots)
     for (const geo::Polygon& part : lot.shape) canvas.fill_polygon(part, zone_tint(lot.zone));
-  for (const auto& road : site.roads) canvas.stroke_polyline(road, {205, 205, 205}, 3.0);
+  for (const Road& road : site.roads) canvas.stroke_polyline(road.line, {205, 205, 205}, 3.0);
 
   // Envelope: the clearance band around walls, discs at doors and windows.
   double max_walls = 0.0;

@@ -1,7 +1,10 @@
 #include "ppm/site.h"
 
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <set>
+#include <unordered_map>
 
 #include "core/error.h"
 #include "geo/validate.h"
@@ -92,6 +95,12 @@ Lot make_lot(const io::Feature& f, const SiteOptions& options, const geo::Projec
                      "unknown zone '" + lot.zone + "' (residential, commercial, industrial, street, other)");
   if (props.contains("strategy") && !props["strategy"].is_null()) lot.layers = parse_layers(props["strategy"], f.where);
   if (props.contains("ppm") && !props["ppm"].is_null()) lot.patch = parse_param_patch(props["ppm"], f.where);
+  if (props.contains("edge_clearance") && !props["edge_clearance"].is_null()) {
+    const Json& c = props["edge_clearance"];
+    if (!c.is_number() || c.get<double>() < 0.0 || c.get<double>() > 100.0)
+      throw InputError(f.where, "edge_clearance must be a number of metres in [0, 100]");
+    lot.edge_clearance = c.get<double>();
+  }
   if (props.contains("species")) {
     if (!props["species"].is_array()) throw InputError(f.where, "\"species\" must be a list of species ids");
     for (const Json& s : props["species"]) {
@@ -121,12 +130,60 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
     }
     try {
       if (kind == "building") site.buildings.push_back(make_building(f, projection));
+      else if (kind == "road") {
+        if (f.kind != io::GeometryKind::linestring && f.kind != io::GeometryKind::multilinestring)
+          throw InputError(f.where, "a road needs a LineString or MultiLineString centre line");
+        double clearance = 3.0;
+        if (f.properties.contains("clearance")) {
+          const Json& c = f.properties["clearance"];
+          if (!c.is_number() || c.get<double>() < 0.0 || c.get<double>() > 100.0)
+            throw InputError(f.where, "road clearance must be a number of metres in [0, 100]");
+          clearance = c.get<double>();
+        }
+        for (const auto& line : f.lines) site.roads.push_back({line, clearance});
+      }
       else if (kind == "lot") site.lots.push_back(make_lot(f, options, projection));
-      else throw InputError(f.where, "unknown kind '" + kind + "' (lot or building)");
+      else throw InputError(f.where, "unknown kind '" + kind + "' (lot, building or road)");
     } catch (const InputError& e) {
       if (!options.skip_invalid) throw;
       warn(e.where(), std::string(e.what()) + "; skipped");
     }
+  }
+}
+
+void attach_roads(Site& site) {
+  if (site.roads.empty()) return;
+  // Road segments bucketed in 100 m cells by their clearance-inflated boxes.
+  const double cell = 100.0;
+  auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
+  std::vector<std::pair<KeepOff, geo::Box>> segments;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (const Road& road : site.roads)
+    for (std::size_t i = 0; i + 1 < road.line.size(); ++i) {
+      geo::Box b;
+      b.extend(road.line[i]);
+      b.extend(road.line[i + 1]);
+      b = b.inflated(road.clearance);
+      const auto index = static_cast<std::uint32_t>(segments.size());
+      segments.push_back({KeepOff{road.line[i], road.line[i + 1], road.clearance}, b});
+      for (long y = static_cast<long>(std::floor(b.min.y / cell)); y <= static_cast<long>(std::floor(b.max.y / cell)); ++y)
+        for (long x = static_cast<long>(std::floor(b.min.x / cell)); x <= static_cast<long>(std::floor(b.max.x / cell)); ++x)
+          grid[key(x, y)].push_back(index);
+    }
+  for (Lot& lot : site.lots) {
+    std::vector<std::uint32_t> near;
+    const geo::Box& b = lot.box;
+    for (long y = static_cast<long>(std::floor(b.min.y / cell)); y <= static_cast<long>(std::floor(b.max.y / cell)); ++y)
+      for (long x = static_cast<long>(std::floor(b.min.x / cell)); x <= static_cast<long>(std::floor(b.max.x / cell)); ++x) {
+        const auto it = grid.find(key(x, y));
+        if (it == grid.end()) continue;
+        for (std::uint32_t s : it->second)
+          if (segments[s].second.overlaps(b)) near.push_back(s);
+      }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    lot.keep_off.clear();
+    for (std::uint32_t s : near) lot.keep_off.push_back(segments[s].first);
   }
 }
 

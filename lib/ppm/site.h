@@ -7,7 +7,10 @@
 // "strategy" (name, list of names, or list of {"strategy", "ppm"} layers),
 // optional "ppm" parameter object, optional "species" list. Lot holes are
 // part of the lot geometry; buildings are subtracted wherever they overlap
-// a lot (a building may cross lots).
+// a lot (a building may cross lots). A lot may give "edge_clearance" (m,
+// overrides envelope.lot_edge). A LineString or MultiLineString feature with
+// kind = "road" is a road: plants keep its optional "clearance" (m, default
+// 3) from its centre line, in every lot it reaches.
 #pragma once
 
 #include <functional>
@@ -37,6 +40,12 @@ struct KeepOff {
   double clearance = 0.0;
 };
 
+// A road (or path) centre line; plants keep `clearance` metres from it.
+struct Road {
+  std::vector<geo::Vec2> line;
+  double clearance = 3.0;
+};
+
 struct Lot {
   std::string id;
   std::string where;
@@ -55,7 +64,7 @@ struct Lot {
 struct Site {
   std::vector<Lot> lots;
   std::vector<Building> buildings;
-  std::vector<std::vector<geo::Vec2>> roads;  // centre lines, when lots come from a road network (previews)
+  std::vector<Road> roads;
 };
 
 struct SiteOptions {
@@ -70,6 +79,9 @@ struct SiteOptions {
 void add_features(Site& site, const std::vector<io::Feature>& features, const io::GeoJsonDocument& doc,
                   const geo::Projection& projection, const SiteOptions& options,
                   const std::function<void(const std::string&, const std::string&)>& warn);
+
+// Gives every lot the road segments that come within their clearance of it.
+void attach_roads(Site& site);
 
 // Fails when two lots share an id (ids name lots in the output).
 void check_unique_lot_ids(const Site& site);

@@ -66,12 +66,14 @@ Json plant_feature(const gf::ppm::Lot& lot, std::size_t n, const gf::ppm::Plant&
 Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf::geo::Projection& projection,
                  int decimals) {
   Json ppm = Json::object();
-  // Whole-number parameters (pi, lambda) may be fractional after smoothing;
-  // they are written as used, so the file can be read back as lots.
+  // The parameters as used, so that the file plants the same again: whole
+  // numbers (pi, lambda) rounded as the strategies round them, and xi = 0
+  // because the context smoothing is already applied.
   for (gf::ppm::Param p : gf::ppm::all_params()) {
     const auto& info = gf::ppm::param_info(p);
     ppm[info.name] = info.integer ? std::round(plan.params[p]) : gf::io::round_to(plan.params[p], 4);
   }
+  ppm["xi"] = 0.0;
   Json layers = Json::array();
   for (const gf::ppm::Layer& l : plan.layers) {
     Json layer = {{"strategy", gf::ppm::strategy_name(l.strategy)}};
@@ -79,9 +81,22 @@ Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf
       if (l.patch[p]) layer["ppm"][gf::ppm::param_info(p).name] = *l.patch[p];
     layers.push_back(std::move(layer));
   }
+  Json props = {{"id", lot.id}, {"zone", lot.zone}, {"strategy", layers}, {"ppm", ppm}};
+  if (lot.edge_clearance) props["edge_clearance"] = *lot.edge_clearance;
   return {{"type", "Feature"},
           {"geometry", gf::io::polygon_geometry(lot.shape, projection, decimals)},
-          {"properties", {{"id", lot.id}, {"zone", lot.zone}, {"strategy", layers}, {"ppm", ppm}}}};
+          {"properties", std::move(props)}};
+}
+
+Json road_feature(const gf::ppm::Road& road, const gf::geo::Projection& projection, int decimals) {
+  Json line = Json::array();
+  for (gf::geo::Vec2 p : road.line) {
+    const gf::geo::Vec2 q = projection.reverse(p);
+    line.push_back({gf::io::round_to(q.x, decimals), gf::io::round_to(q.y, decimals)});
+  }
+  return {{"type", "Feature"},
+          {"geometry", {{"type", "LineString"}, {"coordinates", std::move(line)}}},
+          {"properties", {{"kind", "road"}, {"clearance", road.clearance}}}};
 }
 
 Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& projection, int decimals) {
@@ -117,7 +132,7 @@ int main(int argc, char** argv) {
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
             ->check(CLI::Range(64, 16384))->group(io);
         app.add_option("--lots-output", f.lots_output,
-                       "Also write the lots as placed (zone, layers, smoothed ppm) and the buildings")->group(io);
+                       "Also write the lots as placed (zone, layers, smoothed ppm), the buildings and roads")->group(io);
         app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
             ->check(CLI::IsMember({"lonlat", "metres"}))->group(io);
         const std::string pl = "Placement";
@@ -188,6 +203,7 @@ int main(int argc, char** argv) {
           for (const auto& d : docs)
             gf::ppm::add_features(site, gf::io::read_features(d, projection), d, projection, site_options, warn);
         }
+        gf::ppm::attach_roads(site);
         gf::ppm::check_unique_lot_ids(site);
         if (site.lots.empty()) throw gf::InputError(docs.front().path, "no lots to plant");
 
@@ -213,6 +229,7 @@ int main(int argc, char** argv) {
           for (std::size_t l = 0; l < site.lots.size(); ++l)
             lots.push_back(lot_feature(site.lots[l], plans[l], projection, decimals));
           for (const auto& b : site.buildings) lots.push_back(building_feature(b, projection, decimals));
+          for (const auto& r : site.roads) lots.push_back(road_feature(r, projection, decimals));
           outputs.add(f.lots_output, gf::io::dump_feature_collection(lots, generator));
         }
         if (!f.preview.empty()) {
