@@ -183,6 +183,7 @@ Input load_input(const std::string& path) {
   for (const Json& f : doc.at("features")) {
     const Json props = f.value("properties", Json::object());
     const std::string kind = props.value("kind", std::string("lot"));
+    if (kind == "road") continue;
     if (kind == "building") {
       InBuilding b;
       b.id = props.value("id", std::string());

@@ -775,14 +775,15 @@ TEST(PpmPlaceContext, SmoothingBringsNeighbourRadiiCloser) {
   EXPECT_GT(mean_radius(a.at("small")), 1.5 + 0.1);
   EXPECT_LT(mean_radius(a.at("large")), 6 - 0.1);
 
-  // The lots output shows the smoothed mu: between the two, xi unchanged.
+  // The lots output shows the smoothed mu, between the two, and xi = 0:
+  // the smoothing is applied already, so the file plants the same again.
   const Json on_lots = cli::read_json(t.file("on.lots.geojson"));
   for (const Json& f : on_lots.at("features")) {
     const Json& p = f.at("properties");
     if (p.value("kind", "") == "building") continue;
     EXPECT_GT(p["ppm"]["mu"].get<double>(), 1.5 + 0.1) << p["id"];
     EXPECT_LT(p["ppm"]["mu"].get<double>(), 6 - 0.1) << p["id"];
-    EXPECT_NEAR(p["ppm"]["xi"].get<double>(), 200, 1e-9);
+    EXPECT_NEAR(p["ppm"]["xi"].get<double>(), 0, 1e-9);
   }
   const Json off_lots = cli::read_json(t.file("off.lots.geojson"));
   for (const Json& f : off_lots.at("features")) {
@@ -1197,8 +1198,19 @@ void check_real_output(const std::string& plants_path, const std::string& lots_p
     gf::geo::Box box;
   };
   std::vector<B> buildings;
+  struct R {
+    std::vector<Vec2> line;
+    double clearance;
+  };
+  std::vector<R> roads;
   for (const Json& f : lots_doc.at("features")) {
     const Json& p = f.at("properties");
+    if (p.value("kind", "") == "road") {
+      R r{{}, p.at("clearance").get<double>()};
+      for (const Json& c : f.at("geometry").at("coordinates")) r.line.push_back(frame(Vec2{c[0].get<double>(), c[1].get<double>()}));
+      roads.push_back(std::move(r));
+      continue;
+    }
     const gf::geo::MultiPolygon m = frame(cli::geometry_polygons(f.at("geometry")));
     if (p.value("kind", "") == "building") buildings.push_back({m, gf::geo::bounds(m)});
     else {
@@ -1228,9 +1240,16 @@ void check_real_output(const std::string& plants_path, const std::string& lots_p
       }
     }
   }
+  int on_road = 0;
+  for (const Plant& p : plants)
+    for (const R& r : roads)
+      for (std::size_t i = 0; i + 1 < r.line.size(); ++i)
+        if (gf::geo::distance_to_segment(p.p, r.line[i], r.line[i + 1]) < r.clearance - tol_m && ++on_road <= 5)
+          ADD_FAILURE() << p.id << " stands within " << r.clearance << " m of a road";
   EXPECT_EQ(outside, 0);
   EXPECT_EQ(in_building, 0);
   EXPECT_EQ(near_wall, 0);
+  EXPECT_EQ(on_road, 0);
   // Lon/lat output has 7 decimals (about 1 cm): a looser tolerance.
   EXPECT_EQ(cli::check_spacing(plants, tol_m), "");
 }
@@ -1246,7 +1265,12 @@ TEST(PpmPlaceRealData, OsmNeukoellnPlantsInsideBlocksAndOutsideBuildings) {
   ASSERT_EQ(r.code, 0) << describe(r);
   const Json lots = cli::read_json(t.file("lots.geojson"));
   int n_lots = 0, n_buildings = 0;
-  for (const Json& f : lots["features"]) (f["properties"].value("kind", "") == "building" ? n_buildings : n_lots)++;
+  int n_roads = 0;
+  for (const Json& f : lots["features"]) {
+    const std::string kind = f["properties"].value("kind", "");
+    (kind == "building" ? n_buildings : kind == "road" ? n_roads : n_lots)++;
+  }
+  EXPECT_GT(n_roads, 0);
   EXPECT_GT(n_lots, 0);
   EXPECT_GT(n_buildings, 0);
   EXPECT_GT(cli::load_plants(t.file("plants.geojson")).size(), 50u);
