@@ -1303,3 +1303,45 @@ TEST(PpmPlaceRealData, CambridgeParcelsWithDefaultZone) {
 }
 
 }  // namespace
+
+// A road given as a lots-file feature keeps plants its clearance away, in
+// every lot it reaches, and a bad road is a clear error.
+TEST(PpmPlaceRoads, RoadFeatureKeepsPlantsAway) {
+  cli::TempDir t;
+  const Json rect = Json::array({Json::array({Json::array({0, 0}), Json::array({80, 0}), Json::array({80, 40}),
+                                              Json::array({0, 40}), Json::array({0, 0})})});
+  const Json rect2 = Json::array({Json::array({Json::array({0, 40}), Json::array({80, 40}), Json::array({80, 80}),
+                                               Json::array({0, 80}), Json::array({0, 40})})});
+  const Json road_line = Json::array({Json::array({-5, 30}), Json::array({85, 50})});
+  Json fc = {{"type", "FeatureCollection"},
+             {"features",
+              Json::array({{{"type", "Feature"},
+                            {"properties", {{"id", "a"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
+                            {"geometry", {{"type", "Polygon"}, {"coordinates", rect}}}},
+                           {{"type", "Feature"},
+                            {"properties", {{"id", "b"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
+                            {"geometry", {{"type", "Polygon"}, {"coordinates", rect2}}}},
+                           {{"type", "Feature"},
+                            {"properties", {{"kind", "road"}, {"clearance", 4.0}}},
+                            {"geometry", {{"type", "LineString"}, {"coordinates", road_line}}}}})}};
+  cli::write_text(t.file("lots.geojson"), fc.dump());
+  const auto r = cli::run_ppm_place({"-i", t.file("lots.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto plants = cli::load_plants(t.file("p.geojson"));
+  ASSERT_GT(plants.size(), 100u);
+  std::size_t near = 0, both_sides = 0;
+  for (const auto& p : plants) {
+    const double d = gf::geo::distance_to_segment(p.p, {-5, 30}, {85, 50});
+    if (d < 4.0 - 2e-3) ++near;
+    if (d < 6.0) ++both_sides;
+  }
+  EXPECT_EQ(near, 0u);
+  EXPECT_GT(both_sides, 5u);  // plants do come close to the band: it is not a wider hole
+
+  fc["features"][2]["geometry"] = {{"type", "Point"}, {"coordinates", Json::array({1, 1})}};
+  cli::write_text(t.file("bad.geojson"), fc.dump());
+  const auto bad = cli::run_ppm_place({"-i", t.file("bad.geojson"), "--units", "metres", "-o", t.file("q.geojson")}, t);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("a road needs a LineString"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(t.file("q.geojson")));
+}
