@@ -37,7 +37,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml dnn)
+# Debian's OpenImageIOTargets.cmake needs openimageio-tools (/usr/bin/iconvert) installed.
+find_package(OpenImageIO REQUIRED)
 find_package(Boost REQUIRED)
 
 add_subdirectory(lib)

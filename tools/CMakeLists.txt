@@ -1,8 +1,11 @@
-# Each tool is a thin main.cpp over the library.
+# Each tool is a thin main.cpp (and, for tools with subcommands, one file
+# per subcommand) over the library.
 function(gf_tool name)
-  add_executable(${name} ${name}/main.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE gestalt_forest)
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
 gf_tool(ppm-place)
+gf_tool(coverage-infer)

@@ -60,12 +60,16 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scratch) {
+  return run_tool("ppm-place", args, scratch);
+}
+
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch) {
   // stdout/stderr captures live next to (not inside) the scratch folder so
   // that "nothing was written to the output folder" can be checked.
   static int counter = 0;
   const std::string base = scratch.path().string() + ".run" + std::to_string(++counter);
   const std::string out = base + ".out", err = base + ".err";
-  std::string cmd = "GF_CONFIG_DIR=" + shell_quote(config_dir()) + " " + shell_quote(ppm_place_binary());
+  std::string cmd = "GF_CONFIG_DIR=" + shell_quote(config_dir()) + " " + shell_quote(std::string(GF_BIN_DIR) + "/" + tool);
   for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
   RunResult r;
   r.command = cmd;

@@ -50,6 +50,8 @@ class TempDir {
 // Runs ppm-place with `args` (each quoted for the shell) and GF_CONFIG_DIR
 // set; stdout and stderr go to files in `scratch` and are read back.
 RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scratch);
+// The same for any tool of the project (GF_BIN_DIR/TOOL).
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch);
 
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);

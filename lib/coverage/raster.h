@@ -1,0 +1,87 @@
+// Rasters for coverage mapping: reading RGB / RGB+NIR images with their
+// georeference, and writing one-channel coverage maps.
+//
+// Pixel coordinates (col, row) are continuous with (0, 0) at the top-left
+// corner of the top-left pixel; the centre of pixel (i, j) is (i + 0.5, j + 0.5).
+// A GeoReference maps them to world coordinates (the CRS's units: metres for
+// a projected CRS, degrees for a geographic one) by an affine transform, the
+// same one a world file or GDAL's geotransform holds (corner-based):
+//   x = origin_x + col * pixel_x + row * rotation_x
+//   y = origin_y + col * rotation_y + row * pixel_y   (pixel_y < 0 for north-up)
+// Without a georeference the default maps pixels to units of one pixel with
+// y up (x = col, y = -row), as GIS software shows an unreferenced image.
+//
+// Implemented over OpenImageIO in adapters/oiio_raster.cpp; OIIO 2.4 does not
+// read GeoTIFF tags, so those are read (and written) from the TIFF directory
+// directly.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geo/polygon.h"
+
+namespace gf::coverage {
+
+struct GeoReference {
+  bool valid = false;  // false: no georeference known (the default transform below is pixels)
+  double origin_x = 0.0, origin_y = 0.0;  // world position of the top-left corner
+  double pixel_x = 1.0, pixel_y = -1.0;   // world size of one pixel step along a row / down a column
+  double rotation_x = 0.0, rotation_y = 0.0;  // rotation / shear terms (0 for north-up)
+  std::string crs;  // "EPSG:26911" when known, else ""
+
+  geo::Vec2 to_world(double col, double row) const {
+    return {origin_x + col * pixel_x + row * rotation_x, origin_y + col * rotation_y + row * pixel_y};
+  }
+  bool rotated() const { return rotation_x != 0.0 || rotation_y != 0.0; }
+  // Area of one pixel in world units squared (1 without a georeference).
+  double pixel_area() const;
+};
+
+// A georeference that puts a w x h raster onto the box [minx, maxx] x [miny, maxy]
+// (north up). Throws InputError when the box is empty or not finite.
+GeoReference georeference_from_extent(double minx, double miny, double maxx, double maxy, int width, int height);
+
+struct Raster {
+  std::string path;
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> data;  // interleaved, row by row; integer formats scaled to [0, 1]
+  std::vector<std::string> channel_names;  // as the file names them ("R", "G", "B", "A", ...)
+  GeoReference georef;
+
+  float at(int x, int y, int c) const {
+    return data[(static_cast<std::size_t>(y) * width + x) * channels + c];
+  }
+};
+
+// Reads the first image of a file (any format OpenImageIO reads: TIFF/GeoTIFF,
+// PNG, JPEG, ...). A fourth channel is returned as stored, never treated as
+// alpha (no premultiplication), so NAIP's NIR band survives. The georeference
+// comes from the GeoTIFF tags (ModelTiepoint + ModelPixelScale, or
+// ModelTransformation; PixelIsPoint is shifted half a pixel; the EPSG code
+// from the ProjectedCSType / GeographicType keys), else from a world file
+// beside the image (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld). Throws
+// InputError naming the path for an unreadable, unknown or empty raster.
+Raster read_raster(const std::string& path);
+
+// The georeference from world-file text (six numbers: A D B E C F, the
+// transform of pixel centres). Throws InputError naming `where`.
+GeoReference parse_world_file(const std::string& text, const std::string& where);
+// World-file text for `g` (six lines, 12 significant digits).
+std::string world_file_text(const GeoReference& g);
+// The world file that belongs to an image path: "a/b.png" -> "a/b.pgw",
+// "x.tif" -> "x.tfw", "y.jpeg" -> "y.jgw" (first and last letter of the
+// extension + "w").
+std::string world_file_path(const std::string& image_path);
+
+// Encodes a one-channel 8-bit mask (w*h bytes, row by row) as file bytes in
+// the format the name of `path_for_format` asks for: ".tif"/".tiff" gives a
+// GeoTIFF (PackBits, with the georeference tags when `g.valid`, and the EPSG
+// code when known), ".png" or "-" (standard output) a PNG (its georeference
+// goes in a world file: see world_file_text). Throws UsageError for any other
+// extension, WriteError when encoding fails.
+std::string encode_coverage(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g,
+                            const std::string& path_for_format);
+
+}  // namespace gf::coverage
