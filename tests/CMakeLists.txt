@@ -26,3 +26,5 @@ endif()
 # Benchmarks are programs, never tests (scripts/bench runs them).
 add_executable(ppm_bench bench/ppm_bench.cpp)
 target_link_libraries(ppm_bench PRIVATE gestalt_forest)
+add_executable(coverage_bench bench/coverage_bench.cpp)
+target_link_libraries(coverage_bench PRIVATE gestalt_forest)
