@@ -107,9 +107,16 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
   }
 
   int n = 0;
-  for (const geo::Polygon& block : blocks) {
+  for (geo::Polygon block : blocks) {
     Lot lot;
     lot.id = "block-" + std::to_string(n++);
+    // A block whose boundary touches itself (a loop hanging off the road
+    // network at one vertex) is not a valid polygon; such blocks are skipped.
+    geo::remove_duplicate_vertices(block);
+    if (const std::string problem = geo::polygon_problem(block); !problem.empty()) {
+      warn("street block " + lot.id, "invalid polygon (" + problem + "); skipped");
+      continue;
+    }
     lot.where = "street block " + lot.id;
     lot.shape = {block};
     lot.area = geo::area(lot.shape);
