@@ -1,6 +1,7 @@
 // coverage-infer end to end: the real binary on real and hand-made files.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "cli_util.h"
@@ -156,3 +157,127 @@ TEST(CoverageInferStats, RealTreesAreClusteredComparedWithUniform) {
 }
 
 }  // namespace
+
+namespace {
+
+Json lot_fc(const std::vector<std::array<double, 4>>& boxes) {
+  Json features = Json::array();
+  int k = 0;
+  for (const auto& b : boxes) {
+    const Json ring = Json::array({Json::array({b[0], b[1]}), Json::array({b[2], b[1]}), Json::array({b[2], b[3]}),
+                                   Json::array({b[0], b[3]}), Json::array({b[0], b[1]})});
+    features.push_back({{"type", "Feature"},
+                        {"properties", {{"id", "lot-" + std::to_string(k++)}, {"zone", "other"}}},
+                        {"geometry", {{"type", "Polygon"}, {"coordinates", Json::array({ring})}}}});
+  }
+  return {{"type", "FeatureCollection"}, {"features", features}};
+}
+
+}  // namespace
+
+// A tree inventory on a lattice, a row along an edge and an empty lot:
+// fit gives lots that ppm-place reads, with about as many plants as trees.
+TEST(CoverageInferFit, InventoryToLotsThatPlantTheSameCount) {
+  cli::TempDir t;
+  std::vector<gf::geo::Vec2> trees;
+  for (int j = 0; j < 6; ++j)
+    for (int i = 0; i < 8; ++i) trees.push_back({6.0 + 11.0 * i, 6.0 + 11.0 * j});  // lot-0: 90 x 70
+  for (int i = 0; i < 10; ++i) trees.push_back({105.0 + 9.0 * i, 102.0});            // lot-1: a row near its edge
+  cli::write_text(t.file("trees.geojson"), points_fc(trees).dump());
+  cli::write_text(t.file("lots.geojson"), lot_fc({{0, 0, 90, 70}, {100, 60, 200, 104}, {0, 80, 60, 140}}).dump());
+  const auto r = cli::run_tool("coverage-infer",
+                               {"fit", "-i", t.file("trees.geojson"), "--lots", t.file("lots.geojson"), "--units",
+                                "metres", "-o", t.file("fitted.geojson")},
+                               t);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json fitted = cli::read_json(t.file("fitted.geojson"));
+  ASSERT_EQ(fitted["features"].size(), 3u);
+  for (const Json& f : fitted["features"]) {
+    const Json& p = f["properties"];
+    ASSERT_TRUE(p.contains("strategy")) << p.dump();
+    ASSERT_TRUE(p.contains("inferred")) << p.dump();
+  }
+  EXPECT_EQ(fitted["features"][2]["properties"]["inferred"]["points"], 0);
+  EXPECT_EQ(fitted["features"][2]["properties"]["ppm"]["tau"], 0.0);
+
+  const auto placed = cli::run_ppm_place(
+      {"-i", t.file("fitted.geojson"), "--units", "metres", "-o", t.file("plants.geojson")}, t);
+  ASSERT_EQ(placed.code, 0) << placed.err;
+  const auto by_lot = cli::by_lot(cli::load_plants(t.file("plants.geojson")));
+  EXPECT_EQ(by_lot.count("lot-2"), 0u);
+  ASSERT_TRUE(by_lot.count("lot-0"));
+  EXPECT_NEAR(static_cast<double>(by_lot.at("lot-0").size()), 48.0, 20.0);  // tau calibrated to the count
+}
+
+TEST(CoverageInferTrain, SmallTrainingIsReproducibleAndUsable) {
+  cli::TempDir t;
+  const std::vector<std::string> args = {"train", "--pairs", "80", "--test-pairs", "30", "--seed", "5"};
+  auto with = [&](std::vector<std::string> a, const std::string& model, const std::string& report) {
+    a.insert(a.end(), {"--model-out", t.file(model), "--report", t.file(report)});
+    return a;
+  };
+  const auto r1 = cli::run_tool("coverage-infer", with(args, "m1.yml.gz", "r1.json"), t);
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const auto r2 = cli::run_tool("coverage-infer", with(args, "m2.yml.gz", "r2.json"), t);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_EQ(cli::read_text(t.file("m1.yml.gz")), cli::read_text(t.file("m2.yml.gz")));  // same seed, same model
+  const Json report = cli::read_json(t.file("r1.json"));
+  EXPECT_EQ(report["train_pairs"], 80);
+  EXPECT_GT(report["accuracy"].get<double>(), 1.0 / 6.0);  // better than chance even when tiny
+
+  const auto same_seed = cli::run_tool("coverage-infer", {"train", "--pairs", "80", "--test-seed", "1", "--model-out",
+                                                          t.file("m3.yml.gz")},
+                                       t);
+  EXPECT_EQ(same_seed.code, 2);  // the held-out seed must differ
+  EXPECT_FALSE(fs::exists(t.file("m3.yml.gz")));
+
+  cli::write_text(t.file("broken.yml.gz"), "not a model");
+  cli::write_text(t.file("trees.geojson"), points_fc({{5, 5}, {15, 5}, {25, 5}}).dump());
+  cli::write_text(t.file("lots.geojson"), lot_fc({{0, 0, 40, 20}}).dump());
+  const auto bad = cli::run_tool("coverage-infer", {"fit", "-i", t.file("trees.geojson"), "--lots", t.file("lots.geojson"),
+                                                    "--units", "metres", "--model", t.file("broken.yml.gz"), "-o",
+                                                    t.file("f.geojson")},
+                                 t);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_FALSE(fs::exists(t.file("f.geojson")));
+}
+
+TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
+  const std::string tif = shared_image("urban-tree-detection-naip/images/chico_2018_12.tif");
+  if (!fs::exists(tif)) GTEST_SKIP() << "shared imagery not found: " << tif;
+  cli::TempDir t;
+  const auto map = cli::run_tool("coverage-infer",
+                                 {"-i", tif, "-o", t.file("cov.tif"), "--regions", t.file("regions.geojson")}, t);
+  ASSERT_EQ(map.code, 0) << map.err;
+  // One lot over the middle of the tile, in its UTM metres.
+  double minx = 1e300, miny = 1e300, maxx = -1e300, maxy = -1e300;
+  const Json regions = cli::read_json(t.file("regions.geojson"));
+  ASSERT_GT(regions["features"].size(), 0u);
+  for (const Json& f : regions["features"])
+    for (const Json& ring : f["geometry"]["coordinates"])
+      for (const Json& c : ring) {
+        minx = std::min(minx, c[0].get<double>());
+        maxx = std::max(maxx, c[0].get<double>());
+        miny = std::min(miny, c[1].get<double>());
+        maxy = std::max(maxy, c[1].get<double>());
+      }
+  const double cx = 0.5 * (minx + maxx), cy = 0.5 * (miny + maxy);
+  cli::write_text(t.file("lots.geojson"), lot_fc({{cx - 50, cy - 50, cx + 50, cy + 50}}).dump());
+  const auto r = cli::run_tool("coverage-infer", {"reconstruct", "-i", t.file("cov.tif"), "--lots", t.file("lots.geojson"),
+                                                  "--units", "metres", "-o", t.file("veg.geojson")},
+                               t);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json veg = cli::read_json(t.file("veg.geojson"));
+  ASSERT_GT(veg["features"].size(), 0u);
+  for (const Json& f : veg["features"]) {
+    EXPECT_EQ(f["properties"]["lot_id"], "lot-0");
+    EXPECT_TRUE(f["properties"]["ppm"].contains("mu"));
+    for (const Json& c : f["geometry"]["coordinates"][0]) {
+      EXPECT_GE(c[0].get<double>(), cx - 50 - 1e-6);
+      EXPECT_LE(c[0].get<double>(), cx + 50 + 1e-6);
+    }
+  }
+  const auto placed = cli::run_ppm_place({"-i", t.file("veg.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
+  ASSERT_EQ(placed.code, 0) << placed.err;
+  EXPECT_GT(cli::load_plants(t.file("p.geojson")).size(), 0u);
+}

@@ -12,6 +12,7 @@
 #include "core/tool.h"
 #include "coverage/coverage_map.h"
 #include "coverage/image_ops.h"
+#include "coverage/pixel_classifier.h"
 #include "coverage/raster.h"
 #include "coverage/regions.h"
 #include "subcommands.h"
@@ -28,6 +29,8 @@ struct Flags {
   int open_radius = 1, close_radius = 1, min_area = 0, preview_size = 1600;
   double simplify = 0.5;
   bool pixel_units = false;
+  std::string model, train_pixels, model_out;  // learned models
+  int model_tile = 0;
 };
 
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& flag) {
@@ -89,20 +92,38 @@ std::vector<std::uint8_t> rgb_bytes(const cov::Raster& r) {
 
 double round6(double v) { return gf::io::round_to(v, 6); }
 
+// --train-pixels LIST --model-out FILE: trains the pixel model from --seed.
+void train_pixel_model(const Flags& f, gf::CommonOptions& common) {
+  if (f.model_out.empty()) throw gf::UsageError("--train-pixels", "needs --model-out FILE");
+  const auto images = cov::read_training_list(f.train_pixels);
+  common.info("training on " + std::to_string(images.size()) + " images, seed " + std::to_string(common.seed));
+  const cov::CoverageModel model = cov::train_pixel_classifier(images, {}, common.seed);
+  model.save(f.model_out);
+  common.info("wrote " + f.model_out + " (" + model.description() + ")");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Flags f;
   coverage_infer::StatsFlags stats_flags;
+  coverage_infer::TrainFlags train_flags;
+  coverage_infer::FitFlags fit_flags;
   CLI::App* stats_command = nullptr;
+  CLI::App* train_command = nullptr;
+  CLI::App* fit_command = nullptr;
+  CLI::App* reconstruct_command = nullptr;
   return gf::run_tool(
       "coverage-infer",
       "Maps vegetation coverage in an RGB or RGB+NIR raster (GeoTIFF, PNG or JPEG with a world file).\n"
-      "Built-in method, no model: a vegetation index (NDVI with a NIR band, else ExG), an automatic\n"
-      "threshold, then opening/closing. Writes one 8-bit band: 0 = no vegetation, 255 = vegetation.",
+      "Built-in method: a vegetation index (NDVI with a NIR band, else ExG), an automatic threshold,\n"
+      "then opening/closing; or a learned model (--model). Writes one 8-bit band: 0 = no vegetation, 255 = vegetation.",
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         stats_command = coverage_infer::add_stats_subcommand(app, stats_flags);
+        train_command = coverage_infer::add_train_subcommand(app, train_flags);
+        fit_command = coverage_infer::add_fit_subcommand(app, fit_flags);
+        reconstruct_command = coverage_infer::add_reconstruct_subcommand(app, fit_flags);
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")->group(io);
         app.add_option("-o,--output", f.output,
@@ -133,6 +154,20 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0, 100000000))->group(m);
         app.add_option("--simplify", f.simplify, "Region outline simplification tolerance, pixels (0 = exact pixel edges)")
             ->check(CLI::Range(0.0, 100.0))->group(m);
+        const std::string lm = "Learned model (instead of the index; --open/--close/--min-area still apply)";
+        app.add_option("--model", f.model,
+                       "FILE.onnx: network run by OpenCV dnn, input 1x3xHxW float RGB in [0,1] (native size, or tiles of "
+                       "--model-tile), output 1x1xHxW probability or 1xCxHxW scores (channel 1 = vegetation, softmax); "
+                       "vegetation where > 0.5. Any other file: a pixel model from --train-pixels, e.g. "
+                       "configs/coverage-pixel-dubai.yml.gz (satellite vegetation) or coverage-pixel-zurich.yml.gz (trees)")
+            ->group(lm);
+        app.add_option("--model-tile", f.model_tile, "ONNX: run in tiles of this many pixels (0 = whole image)")
+            ->check(CLI::Range(0, 16384))->group(lm);
+        app.add_option("--train-pixels", f.train_pixels,
+                       "Train a pixel model instead of mapping: LIST has lines 'IMAGE MASK [R,G,B] [WEIGHT]' (paths "
+                       "relative to LIST; R,G,B = vegetation colour of an RGB mask, else non-zero = vegetation); uses --seed")
+            ->group(lm);
+        app.add_option("--model-out", f.model_out, "Where --train-pixels writes the model (.yml.gz)")->group(lm);
         const std::string ev = "Evaluation";
         app.add_option("--truth", f.truth,
                        "Reference mask of the same size: print IoU and fraction error as JSON on stdout")->group(ev);
@@ -142,8 +177,12 @@ int main(int argc, char** argv) {
       },
       [&](gf::CommonOptions& common) {
         if (stats_command->parsed()) return coverage_infer::run_stats(stats_flags, common);
+        if (train_command->parsed()) return coverage_infer::run_train(train_flags, common);
+        if (fit_command->parsed()) return coverage_infer::run_fit(fit_flags, common);
+        if (reconstruct_command->parsed()) return coverage_infer::run_reconstruct(fit_flags, common);
+        if (!f.train_pixels.empty()) return train_pixel_model(f, common);
         if (f.input.empty() || f.output.empty())
-          throw gf::UsageError("", "give -i IMAGE -o COVERAGE.png (or a subcommand: stats)");
+          throw gf::UsageError("", "give -i IMAGE -o COVERAGE.png, or a subcommand: stats, fit, reconstruct, train");
         if (!f.truth_colour.empty() && f.truth.empty()) throw gf::UsageError("--truth-colour", "needs --truth");
         if (f.output == "-" && !f.truth.empty())
           throw gf::UsageError("--truth", "prints to stdout, so -o cannot be '-' as well");
@@ -171,6 +210,7 @@ int main(int argc, char** argv) {
         if (f.output != "-" && ext != ".png" && ext != ".tif" && ext != ".tiff")
           throw gf::UsageError("-o", "the coverage raster must be .png, .tif or .tiff");
 
+        const cov::CoverageModel model = f.model.empty() ? cov::CoverageModel() : cov::CoverageModel::load(f.model);
         cov::Raster raster = cov::read_raster(f.input);
         if (!f.extent.empty()) {
           const auto e = parse_numbers(f.extent, 4, "--extent");
@@ -195,9 +235,12 @@ int main(int argc, char** argv) {
 
         gf::Progress progress(common.progress_mode());
         progress.begin("coverage", 1);
-        const cov::CoverageResult result = cov::coverage_map(raster, options);
+        const cov::CoverageResult result =
+            f.model.empty() ? cov::coverage_map(raster, options)
+                            : cov::classify(model, raster, {options.bands, f.open_radius, f.close_radius, f.min_area, f.model_tile});
         progress.finish();
-        common.info(std::string("index ") + cov::index_name(result.index_used) + ", threshold " +
+        const std::string method = f.model.empty() ? cov::index_name(result.index_used) : "model";
+        common.info((f.model.empty() ? "index " + method : model.description()) + ", threshold " +
                     std::to_string(result.threshold) + (result.automatic_threshold ? " (automatic)" : "") +
                     ", vegetation " + std::to_string(100.0 * result.vegetation_fraction) + " %");
 
@@ -214,7 +257,7 @@ int main(int argc, char** argv) {
                                   {"version", gf::version_string()},
                                   {"args", common.command_line},
                                   {"crs", g.valid ? (g.crs.empty() ? Json("unknown") : Json(g.crs)) : Json("pixels")},
-                                  {"index", cov::index_name(result.index_used)},
+                                  {"index", method},
                                   {"threshold", round6(result.threshold)},
                                   {"vegetation_fraction", round6(result.vegetation_fraction)}};
           outputs.add(f.regions, cov::regions_geojson(regions, g, generator));
@@ -234,7 +277,7 @@ int main(int argc, char** argv) {
                           {"predicted_fraction", round6(s.predicted_fraction)},
                           {"truth_fraction", round6(s.truth_fraction)},
                           {"fraction_error", round6(s.fraction_error())},
-                          {"index", cov::index_name(result.index_used)},
+                          {"index", method},
                           {"threshold", round6(result.threshold)}};
           report = j.dump() + "\n";
         }

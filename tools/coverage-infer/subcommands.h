@@ -1,6 +1,7 @@
 // coverage-infer's subcommands besides the coverage map (main.cpp).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -21,5 +22,32 @@ struct StatsFlags {
 };
 CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& flags);
 void run_stats(const StatsFlags& flags, gf::CommonOptions& common);
+
+}  // namespace coverage_infer
+
+namespace coverage_infer {
+
+// coverage-infer train: synthetic pairs -> the parameter model.
+struct TrainFlags {
+  std::string model = "configs/ppm-params-model.yml.gz";
+  std::size_t pairs = 20000, test_pairs = 2000;
+  std::uint64_t test_seed = 2;
+  std::string report;
+};
+CLI::App* add_train_subcommand(CLI::App& app, TrainFlags& flags);
+void run_train(const TrainFlags& flags, gf::CommonOptions& common);
+
+// coverage-infer fit: tree inventory (points) + lots -> lots with inferred
+// strategy and parameters; coverage-infer reconstruct: coverage map + lots
+// -> the covered regions of every lot as lots with inferred parameters.
+struct FitFlags {
+  std::string points, image, lots, output, model, id_property, where;
+  std::string units = "lonlat";
+  bool skip_invalid = false;
+};
+CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& flags);
+CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& flags);
+void run_fit(const FitFlags& flags, gf::CommonOptions& common);
+void run_reconstruct(const FitFlags& flags, gf::CommonOptions& common);
 
 }  // namespace coverage_infer

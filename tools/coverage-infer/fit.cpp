@@ -1,0 +1,384 @@
+// coverage-infer train, fit and reconstruct: the learned PPM parameters.
+//   train        synthetic pairs from the project's own PPM code -> model file
+//   fit          a tree inventory in lots -> each lot's strategy and parameters
+//   reconstruct  a coverage map in lots -> the covered regions as lots with
+//                the inferred parameters, ready for ppm-place (thesis 5.5.1)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/error.h"
+#include "core/output.h"
+#include "core/paths.h"
+#include "core/rng.h"
+#include "coverage/coverage_map.h"
+#include "coverage/lot_raster.h"
+#include "coverage/raster.h"
+#include "coverage/regions.h"
+#include "coverage/train.h"
+#include "io/geojson.h"
+#include "ppm/place.h"
+#include "ppm/presets.h"
+#include "ppm/site.h"
+#include "subcommands.h"
+
+namespace coverage_infer {
+
+namespace {
+
+namespace cov = gf::coverage;
+using gf::io::Json;
+using gf::geo::Vec2;
+
+constexpr double kPixel = 0.5;  // lot raster pixel, metres (the model was trained on it)
+
+std::string model_path(const std::string& given) {
+  return given.empty() ? gf::config_file("ppm-params-model.yml.gz") : given;
+}
+
+// The layer as a lots-file strategy object, with the spacing of lattices and
+// rows (omega, delta: not in the model) taken from the observed spacing.
+Json layer_json(const cov::InferredLot& inferred, double spacing) {
+  Json ppm = Json::object();
+  for (gf::ppm::Param p : gf::ppm::all_params())
+    if (inferred.layer.patch[p]) ppm[gf::ppm::param_info(p).name] = gf::io::round_to(*inferred.layer.patch[p], 3);
+  if (spacing > 0.0) {
+    if (inferred.layer.strategy == gf::ppm::Strategy::regular)
+      ppm["omega"] = gf::io::round_to(std::clamp(spacing, 5.0, 50.0), 2);
+    if (inferred.layer.strategy == gf::ppm::Strategy::equidistant)
+      ppm["delta"] = gf::io::round_to(std::clamp(spacing, 0.0, 10.0), 2);
+  }
+  return Json::array({{{"strategy", gf::ppm::strategy_name(inferred.layer.strategy)}, {"ppm", ppm}}});
+}
+
+Json probabilities_json(const cov::ParamPrediction& p) {
+  Json j = Json::object();
+  for (std::size_t s = 0; s < gf::ppm::strategy_count; ++s)
+    j[gf::ppm::strategy_name(static_cast<gf::ppm::Strategy>(s))] = gf::io::round_to(p.probability[s], 3);
+  return j;
+}
+
+double median_nn_distance(const std::vector<Vec2>& pts) {
+  if (pts.size() < 2) return 0.0;
+  std::vector<double> nn;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      if (i != j) best = std::min(best, gf::geo::distance(pts[i], pts[j]));
+    nn.push_back(best);
+  }
+  std::nth_element(nn.begin(), nn.begin() + static_cast<std::ptrdiff_t>(nn.size() / 2), nn.end());
+  return nn[nn.size() / 2];
+}
+
+// Mean plant count of the lot planted with `layer` at tau = 1, over a few seeds.
+double full_count(const gf::ppm::Lot& lot, const gf::ppm::Layer& layer, const gf::ppm::Presets& presets,
+                  const gf::ppm::SpeciesCatalogue& catalogue, std::uint64_t seed) {
+  gf::ppm::Site site;
+  site.lots.push_back(lot);
+  gf::ppm::Lot& l = site.lots.front();
+  gf::ppm::Layer full = layer;
+  full.patch[gf::ppm::Param::tau] = 1.0;
+  l.layers = std::vector<gf::ppm::Layer>{full};
+  l.patch = gf::ppm::ParamPatch{};
+  l.patch[gf::ppm::Param::xi] = 0.0;
+  gf::ppm::PlacementOptions options;
+  options.context = false;
+  const auto plans = gf::ppm::plan_lots(site, presets, catalogue, options);
+  gf::Progress quiet;
+  double total = 0.0;
+  const int runs = 4;
+  for (int k = 0; k < runs; ++k) {
+    options.seed = gf::derive_seed(seed, static_cast<std::uint64_t>(k));
+    total += static_cast<double>(gf::ppm::place_plants(site, plans, catalogue, options, quiet).front().size());
+  }
+  return total / runs;
+}
+
+// tau (and mu where needed) by the method of moments: the count of trees is
+// known exactly, and the model's tau is a poor guide for sparse inventories.
+// When even tau = 1 gives fewer plants than trees, mu shrinks (the count of
+// a packing goes with 1 / mu^2); then tau = observed / full count.
+void calibrate_count(const gf::ppm::Lot& lot, gf::ppm::Layer& layer, std::size_t observed,
+                     const gf::ppm::Presets& presets, const gf::ppm::SpeciesCatalogue& catalogue, std::uint64_t seed) {
+  const double n = static_cast<double>(observed);
+  double full = full_count(lot, layer, presets, catalogue, seed);
+  if (layer.strategy == gf::ppm::Strategy::cluster && full < n) {
+    // Clusters grow (more and wider discs) before their plants crowd.
+    using gf::ppm::Param;
+    layer.patch[Param::pi] = 5.0;
+    const double kappa = layer.patch[Param::kappa].value_or(10.0);
+    layer.patch[Param::kappa] = std::clamp(kappa * std::sqrt(n / std::max(full, 1.0)), kappa, 20.0);
+    full = full_count(lot, layer, presets, catalogue, seed);
+  }
+  for (int k = 0; k < 3 && full < n; ++k) {
+    const double mu = layer.patch[gf::ppm::Param::mu].value_or(3.0);
+    const double smaller = std::clamp(mu * std::sqrt(std::max(full, 1.0) / n) * 0.95, 1.0, 10.0);
+    if (smaller >= mu) break;
+    layer.patch[gf::ppm::Param::mu] = smaller;
+    full = full_count(lot, layer, presets, catalogue, seed);
+  }
+  layer.patch[gf::ppm::Param::tau] = full > 0.0 ? std::clamp(n / full, 0.0, 1.0) : 1.0;
+}
+
+struct Inputs {
+  std::vector<gf::io::GeoJsonDocument> docs;
+  gf::geo::Projection projection;
+  gf::ppm::Site site;
+  std::vector<Json> passthrough;  // buildings and roads of the lots file, as they were
+  int decimals = 7;
+};
+
+Inputs read_inputs(const FitFlags& f, gf::CommonOptions& common, const std::string* points_path) {
+  Inputs in;
+  in.docs.push_back(gf::io::load_geojson(f.lots));
+  if (points_path) in.docs.push_back(gf::io::load_geojson(*points_path));
+  std::vector<const gf::io::GeoJsonDocument*> ptrs;
+  for (const auto& d : in.docs) ptrs.push_back(&d);
+  const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
+  in.projection = gf::io::choose_projection(ptrs, units);
+  in.decimals = std::clamp(gf::io::coordinate_decimals(in.docs.front()), units == gf::geo::Units::lonlat ? 7 : 3, 12);
+  gf::ppm::SiteOptions so{"other", f.skip_invalid, f.id_property};
+  gf::ppm::add_features(in.site, gf::io::read_features(in.docs.front(), in.projection), in.docs.front(), in.projection,
+                        so, [&](const std::string& w, const std::string& what) { common.warn(w, what); });
+  for (const Json& feature : in.docs.front().root["features"]) {
+    const std::string kind = feature.contains("properties") && feature["properties"].is_object()
+                                 ? feature["properties"].value("kind", std::string("lot"))
+                                 : std::string("lot");
+    if (kind == "building" || kind == "road") in.passthrough.push_back(feature);
+  }
+  gf::ppm::check_unique_lot_ids(in.site);
+  if (in.site.lots.empty()) throw gf::InputError(f.lots, "no lots");
+  return in;
+}
+
+std::string lots_collection(const Inputs& in, std::vector<Json> features, const gf::CommonOptions& common) {
+  for (const Json& p : in.passthrough) features.push_back(p);
+  const Json generator = {{"tool", "coverage-infer"}, {"version", gf::version_string()}, {"args", common.command_line},
+                          {"seed", common.seed}, {"frame", in.projection.describe()}};
+  return gf::io::dump_feature_collection(features, generator);
+}
+
+}  // namespace
+
+CLI::App* add_train_subcommand(CLI::App& app, TrainFlags& f) {
+  CLI::App* s = app.add_subcommand(
+      "train",
+      "Trains the strategy and parameter model on synthetic pairs that the project's PPM code renders\n"
+      "(lot coverage raster -> strategy, mu, sigma, tau, beta, kappa, pi), reports its figures on held-out\n"
+      "pairs of another seed, and writes the model. Same seeds, same model file.");
+  s->fallthrough();
+  s->add_option("--model-out", f.model, "Model file to write");
+  s->add_option("--pairs", f.pairs, "Training pairs (the thesis used 21k)")->check(CLI::Range(12, 10000000));
+  s->add_option("--test-pairs", f.test_pairs, "Held-out pairs")->check(CLI::Range(1, 10000000));
+  s->add_option("--test-seed", f.test_seed, "Seed of the held-out pairs (must differ from --seed)");
+  s->add_option("--report", f.report, "Also write the figures as JSON");
+  return s;
+}
+
+void run_train(const TrainFlags& f, gf::CommonOptions& common) {
+  cov::TrainOptions options;
+  options.seed = common.seed;
+  options.pairs = f.pairs;
+  options.test_pairs = f.test_pairs;
+  options.test_seed = f.test_seed;
+  options.model_path = f.model;
+  options.pixel = kPixel;
+  gf::Progress progress(common.progress_mode());
+  const cov::TrainReport r = cov::train_param_model(options, progress);
+  Json report = {{"train_pairs", r.train_pairs}, {"test_pairs", r.test_pairs}, {"accuracy", r.accuracy},
+                 {"accuracy_at_least_two_plants", r.accuracy_multi}, {"pairs_at_least_two_plants", r.multi_pairs},
+                 {"generate_seconds", r.generate_seconds}, {"train_seconds", r.train_seconds},
+                 {"model_bytes", r.model_bytes}};
+  for (std::size_t k = 0; k < cov::model_params.size(); ++k) {
+    const char* name = gf::ppm::param_info(cov::model_params[k]).name;
+    report["r2"][name] = r.r2[k];
+    report["r2_at_least_two_plants"][name] = r.r2_multi[k];
+  }
+  Json confusion = Json::array();
+  for (const auto& row : r.confusion) confusion.push_back(row);
+  report["confusion"] = confusion;
+  std::printf("%s\n", report.dump(1).c_str());
+  if (!f.report.empty()) {
+    gf::OutputSet out;
+    out.add(f.report, report.dump(1) + "\n");
+    out.commit();
+  }
+}
+
+CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
+  CLI::App* s = app.add_subcommand(
+      "fit",
+      "Estimates each lot's placement strategy and parameters from a tree inventory (points), with the\n"
+      "learned model: the points are drawn as disks of half their median spacing into the lot's raster.\n"
+      "tau (and mu, where tau = 1 is not enough) are then set so that the lot planted with the inferred\n"
+      "strategy holds as many plants as trees.\n"
+      "Writes the lots (and the buildings and roads of the lots file) ready for ppm-place.");
+  s->fallthrough();
+  s->add_option("-i,--input", f.points, "Tree inventory: GeoJSON points (e.g. OSM natural=tree)")->required();
+  s->add_option("--lots", f.lots, "Lots GeoJSON (as for ppm-place; a lot without a zone is 'other')")->required();
+  s->add_option("-o,--output", f.output, "Lots GeoJSON to write, with strategy and ppm per lot")->required();
+  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)");
+  s->add_option("--where", f.where, "Use only points whose property KEY equals VALUE (KEY=VALUE)");
+  s->add_option("--id-property", f.id_property, "Property holding the lot id");
+  s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
+  s->add_option("--units", f.units, "Coordinates: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
+  return s;
+}
+
+void run_fit(const FitFlags& f, gf::CommonOptions& common) {
+  Inputs in = read_inputs(f, common, &f.points);
+  const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
+  const gf::ppm::Presets presets =
+      gf::ppm::make_presets(Json::parse(gf::read_file(gf::config_file("zones.json"))), nullptr, "", {});
+  const gf::ppm::SpeciesCatalogue catalogue = gf::ppm::load_species(gf::config_file("species.json"));
+  std::vector<Vec2> points;
+  for (const gf::io::Feature& feat : gf::io::read_features(in.docs[1], in.projection)) {
+    if (feat.kind != gf::io::GeometryKind::point && feat.kind != gf::io::GeometryKind::multipoint) continue;
+    if (!f.where.empty()) {
+      const auto eq = f.where.find('=');
+      const std::string key = f.where.substr(0, eq);
+      if (!feat.properties.contains(key)) continue;
+      if (eq != std::string::npos) {
+        const Json& v = feat.properties[key];
+        if ((v.is_string() ? v.get<std::string>() : v.dump()) != f.where.substr(eq + 1)) continue;
+      }
+    }
+    points.insert(points.end(), feat.points.begin(), feat.points.end());
+  }
+  std::vector<Json> features;
+  std::size_t used = 0;
+  gf::Progress progress(common.progress_mode());
+  progress.begin("fit", in.site.lots.size());
+  for (const gf::ppm::Lot& lot : in.site.lots) {
+    std::vector<Vec2> mine;
+    for (Vec2 p : points)
+      if (lot.box.contains(p) && gf::geo::contains(lot.shape, p)) mine.push_back(p);
+    used += mine.size();
+    Json props = {{"id", lot.id}, {"zone", lot.zone}};
+    if (lot.edge_clearance) props["edge_clearance"] = *lot.edge_clearance;
+    if (mine.size() < 2) {
+      // Nothing to learn from: no tree keeps the lot empty, one tree is a single plant.
+      props["strategy"] = mine.empty() ? "random" : "single";
+      props["ppm"] = mine.empty() ? Json{{"tau", 0.0}} : Json{{"tau", 1.0}};
+      props["inferred"] = {{"points", mine.size()}};
+    } else {
+      const double spacing = median_nn_distance(mine);
+      const double disk = std::clamp(0.5 * spacing, 1.0, 6.0);
+      const cov::LotRaster raster = cov::render_points(lot, mine, disk, kPixel);
+      cov::InferredLot inferred = cov::infer_lot(model, lot, raster);
+      const double model_tau = inferred.prediction[gf::ppm::Param::tau];
+      calibrate_count(lot, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
+      props["strategy"] = layer_json(inferred, spacing);
+      props["inferred"] = {{"points", mine.size()},
+                           {"disk_radius", gf::io::round_to(disk, 3)},
+                           {"model_tau", gf::io::round_to(model_tau, 3)},
+                           {"probability", probabilities_json(inferred.prediction)}};
+    }
+    props["ppm"]["xi"] = 0.0;
+    features.push_back({{"type", "Feature"},
+                        {"geometry", gf::io::polygon_geometry(lot.shape, in.projection, in.decimals)},
+                        {"properties", std::move(props)}});
+    progress.advance();
+  }
+  progress.finish();
+  gf::OutputSet out;
+  out.add(f.output, lots_collection(in, std::move(features), common));
+  out.commit();
+  common.info(std::to_string(used) + " of " + std::to_string(points.size()) + " points in " +
+              std::to_string(in.site.lots.size()) + " lots");
+}
+
+CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
+  CLI::App* s = app.add_subcommand(
+      "reconstruct",
+      "Stencils a coverage map (255 = vegetation; e.g. from coverage-infer -o) with each lot, infers the\n"
+      "lot's strategy and parameters with the learned model, and writes the covered regions of every lot\n"
+      "as lots (random strategy with the inferred mu, sigma, tau) so that ppm-place plants only where the\n"
+      "image shows vegetation (thesis 5.5.1). The map must be georeferenced in the lots' frame: a UTM CRS\n"
+      "(EPSG:326xx, 327xx, 269xx) for lon/lat lots, or any planar CRS for lots given with --units metres.");
+  s->fallthrough();
+  s->add_option("-i,--input", f.image, "Coverage map (one band, 0 / 255), georeferenced")->required();
+  s->add_option("--lots", f.lots, "Lots GeoJSON")->required();
+  s->add_option("-o,--output", f.output, "Lots GeoJSON to write: the covered regions with their parameters")->required();
+  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)");
+  s->add_option("--id-property", f.id_property, "Property holding the lot id");
+  s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
+  s->add_option("--units", f.units, "Coordinates of the lots: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
+  return s;
+}
+
+void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
+  Inputs in = read_inputs(f, common, nullptr);
+  const cov::Raster map = cov::read_raster(f.image);
+  const cov::GeoReference& g = map.georef;
+  if (!g.valid) throw gf::InputError(f.image, "is not georeferenced (GeoTIFF tags or a world file are needed)");
+  if (g.rotated()) throw gf::InputError(f.image, "rotated georeferences are not supported");
+  if (in.projection.units() == gf::geo::Units::lonlat) {
+    // Lon/lat lots are in the UTM zone of their centre; the map must be in that zone.
+    int epsg = 0;
+    if (g.crs.rfind("EPSG:", 0) == 0) epsg = std::atoi(g.crs.c_str() + 5);
+    const int zone = in.projection.zone();
+    const bool same = (in.projection.north() && (epsg == 32600 + zone || epsg == 26900 + zone)) ||
+                      (!in.projection.north() && epsg == 32700 + zone);
+    if (!same)
+      throw gf::InputError(f.image, "its CRS (" + (g.crs.empty() ? std::string("unknown") : g.crs) +
+                                        ") is not the lots' frame (" + in.projection.describe() +
+                                        "): give the lots in the map's CRS with --units metres");
+  }
+  const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
+  auto covered_at = [&](Vec2 p) {
+    const double col = (p.x - g.origin_x) / g.pixel_x, row = (p.y - g.origin_y) / g.pixel_y;
+    if (col < 0 || row < 0 || col >= map.width || row >= map.height) return false;
+    return map.at(static_cast<int>(col), static_cast<int>(row), 0) >= 0.5f;
+  };
+  std::vector<Json> features;
+  std::size_t regions_total = 0;
+  gf::Progress progress(common.progress_mode());
+  progress.begin("reconstruct", in.site.lots.size());
+  for (const gf::ppm::Lot& lot : in.site.lots) {
+    const cov::LotRaster raster = cov::stencil(lot, covered_at, kPixel);
+    const cov::InferredLot inferred = cov::infer_lot(model, lot, raster);
+    // The covered pixels of the lot as polygons, in the lot raster's frame.
+    std::vector<std::uint8_t> mask(raster.covered.size());
+    for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = raster.covered[k] && raster.inside[k] ? 255 : 0;
+    cov::GeoReference lg;
+    lg.valid = true;
+    lg.origin_x = raster.origin.x;
+    lg.origin_y = raster.origin.y + raster.h * raster.pixel;
+    lg.pixel_x = raster.pixel;
+    lg.pixel_y = -raster.pixel;
+    cov::RegionOptions ro;
+    ro.min_area_px = 4.0;  // a square metre
+    const cov::RegionSet regions = cov::mask_regions(mask, raster.w, raster.h, lg, ro);
+    Json ppm = Json::object();
+    for (gf::ppm::Param p : {gf::ppm::Param::mu, gf::ppm::Param::sigma, gf::ppm::Param::tau})
+      ppm[gf::ppm::param_info(p).name] = gf::io::round_to(inferred.prediction[p], 3);
+    ppm["xi"] = 0.0;
+    int k = 0;
+    for (const cov::Region& region : regions.regions) {
+      Json props = {{"id", lot.id + "/veg-" + std::to_string(k++)},
+                    {"zone", lot.zone},
+                    {"lot_id", lot.id},
+                    {"strategy", "random"},
+                    {"ppm", ppm},
+                    {"inferred",
+                     {{"strategy", gf::ppm::strategy_name(inferred.prediction.strategy)},
+                      {"probability", probabilities_json(inferred.prediction)},
+                      {"covered_fraction", gf::io::round_to(inferred.features.size() > 3 ? inferred.features[3] : 0.0, 4)}}}};
+      features.push_back({{"type", "Feature"},
+                          {"geometry", gf::io::polygon_geometry(gf::geo::MultiPolygon{region.polygon}, in.projection, in.decimals)},
+                          {"properties", std::move(props)}});
+    }
+    regions_total += regions.regions.size();
+    progress.advance();
+  }
+  progress.finish();
+  gf::OutputSet out;
+  out.add(f.output, lots_collection(in, std::move(features), common));
+  out.commit();
+  common.info(std::to_string(regions_total) + " covered regions in " + std::to_string(in.site.lots.size()) + " lots");
+}
+
+}  // namespace coverage_infer
