@@ -213,6 +213,29 @@ std::string render_coverage_preview(const std::vector<std::uint8_t>& rgb, const 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(on, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
   cv::drawContours(image, contours, -1, cv::Scalar(style.outline_b, style.outline_g, style.outline_r), 1, cv::LINE_8);
+  for (const PreviewLot& lot : style.lots) {
+    std::vector<std::vector<cv::Point>> rings;
+    double cx = 0.0, cy = 0.0;
+    std::size_t n = 0;
+    for (const auto& ring : lot.rings) {
+      std::vector<cv::Point> pts;
+      for (const auto& p : ring) {
+        pts.emplace_back(static_cast<int>(std::lround(p[0] * scale)), static_cast<int>(std::lround(p[1] * scale)));
+        if (&ring == &lot.rings.front()) cx += p[0] * scale, cy += p[1] * scale, ++n;
+      }
+      rings.push_back(std::move(pts));
+    }
+    cv::polylines(image, rings, true, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::polylines(image, rings, true, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    if (n > 0 && !lot.label.empty()) {
+      const cv::Point at(static_cast<int>(cx / n), static_cast<int>(cy / n));
+      int base = 0;
+      const cv::Size size = cv::getTextSize(lot.label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &base);
+      const cv::Point corner(at.x - size.width / 2, at.y + size.height / 2);
+      cv::putText(image, lot.label, corner, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+      cv::putText(image, lot.label, corner, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    }
+  }
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", image, buf)) throw WriteError("preview", "PNG encoding failed");
   return std::string(buf.begin(), buf.end());

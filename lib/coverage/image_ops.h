@@ -3,7 +3,9 @@
 // anything else = on; results use 0 and 255.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <string>
 #include <string>
 #include <vector>
 
@@ -36,11 +38,19 @@ struct PixelPolygon {
 // the top-left pixel of each region.
 std::vector<PixelPolygon> trace_regions(const Mask& mask, int width, int height, double tolerance_px);
 
+// A lot drawn over a preview: its rings in pixel coordinates (column, row)
+// and a label (e.g. the predicted strategy) at its centre.
+struct PreviewLot {
+  std::vector<std::vector<std::array<double, 2>>> rings;
+  std::string label;
+};
+
 struct PreviewStyle {
   std::uint8_t tint_r = 255, tint_g = 0, tint_b = 255;  // coverage tint
   double tint_opacity = 0.45;
   std::uint8_t outline_r = 255, outline_g = 255, outline_b = 0;
   int max_side = 1600;  // the preview is scaled to this longer side (never enlarged beyond 4x)
+  std::vector<PreviewLot> lots;  // outlined in white with their labels
 };
 
 // A PNG of an RGB image (w*h*3 bytes) with the mask tinted on top and the

@@ -264,9 +264,11 @@ TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
   const double cx = 0.5 * (minx + maxx), cy = 0.5 * (miny + maxy);
   cli::write_text(t.file("lots.geojson"), lot_fc({{cx - 50, cy - 50, cx + 50, cy + 50}}).dump());
   const auto r = cli::run_tool("coverage-infer", {"reconstruct", "-i", t.file("cov.tif"), "--lots", t.file("lots.geojson"),
-                                                  "--units", "metres", "-o", t.file("veg.geojson")},
+                                                  "--units", "metres", "-o", t.file("veg.geojson"), "--preview",
+                                                  t.file("rec.png"), "--image", tif},
                                t);
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(is_png(t.file("rec.png")));
   const Json veg = cli::read_json(t.file("veg.geojson"));
   ASSERT_GT(veg["features"].size(), 0u);
   for (const Json& f : veg["features"]) {

@@ -13,6 +13,7 @@
 #include "core/paths.h"
 #include "core/rng.h"
 #include "coverage/coverage_map.h"
+#include "coverage/image_ops.h"
 #include "coverage/lot_raster.h"
 #include "coverage/raster.h"
 #include "coverage/regions.h"
@@ -306,6 +307,8 @@ CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
   s->add_option("--id-property", f.id_property, "Property holding the lot id");
   s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
   s->add_option("--units", f.units, "Coordinates of the lots: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
+  s->add_option("--preview", f.preview, "Also write a PNG: coverage tinted, lot outlines, predicted strategy per lot");
+  s->add_option("--image", f.background, "The RGB image the map was made from, as the preview's background");
   return s;
 }
 
@@ -335,6 +338,7 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   };
   std::vector<Json> features;
   std::size_t regions_total = 0;
+  cov::PreviewStyle style;
   gf::Progress progress(common.progress_mode());
   progress.begin("reconstruct", in.site.lots.size());
   for (const gf::ppm::Lot& lot : in.site.lots) {
@@ -372,11 +376,39 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
                           {"properties", std::move(props)}});
     }
     regions_total += regions.regions.size();
+    cov::PreviewLot drawn;
+    drawn.label = gf::ppm::strategy_name(inferred.prediction.strategy);
+    for (const gf::geo::Polygon& part : lot.shape) {
+      std::vector<std::array<double, 2>> ring;
+      for (Vec2 p : part.outer) ring.push_back({(p.x - g.origin_x) / g.pixel_x, (p.y - g.origin_y) / g.pixel_y});
+      drawn.rings.push_back(std::move(ring));
+    }
+    style.lots.push_back(std::move(drawn));
     progress.advance();
   }
   progress.finish();
   gf::OutputSet out;
   out.add(f.output, lots_collection(in, std::move(features), common));
+  if (!f.preview.empty()) {
+    // Background: the RGB image when given (same size), else the map in grey.
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(map.width) * map.height * 3);
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(map.width) * map.height);
+    cov::Raster back;
+    if (!f.background.empty()) {
+      back = cov::read_raster(f.background);
+      if (back.width != map.width || back.height != map.height || back.channels < 3)
+        throw gf::InputError(f.background, "must be an RGB image of the map's size");
+    }
+    for (int y = 0; y < map.height; ++y)
+      for (int x = 0; x < map.width; ++x) {
+        const std::size_t k = static_cast<std::size_t>(y) * map.width + x;
+        mask[k] = map.at(x, y, 0) >= 0.5f ? 255 : 0;
+        for (int c = 0; c < 3; ++c)
+          rgb[3 * k + c] = static_cast<std::uint8_t>(
+              std::lround(255.0f * std::clamp(back.width ? back.at(x, y, c) : 0.35f + 0.3f * map.at(x, y, 0), 0.0f, 1.0f)));
+      }
+    out.add(f.preview, cov::render_coverage_preview(rgb, mask, map.width, map.height, style));
+  }
   out.commit();
   common.info(std::to_string(regions_total) + " covered regions in " + std::to_string(in.site.lots.size()) + " lots");
 }

@@ -41,7 +41,7 @@ void run_train(const TrainFlags& flags, gf::CommonOptions& common);
 // strategy and parameters; coverage-infer reconstruct: coverage map + lots
 // -> the covered regions of every lot as lots with inferred parameters.
 struct FitFlags {
-  std::string points, image, lots, output, model, id_property, where;
+  std::string points, image, lots, output, model, id_property, where, preview, background;
   std::string units = "lonlat";
   bool skip_invalid = false;
 };
