@@ -285,32 +285,3 @@ TEST(PixelClassifierQuality, DubaiHeldOutTiles) {
 }
 
 }  // namespace
-
-namespace {
-// Experiment harness, not a test (run with --gtest_also_run_disabled_tests):
-// trains on configs/coverage-pixel-train-$GF_PIXEL_SET.txt (zurich, dubai,
-// dubai-tiles), scores on the matching held-out list. GF_PIXEL_TREES, _DEPTH,
-// _SAMPLES, _THRESHOLD override PixelTrainOptions; GF_PIXEL_INSAMPLE=1 also
-// scores the training images.
-TEST(PixelClassifierQuality, DISABLED_TrainAndEvaluate) {
-  const auto env = [](const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; };
-  const std::string set = std::getenv("GF_PIXEL_SET") ? std::getenv("GF_PIXEL_SET") : "zurich";
-  PixelTrainOptions o;
-  o.trees = static_cast<int>(env("GF_PIXEL_TREES", o.trees));
-  o.max_depth = static_cast<int>(env("GF_PIXEL_DEPTH", o.max_depth));
-  o.samples_per_class = static_cast<int>(env("GF_PIXEL_SAMPLES", o.samples_per_class));
-  o.threshold = env("GF_PIXEL_THRESHOLD", o.threshold);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto train = read_training_list((kConfigs / ("coverage-pixel-train-" + set + ".txt")).string());
-  const CoverageModel model = train_pixel_classifier(train, o, 1);
-  const auto t1 = std::chrono::steady_clock::now();
-  const std::string out = (fs::temp_directory_path() / ("gf-pixel-model-" + set + ".yml.gz")).string();
-  model.save(out);
-  std::printf("trained in %.1f s, %lld bytes\n", std::chrono::duration<double>(t1 - t0).count(),
-              static_cast<long long>(fs::file_size(out)));
-  const auto held = read_training_list((kConfigs / ("coverage-pixel-heldout-" + set + ".txt")).string());
-  evaluate(model, held, set.c_str());
-  if (std::getenv("GF_PIXEL_INSAMPLE")) evaluate(model, train, "train");
-  std::printf("evaluated in %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
-}
-}  // namespace
