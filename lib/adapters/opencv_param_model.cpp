@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
+#include "adapters/opencv_storage.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "coverage/lot_features.h"
@@ -165,11 +166,7 @@ ParamPrediction ParamModel::predict(const std::vector<double>& features) const {
 
 void ParamModel::save(const std::string& path) const {
   if (!trained()) throw WriteError(path, "the parameter model is not trained");
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / (".partial-" + target.filename().string());
-  try {
-    cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw WriteError(path, "cannot open for writing");
+  adapters::write_storage(path, "parameter model", [&](cv::FileStorage& fs) {
     fs << "format" << kFormatName << "version" << kFormatVersion;
     fs << "features" << "[";
     for (const char* name : lot_feature_names()) fs << name;
@@ -182,17 +179,7 @@ void ParamModel::save(const std::string& path) const {
       impl_->regressors[k]->write(fs);
       fs << "}";
     }
-    fs.release();
-    std::filesystem::rename(tmp, target);
-  } catch (const cv::Exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw WriteError(path, std::string("cannot write the parameter model: ") + e.what());
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw WriteError(path, std::string("cannot write the parameter model: ") + e.what());
-  }
+  });
 }
 
 ParamModel ParamModel::load(const std::string& path) {

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ml.hpp>
 
+#include "adapters/opencv_storage.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "coverage/image_ops.h"
@@ -301,11 +302,7 @@ CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, c
 void CoverageModel::save(const std::string& path) const {
   if (impl->onnx) throw UsageError(path, "an ONNX network is not saved as a pixel model");
   if (!impl->forest || !impl->forest->isTrained()) throw WriteError(path, "the pixel model is not trained");
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / (".partial-" + target.filename().string());
-  try {
-    cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw WriteError(path, "cannot open for writing");
+  adapters::write_storage(path, "pixel model", [&](cv::FileStorage& fs) {
     fs << "format" << kFormatName << "version" << kFormatVersion;
     fs << "threshold" << impl->threshold << "use_nir" << static_cast<int>(impl->use_nir);
     fs << "features" << "[";
@@ -314,17 +311,7 @@ void CoverageModel::save(const std::string& path) const {
     fs << "forest" << "{";
     impl->forest->write(fs);
     fs << "}";
-    fs.release();
-    std::filesystem::rename(tmp, target);
-  } catch (const cv::Exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw WriteError(path, std::string("cannot write the pixel model: ") + e.what());
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw WriteError(path, std::string("cannot write the pixel model: ") + e.what());
-  }
+  });
 }
 
 CoverageModel CoverageModel::load(const std::string& path) {

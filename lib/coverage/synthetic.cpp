@@ -56,8 +56,10 @@ bool strategy_uses(Strategy strategy, std::size_t k) {
   return strategy == Strategy::cluster;  // kappa, pi
 }
 
-SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const SyntheticOptions& options) {
-  Rng rng(derive_seed(seed, static_cast<std::uint64_t>(index)));
+SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const SyntheticOptions& options,
+                           std::uint32_t attempt) {
+  const std::uint64_t stream = derive_seed(seed, static_cast<std::uint64_t>(index));
+  Rng rng(attempt == 0 ? stream : derive_seed(stream, static_cast<std::uint64_t>(attempt)));
   SyntheticLot out;
 
   // Shape in a local frame with the lower-left corner at the origin.
@@ -125,14 +127,18 @@ SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const Syntheti
 }
 
 SyntheticPair synthetic_pair(std::uint64_t seed, std::size_t index, const SyntheticOptions& options) {
-  const SyntheticLot s = synthetic_lot(seed, index, options);
   ppm::PlacementOptions placement;
   placement.seed = derive_seed(seed, "placement");
   placement.context = false;
-  const std::vector<ppm::LotPlan> plans = ppm::plan_lots(s.site, synthetic_presets(), synthetic_species(), placement);
   Progress quiet;
-  const std::vector<std::vector<ppm::Plant>> plants =
-      ppm::place_plants(s.site, plans, synthetic_species(), placement, quiet);
+  SyntheticLot s;
+  std::vector<std::vector<ppm::Plant>> plants;
+  for (std::uint32_t attempt = 0;; ++attempt) {
+    s = synthetic_lot(seed, index, options, attempt);
+    const std::vector<ppm::LotPlan> plans = ppm::plan_lots(s.site, synthetic_presets(), synthetic_species(), placement);
+    plants = ppm::place_plants(s.site, plans, synthetic_species(), placement, quiet);
+    if (plants[0].size() >= options.min_plants || attempt >= 1000) break;
+  }
   const ppm::Lot& lot = s.site.lots[0];
   const LotRaster raster = render_plants(lot, plants[0], options.pixel, false);
 

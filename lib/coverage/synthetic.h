@@ -43,6 +43,12 @@ struct SyntheticOptions {
   double pixel = 0.5;     // raster pixel, metres
   double min_side = 20.0; // lot side range, metres
   double max_side = 150.0;
+  // Pairs whose lot got fewer plants are drawn again (lot, strategy and
+  // parameters anew, from the next attempt's stream): a raster with no plant
+  // or one plant carries no strategy. fit and reconstruct decide such lots
+  // by rule (empty; one plant = single) without the model, so the model
+  // learns only what it is asked. 0 keeps every pair.
+  std::size_t min_plants = 2;
 };
 
 struct SyntheticLot {
@@ -59,7 +65,9 @@ struct SyntheticPair {
 };
 
 // The lot, strategy and parameters of pair `index` (no placement yet).
-SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const SyntheticOptions& options = {});
+// `attempt` > 0 gives the redraws used for min_plants.
+SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const SyntheticOptions& options = {},
+                           std::uint32_t attempt = 0);
 
 // One pair, computed in full.
 SyntheticPair synthetic_pair(std::uint64_t seed, std::size_t index, const SyntheticOptions& options = {});
