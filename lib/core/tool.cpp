@@ -21,7 +21,7 @@ void CommonOptions::info(const std::string& what) const {
 
 int run_tool(const std::string& tool, const std::string& description, int argc, char** argv,
              const std::function<void(CLI::App&, CommonOptions&)>& add_flags,
-             const std::function<void(CommonOptions&)>& work) {
+             const std::function<void(CommonOptions&)>& work, bool presets) {
   CommonOptions common;
   common.tool = tool;
   for (int i = 1; i < argc; ++i) common.command_line += (i > 1 ? " " : "") + std::string(argv[i]);
@@ -32,8 +32,10 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
   app.set_version_flag("--version", std::string(tool) + " " + version_string());
   add_flags(app, common);
   const std::string g = "Common";
-  app.add_option("--config", common.config, "JSON file that overrides the built-in presets")->group(g);
-  app.add_option("--set", common.sets, "Override one setting, NAME=VALUE (repeatable)")->group(g);
+  if (presets) {
+    app.add_option("--config", common.config, "JSON file that overrides the built-in presets")->group(g);
+    app.add_option("--set", common.sets, "Override one setting, NAME=VALUE (repeatable)")->group(g);
+  }
   app.add_option("--seed", common.seed, "Random seed; same input and seed give identical output")->group(g);
   app.add_flag("-q,--quiet", common.quiet, "Print nothing but errors")->group(g);
   app.add_flag("-v,--verbose", common.verbose, "Say more about what is done")->group(g);

@@ -39,8 +39,9 @@ struct CommonOptions {
 const char* version_string();
 
 // Parses the command line, runs `work`, and maps errors to exit codes.
+// `presets`: whether the tool reads presets, i.e. offers --config and --set.
 int run_tool(const std::string& tool, const std::string& description, int argc, char** argv,
              const std::function<void(CLI::App&, CommonOptions&)>& add_flags,
-             const std::function<void(CommonOptions&)>& work);
+             const std::function<void(CommonOptions&)>& work, bool presets = true);
 
 }  // namespace gf

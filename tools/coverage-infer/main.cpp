@@ -283,5 +283,6 @@ int main(int argc, char** argv) {
         }
         outputs.commit();
         if (!report.empty()) std::fputs(report.c_str(), stdout);
-      });
+      },
+      /*presets=*/false);
 }
