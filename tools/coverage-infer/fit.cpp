@@ -237,15 +237,7 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   std::vector<Vec2> points;
   for (const gf::io::Feature& feat : gf::io::read_features(in.docs[1], in.projection)) {
     if (feat.kind != gf::io::GeometryKind::point && feat.kind != gf::io::GeometryKind::multipoint) continue;
-    if (!f.where.empty()) {
-      const auto eq = f.where.find('=');
-      const std::string key = f.where.substr(0, eq);
-      if (!feat.properties.contains(key)) continue;
-      if (eq != std::string::npos) {
-        const Json& v = feat.properties[key];
-        if ((v.is_string() ? v.get<std::string>() : v.dump()) != f.where.substr(eq + 1)) continue;
-      }
-    }
+    if (!property_matches(feat.properties, f.where)) continue;
     points.insert(points.end(), feat.points.begin(), feat.points.end());
   }
   std::vector<Json> features;

@@ -28,20 +28,12 @@ struct WindowLot {
   double area = 0.0;
 };
 
-bool matches(const Json& props, const std::string& where) {
-  if (where.empty()) return true;
-  const auto eq = where.find('=');
-  const std::string key = where.substr(0, eq), value = eq == std::string::npos ? "" : where.substr(eq + 1);
-  if (!props.contains(key)) return false;
-  const Json& v = props[key];
-  return eq == std::string::npos || (v.is_string() ? v.get<std::string>() == value : v.dump() == value);
-}
 
 std::vector<Vec2> read_points(const gf::io::GeoJsonDocument& doc, const gf::geo::Projection& projection,
                               const std::string& where) {
   std::vector<Vec2> out;
   for (const gf::io::Feature& f : gf::io::read_features(doc, projection))
-    if ((f.kind == gf::io::GeometryKind::point || f.kind == gf::io::GeometryKind::multipoint) && matches(f.properties, where))
+    if ((f.kind == gf::io::GeometryKind::point || f.kind == gf::io::GeometryKind::multipoint) && property_matches(f.properties, where))
       out.insert(out.end(), f.points.begin(), f.points.end());
   return out;
 }
@@ -119,6 +111,15 @@ Json distance_json(const cov::PatternDistance& d) {
 }
 
 }  // namespace
+
+bool property_matches(const nlohmann::json& props, const std::string& where) {
+  if (where.empty()) return true;
+  const auto eq = where.find('=');
+  const std::string key = where.substr(0, eq), value = eq == std::string::npos ? "" : where.substr(eq + 1);
+  if (!props.contains(key)) return false;
+  const nlohmann::json& v = props[key];
+  return eq == std::string::npos || (v.is_string() ? v.get<std::string>() == value : v.dump() == value);
+}
 
 CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
   CLI::App* s = app.add_subcommand(

@@ -5,10 +5,14 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "core/tool.h"
 
 namespace coverage_infer {
+
+// --where KEY=VALUE (or KEY): whether a feature's properties match; "" matches all.
+bool property_matches(const nlohmann::json& properties, const std::string& where);
 
 // coverage-infer stats: point-pattern statistics of points in lots.
 struct StatsFlags {
