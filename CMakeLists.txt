@@ -40,6 +40,7 @@ find_package(CGAL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml dnn)
 # Debian's OpenImageIOTargets.cmake needs openimageio-tools (/usr/bin/iconvert) installed.
 find_package(OpenImageIO REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(Boost REQUIRED)
 
 add_subdirectory(lib)

@@ -14,7 +14,7 @@ file(GLOB_RECURSE GF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli
 if(GF_CLI_TESTS)
 add_executable(cli_tests ${GF_CLI_TESTS})
 target_link_libraries(cli_tests PRIVATE gestalt_forest GTest::gtest_main)
-add_dependencies(cli_tests ppm-place coverage-infer)
+add_dependencies(cli_tests ppm-place coverage-infer grow-trees)
 target_compile_definitions(cli_tests PRIVATE
   GF_BIN_DIR="$<TARGET_FILE_DIR:ppm-place>"
   GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -28,3 +28,5 @@ add_executable(ppm_bench bench/ppm_bench.cpp)
 target_link_libraries(ppm_bench PRIVATE gestalt_forest)
 add_executable(coverage_bench bench/coverage_bench.cpp)
 target_link_libraries(coverage_bench PRIVATE gestalt_forest)
+add_executable(growth_bench bench/growth_bench.cpp)
+target_link_libraries(growth_bench PRIVATE gestalt_forest)

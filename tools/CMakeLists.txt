@@ -9,3 +9,4 @@ endfunction()
 
 gf_tool(ppm-place)
 gf_tool(coverage-infer)
+gf_tool(grow-trees)

@@ -125,6 +125,18 @@ void Canvas::end_layer(double opacity) {
   impl_->mask.release();
 }
 
+std::string encode_rgb_png(const std::vector<std::uint8_t>& rgb, int width, int height) {
+  cv::Mat image(height, width, CV_8UC3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* p = &rgb[(static_cast<std::size_t>(y) * width + x) * 3];
+      image.at<cv::Vec3b>(y, x) = cv::Vec3b(p[2], p[1], p[0]);
+    }
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", image, buf)) throw WriteError("preview", "PNG encoding failed");
+  return std::string(buf.begin(), buf.end());
+}
+
 std::string Canvas::encode_png() const {
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", impl_->image, buf)) throw WriteError("preview", "PNG encoding failed");

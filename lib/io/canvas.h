@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@ namespace gf::io {
 struct Rgb {
   int r = 0, g = 0, b = 0;
 };
+
+// PNG bytes of an RGB image (w * h * 3 bytes, row by row).
+std::string encode_rgb_png(const std::vector<std::uint8_t>& rgb, int width, int height);
 
 class Canvas {
  public:
