@@ -41,6 +41,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ml dnn)
 # Debian's OpenImageIOTargets.cmake needs openimageio-tools (/usr/bin/iconvert) installed.
 find_package(OpenImageIO REQUIRED)
 find_package(embree 3 REQUIRED)
+# CONFIG: CGAL puts a FindOpenMesh module on the module path that misses Debian's layout.
+find_package(OpenMesh CONFIG REQUIRED)
 find_package(Boost REQUIRED)
 
 add_subdirectory(lib)
