@@ -6,7 +6,11 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -17,8 +21,23 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-constexpr int kSlots = 5;  // per node: terminal bud (0) and up to 4 lateral buds
+constexpr int kSlots = 5;
+// Edge of the marker grid's cells as a fraction of the largest perception
+// radius: smaller cells fit the perception ball more tightly but cost more
+// per scanned row and per cell when the grid is compacted.
+constexpr double kMarkerCell = 0.33;
+// Marker directions are summed in fixed point (units of 2^-32), exactly and so
+// independent of the order of the markers.
+constexpr double kDirScale = 4294967296.0;  // per node: terminal bud (0) and up to 4 lateral buds
 const Vec3 kUp{0.0, 0.0, 1.0};
+
+// A marker within a bud's perception radius: its squared distance (the key of
+// the competition) and the slots whose cone holds it (bit s: slot s).
+struct Seen {
+  std::uint32_t marker;
+  float d2;
+  std::uint8_t slots;
+};
 
 // A metamer: the internode ending at `pos`, its buds and its place in the tree.
 struct Node {
@@ -30,6 +49,12 @@ struct Node {
   bool main = true;        // continues the parent's axis
   std::uint8_t buds = 0;   // bit s set: bud in slot s alive
   std::array<Vec3, kSlots> bud_dir{};
+  // Colonisation cache: the markers this node's live buds perceive, with the
+  // slots that perceive each. Markers are only ever removed and a node's bud
+  // directions fixed (both change only at a pruning cut, which clears every
+  // cache), so the list is made once and then only filtered.
+  std::vector<Seen> seen;
+  bool scanned = false;
 };
 
 struct PlantState {
@@ -46,7 +71,7 @@ struct PlantState {
   // Per cycle: light per node; marker count, direction sum and Q per bud slot.
   std::vector<double> light;
   std::vector<int> count;
-  std::vector<Vec3> dir_sum;
+  std::vector<std::array<std::int64_t, 3>> dir_sum;  // fixed point, kDirScale
 };
 
 // Voxel light grid, aligned to multiples of the voxel edge so that a voxel's
@@ -167,55 +192,106 @@ class LightGrid {
   std::vector<float> fixed_, dynamic_;
 };
 
-// Uniform grid of point indices, cells aligned to multiples of the cell edge.
+// Uniform grid of points, cells aligned to multiples of the cell edge. Each
+// cell's points are stored contiguously (position and id), in the order they
+// were given, so that a scan reads memory in sequence.
 class PointGrid {
  public:
   void build(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& ids, double cell) {
     cell_ = cell;
+    inv_ = 1.0 / cell;
     lo_ = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
     hi_ = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
-    for (std::uint32_t id : ids) {
-      const auto c = cell_of(points[id]);
+    cells_.resize(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const auto c = cell_of(points[ids[k]]);
       for (int a = 0; a < 3; ++a) lo_[a] = std::min(lo_[a], c[a]), hi_[a] = std::max(hi_[a], c[a]);
     }
     if (ids.empty()) lo_ = hi_ = {0, 0, 0};
     for (int a = 0; a < 3; ++a) n_[a] = hi_[a] - lo_[a] + 1;
     start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
-    for (std::uint32_t id : ids) ++start_[flat(cell_of(points[id])) + 1];
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      cells_[k] = static_cast<std::uint32_t>(flat(cell_of(points[ids[k]])));
+      ++start_[cells_[k] + 1];
+    }
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     items_.resize(ids.size());
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::uint32_t id : ids) items_[fill[flat(cell_of(points[id]))]++] = id;
+    for (std::size_t k = 0; k < ids.size(); ++k) items_[fill[cells_[k]]++] = {points[ids[k]], ids[k]};
   }
 
-  // Calls f(id) for every point in the cells within `reach` of p's cell (a
-  // superset of the points within `reach` of p).
+  // Renumbers the points in the grid's order (id = place in the grid) and
+  // writes their positions in that order, so that nearby points get nearby ids.
+  void renumber(std::vector<Vec3>& points) {
+    points.resize(items_.size());
+    for (std::size_t k = 0; k < items_.size(); ++k) {
+      items_[k].id = static_cast<std::uint32_t>(k);
+      points[k] = items_[k].pos;
+    }
+  }
+
+  // Drops the points for which keep(id) is false; the others keep their order.
+  template <class Keep>
+  void compact(Keep&& keep) {
+    std::uint32_t out = 0;
+    const std::size_t n_cells = start_.size() - 1;
+    std::uint32_t begin = start_[0];
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      const std::uint32_t end = start_[c + 1];
+      start_[c] = out;
+      for (std::uint32_t s = begin; s < end; ++s)
+        if (keep(items_[s].id)) items_[out++] = items_[s];
+      begin = end;
+    }
+    start_[n_cells] = out;
+    items_.resize(out);
+  }
+
+  // Calls f(id, position) for every point in the cells that meet the ball of
+  // radius `reach` about p (a superset of the points within `reach` of p).
+  // Cells are culled exactly against the ball, row by row along x.
   template <class F>
   void near(Vec3 p, double reach, F&& f) const {
-    const auto c = cell_of(p);
-    const int r = static_cast<int>(std::ceil(reach / cell_));
-    for (int dz = -r; dz <= r; ++dz)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx) {
-          const std::array<int, 3> q{c[0] + dx, c[1] + dy, c[2] + dz};
-          if (q[0] < lo_[0] || q[1] < lo_[1] || q[2] < lo_[2] || q[0] > hi_[0] || q[1] > hi_[1] || q[2] > hi_[2])
-            continue;
-          const std::size_t cell = flat(q);
-          for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) f(items_[s]);
-        }
+    reach = reach * (1.0 + 1e-9) + 1e-9;  // slack for rounding at cell edges: never miss a point
+    const double r2 = reach * reach;
+    const int za = std::max(lo_[2], cell_index(p.z - reach)), zb = std::min(hi_[2], cell_index(p.z + reach));
+    const int ya = std::max(lo_[1], cell_index(p.y - reach)), yb = std::min(hi_[1], cell_index(p.y + reach));
+    for (int z = za; z <= zb; ++z) {
+      const double gz = gap(p.z, z), rz = r2 - gz * gz;
+      if (rz < 0.0) continue;
+      for (int y = ya; y <= yb; ++y) {
+        const double gy = gap(p.y, y), ry = rz - gy * gy;
+        if (ry < 0.0) continue;
+        const double rx = std::sqrt(ry);
+        const int xa = std::max(lo_[0], cell_index(p.x - rx)), xb = std::min(hi_[0], cell_index(p.x + rx));
+        if (xa > xb) continue;
+        // Cells of one row along x are adjacent in the flat layout.
+        const std::size_t row = flat({xa, y, z});
+        const std::uint32_t end = start_[row + static_cast<std::size_t>(xb - xa) + 1];
+        for (std::uint32_t s = start_[row]; s < end; ++s) f(items_[s].id, items_[s].pos);
+      }
+    }
   }
 
  private:
-  std::array<int, 3> cell_of(Vec3 p) const {
-    return {static_cast<int>(std::floor(p.x / cell_)), static_cast<int>(std::floor(p.y / cell_)),
-            static_cast<int>(std::floor(p.z / cell_))};
+  struct Item {
+    Vec3 pos;
+    std::uint32_t id;
+  };
+  int cell_index(double v) const { return static_cast<int>(std::floor(v * inv_)); }
+  // Distance from coordinate v to the slab of cell c along one axis.
+  double gap(double v, int c) const {
+    const double a = c * cell_, b = a + cell_;
+    return v < a ? a - v : (v > b ? v - b : 0.0);
   }
+  std::array<int, 3> cell_of(Vec3 p) const { return {cell_index(p.x), cell_index(p.y), cell_index(p.z)}; }
   std::size_t flat(const std::array<int, 3>& c) const {
     return (static_cast<std::size_t>(c[2] - lo_[2]) * n_[1] + (c[1] - lo_[1])) * n_[0] + (c[0] - lo_[0]);
   }
-  double cell_ = 1.0;
+  double cell_ = 1.0, inv_ = 1.0;
   std::array<int, 3> lo_{}, hi_{}, n_{1, 1, 1};
-  std::vector<std::uint32_t> start_, items_;
+  std::vector<std::uint32_t> start_, cells_;
+  std::vector<Item> items_;
 };
 
 // Bud directions around axis d: `count` buds at angle theta from d, starting
@@ -261,7 +337,7 @@ std::size_t remove_nodes(std::vector<Node>& nodes, Drop&& drop) {
     const std::int32_t p = nodes[i].parent;
     if (i > 0 && (map[static_cast<std::size_t>(p)] < 0 || drop(i))) continue;
     map[i] = static_cast<std::int32_t>(kept.size());
-    kept.push_back(nodes[i]);
+    kept.push_back(std::move(nodes[i]));  // drop(i) has already read it
     if (i > 0) kept.back().parent = map[static_cast<std::size_t>(p)];
   }
   const std::size_t removed = nodes.size() - kept.size();
@@ -422,23 +498,33 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     if (g.stems > 1) set_lateral_buds(top, g, s.rng, std::min(g.stems - 1, kSlots - 1), 30.0 * kDeg);
   }
 
-  std::vector<Vec3> bud_pos;
   std::vector<std::uint32_t> marker_ids;
-  std::vector<float> best_d2;
-  std::vector<std::uint64_t> best_bud;                  // plant << 32 | slot
-  std::vector<std::pair<std::size_t, Vec3>> new_nodes;  // plant, position
+  // Per marker: the closest perceiving bud so far, as one key (squared
+  // distance as float bits << 32 | bud number) so that the lowest key wins:
+  // the lower distance, then the lower (plant, node, slot). Reset by the
+  // winner after each cycle's tally, so no pass over all markers is needed.
+  constexpr std::uint64_t kNone = ~std::uint64_t{0};
+  std::vector<std::uint64_t> best;
+  std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
+  std::vector<std::pair<std::size_t, Vec3>> new_nodes;                    // plant, position
   PointGrid marker_grid;
 
   auto rebuild_marker_grid = [&]() {
     marker_ids.clear();
     for (std::size_t m = 0; m < markers.size(); ++m)
       if (alive[m]) marker_ids.push_back(static_cast<std::uint32_t>(m));
-    marker_grid.build(markers, marker_ids, 0.5 * max_perceive);
+    marker_grid.build(markers, marker_ids, kMarkerCell * max_perceive);
+    // Dead markers are dropped and the rest numbered in grid order: a bud's
+    // markers then lie close together in the per-marker arrays. Results do
+    // not depend on the numbering (marker directions are summed exactly).
+    marker_grid.renumber(markers);
+    alive.assign(markers.size(), 1);
+    best.assign(markers.size(), kNone);
   };
   auto occupy = [&](Vec3 p, double r) {
     const double r2 = r * r;
-    marker_grid.near(p, r, [&](std::uint32_t m) {
-      const Vec3 d = markers[m] - p;
+    marker_grid.near(p, r, [&](std::uint32_t m, Vec3 q) {
+      const Vec3 d = q - p;
       if (dot(d, d) < r2) alive[m] = 0;
     });
   };
@@ -476,6 +562,9 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           if (cycle == s.cut)
             for (const Node& n : s.nodes) occupy(n.pos, s.r_occupy);
         rebuild_marker_grid();
+        // New markers and new buds: every cached perception is stale.
+        for (PlantState& s : ps)
+          for (Node& n : s.nodes) n.scanned = false;
       }
     }
 
@@ -526,44 +615,82 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
 
     // Space colonisation: every marker goes to the closest bud that perceives
     // it (within its radius and cone); ties go to the lower (plant, slot).
-    best_d2.assign(markers.size(), std::numeric_limits<float>::infinity());
-    best_bud.assign(markers.size(), ~std::uint64_t{0});
+    // Each node keeps the markers its buds perceive (Node::seen).
+    {
+      std::uint64_t slots = 0;
+      for (std::size_t pi = 0; pi < ps.size(); ++pi) {
+        slot0[pi] = slots;
+        if (cycle >= ps[pi].start) slots += ps[pi].nodes.size() * kSlots;
+      }
+      if (slots > 0xffffffffu) throw std::length_error("grow_lot: too many buds in one lot");
+    }
     for (std::size_t pi = 0; pi < ps.size(); ++pi) {
       PlantState& s = ps[pi];
       if (cycle < s.start) continue;
       const double r2 = s.r_perceive * s.r_perceive;
+      // Lists of nodes are independent: made or filtered in parallel; the
+      // competition between buds below runs in node order.
+      auto prepare = [&](Node& nd) {
+        if (!nd.buds) {
+          if (!nd.seen.empty()) std::vector<Seen>().swap(nd.seen);  // buds do not come back (but at a cut)
+          nd.scanned = true;
+          return;
+        }
+        if (!nd.scanned) {
+          nd.scanned = true;
+          nd.seen.clear();
+          marker_grid.near(nd.pos, s.r_perceive, [&](std::uint32_t m, Vec3 q) {
+            const Vec3 d = q - nd.pos;
+            const double d2 = dot(d, d);
+            if (d2 >= r2) return;
+            const double limit = s.cos_perceive * std::sqrt(d2);
+            std::uint8_t mask = 0;
+            for (int slot = 0; slot < kSlots; ++slot)
+              if ((nd.buds >> slot & 1) && dot(d, nd.bud_dir[static_cast<std::size_t>(slot)]) >= limit)
+                mask |= static_cast<std::uint8_t>(1u << slot);
+            if (mask) nd.seen.push_back({m, static_cast<float>(d2), mask});
+          });
+        } else {
+          // Drop markers taken since, and those only dead buds perceived.
+          std::erase_if(nd.seen, [&](const Seen& e) { return !alive[e.marker] || !(e.slots & nd.buds); });
+        }
+      };
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.nodes.size(), 64), [&](const auto& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) prepare(s.nodes[i]);
+      });
       for (std::size_t i = 0; i < s.nodes.size(); ++i) {
         const Node& nd = s.nodes[i];
-        if (!nd.buds) continue;
-        int slots[kSlots], n_slots = 0;
-        for (int slot = 0; slot < kSlots; ++slot)
-          if (nd.buds >> slot & 1) slots[n_slots++] = slot;
-        const std::uint64_t id0 = (static_cast<std::uint64_t>(pi) << 32) | (i * kSlots);
-        marker_grid.near(nd.pos, s.r_perceive, [&](std::uint32_t m) {
-          if (!alive[m]) return;
-          const Vec3 d = markers[m] - nd.pos;
-          const double d2 = dot(d, d);
-          if (d2 >= r2) return;
-          const float f = static_cast<float>(d2);
-          if (f > best_d2[m]) return;
-          const double limit = s.cos_perceive * std::sqrt(d2);
-          for (int k = 0; k < n_slots; ++k) {
-            if (dot(d, nd.bud_dir[static_cast<std::size_t>(slots[k])]) < limit) continue;
-            const std::uint64_t id = id0 + static_cast<std::uint64_t>(slots[k]);
-            if (f < best_d2[m] || id < best_bud[m]) best_d2[m] = f, best_bud[m] = id;
-            break;  // lower slots first: the first that perceives it wins the tie
-          }
-        });
+        const std::uint64_t id0 = slot0[pi] + i * kSlots;
+        for (const Seen& e : nd.seen) {
+          // The lowest live slot that perceives it stands for the node.
+          const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) +
+                                    id0 + static_cast<std::uint64_t>(std::countr_zero<unsigned>(e.slots & nd.buds));
+          best[e.marker] = std::min(best[e.marker], key);
+        }
       }
       s.count.assign(s.nodes.size() * kSlots, 0);
-      s.dir_sum.assign(s.nodes.size() * kSlots, Vec3{});
+      s.dir_sum.assign(s.nodes.size() * kSlots, {0, 0, 0});
     }
-    for (std::uint32_t m : marker_ids) {
-      if (!alive[m] || best_bud[m] == ~std::uint64_t{0}) continue;
-      PlantState& s = ps[best_bud[m] >> 32];
-      const std::size_t slot = best_bud[m] & 0xffffffffu;
-      ++s.count[slot];
-      s.dir_sum[slot] = s.dir_sum[slot] + normalized(markers[m] - s.nodes[slot / kSlots].pos);
+    // Tally per bud; the winner resets the marker's entry for the next cycle.
+    for (std::size_t pi = 0; pi < ps.size(); ++pi) {
+      PlantState& s = ps[pi];
+      if (cycle < s.start) continue;
+      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+        const Node& nd = s.nodes[i];
+        const std::uint64_t id0 = slot0[pi] + i * kSlots;
+        for (const Seen& e : nd.seen) {
+          const unsigned k = static_cast<unsigned>(std::countr_zero<unsigned>(e.slots & nd.buds));
+          const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) + id0 + k;
+          if (best[e.marker] != key) continue;
+          best[e.marker] = kNone;
+          const std::size_t slot = i * kSlots + k;
+          ++s.count[slot];
+          const Vec3 u = normalized(markers[e.marker] - nd.pos);
+          std::array<std::int64_t, 3>& sum = s.dir_sum[slot];
+          sum[0] += std::llround(u.x * kDirScale), sum[1] += std::llround(u.y * kDirScale),
+              sum[2] += std::llround(u.z * kDirScale);
+        }
+      }
     }
 
     // Resource: Q = light where a bud has space, gathered basipetally and
@@ -605,7 +732,9 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           const double vb = (slot == 0 ? unit_m[i] : unit_l[i]) * bud_q(sid);
           const int shoot = std::min(static_cast<int>(std::floor(vb)), g.max_shoot_internodes);
           if (shoot < 1) continue;
-          const Vec3 marker_dir = normalized(s.dir_sum[sid]);
+          const auto& ds = s.dir_sum[sid];
+          const Vec3 marker_dir = normalized(Vec3{static_cast<double>(ds[0]), static_cast<double>(ds[1]),
+                                                  static_cast<double>(ds[2])});
           const Vec3 photo = grid.gradient(s.nodes[i].pos);
           Vec3 d = s.nodes[i].bud_dir[static_cast<std::size_t>(slot)];
           std::size_t cur = i;
@@ -627,7 +756,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
             nd.main = !first_lateral;
             nd.phi = first_lateral ? s.rng.uniform(0.0, 2.0 * kPi) : s.nodes[cur].phi + g.divergence_angle * kDeg;
             set_lateral_buds(nd, g, s.rng, g.buds_per_node, g.branch_angle * kDeg);
-            s.nodes.push_back(nd);
+            s.nodes.push_back(std::move(nd));
             new_nodes.emplace_back(pi, p);
             cur = s.nodes.size() - 1;
             ++made;
@@ -642,7 +771,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
       }
     }
     for (const auto& [pi, p] : new_nodes) occupy(p, ps[pi].r_occupy);
-    rebuild_marker_grid();  // drops the markers just taken
+    marker_grid.compact([&](std::uint32_t m) { return alive[m] != 0; });  // drops the markers just taken
   }
 
   // Skeletons with pipe-model radii (r^e = sum of the children's r^e).
