@@ -1,0 +1,433 @@
+// Candidate proximity, similarity and regularity groups (thesis 3.3).
+#include "gestalt/candidates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "core/error.h"
+
+namespace gf::gestalt {
+
+namespace {
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+// Angle between two directions, in [0, pi]; `unsigned_` folds a and -a together.
+double angle(const Vec3& a, const Vec3& b, bool unsigned_ = false) {
+  const double na = norm(a), nb = norm(b);
+  if (!(na > 0) || !(nb > 0)) return M_PI;
+  double c = dot(a, b) / (na * nb);
+  if (unsigned_) c = std::abs(c);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  // The smaller root survives: component ids do not depend on edge order.
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+std::vector<std::vector<std::uint32_t>> components(UnionFind& uf, std::size_t min_size) {
+  std::map<std::uint32_t, std::vector<std::uint32_t>> by_root;
+  for (std::uint32_t i = 0; i < uf.parent.size(); ++i) by_root[uf.find(i)].push_back(i);
+  std::vector<std::vector<std::uint32_t>> out;
+  for (auto& [root, members] : by_root)
+    if (members.size() >= min_size) out.push_back(std::move(members));
+  return out;
+}
+
+// ---- similarity (complete linkage) ---------------------------------------------
+
+// Up to `cap` members spread evenly over a sorted list.
+std::vector<std::uint32_t> spread(const std::vector<std::uint32_t>& v, std::size_t cap) {
+  if (v.size() <= cap) return v;
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < cap; ++i) out.push_back(v[i * v.size() / cap]);
+  return out;
+}
+
+std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<mesh::Descriptor>& d,
+                                                              const std::vector<ProximityEdge>& edges,
+                                                              const std::vector<bool>& usable,
+                                                              const CandidateOptions& o) {
+  const std::size_t n = d.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> links;
+  for (const ProximityEdge& e : edges) links.push_back({e.a, e.b});
+  if (o.similarity_k > 0) {
+    std::vector<Vec3> centroids;
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (usable[i]) centroids.push_back(d[i].centroid), ids.push_back(i);
+    const PointGrid grid(centroids);
+    for (std::size_t p = 0; p < ids.size(); ++p)
+      for (std::size_t q : grid.k_nearest(centroids[p], static_cast<std::size_t>(o.similarity_k), p))
+        links.push_back({std::min(ids[p], ids[q]), std::max(ids[p], ids[q])});
+  }
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
+
+  struct Link {
+    double s;
+    std::uint32_t a, b;
+  };
+  std::vector<Link> similar;
+  for (const auto& [a, b] : links) {
+    if (!usable[a] || !usable[b]) continue;
+    const double s = mesh::descriptor_similarity(d[a], d[b], o.weights);
+    if (s > o.t_s) similar.push_back({s, a, b});
+  }
+  std::sort(similar.begin(), similar.end(), [](const Link& x, const Link& y) {
+    return x.s != y.s ? x.s > y.s : x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+
+  UnionFind uf(n);
+  std::vector<std::vector<std::uint32_t>> members(n);
+  for (std::uint32_t i = 0; i < n; ++i) members[i] = {i};
+  for (const Link& l : similar) {
+    const std::uint32_t ra = uf.find(l.a), rb = uf.find(l.b);
+    if (ra == rb) continue;
+    bool all = true;
+    const std::vector<std::uint32_t> sa = spread(members[ra], 64), sb = spread(members[rb], 64);
+    for (std::size_t x = 0; x < sa.size() && all; ++x)
+      for (std::size_t y = 0; y < sb.size() && all; ++y)
+        all = mesh::descriptor_similarity(d[sa[x]], d[sb[y]], o.weights) > o.t_s;
+    if (!all) continue;
+    uf.unite(ra, rb);
+    const std::uint32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
+    members[keep].insert(members[keep].end(), members[gone].begin(), members[gone].end());
+    std::sort(members[keep].begin(), members[keep].end());
+    members[gone].clear();
+  }
+  return components(uf, static_cast<std::size_t>(std::max(2, o.min_size)));
+}
+
+// ---- regularity (eqs. 3.2, 3.3) -----------------------------------------------
+
+struct Regularity {
+  const std::vector<mesh::Descriptor>& d;
+  const CandidateOptions& o;
+
+  bool same_length(const Vec3& a, const Vec3& s) const { return std::abs(norm(a) - norm(s)) <= o.t_l * norm(s); }
+  bool parallel(const Vec3& a, const Vec3& s) const { return same_length(a, s) && angle(a, s, true) <= o.t_angle; }
+  bool step(const Vec3& a, const Vec3& s) const { return same_length(a, s) && angle(a, s) <= o.t_angle; }
+
+  // Translational regularity: the rotation between neighbours is the
+  // identity. An axis is compared only where PCA fixes it (distinct spreads).
+  bool same_frame(std::uint32_t p, std::uint32_t q) const {
+    const mesh::Descriptor &a = d[p], &b = d[q];
+    const double slack = 1.15;
+    if (a.sigma[0] > slack * a.sigma[1] && b.sigma[0] > slack * b.sigma[1] &&
+        angle(a.axes[0], b.axes[0], true) > o.t_angle)
+      return false;
+    if (a.sigma[1] > slack * a.sigma[2] && b.sigma[1] > slack * b.sigma[2] &&
+        angle(a.axes[2], b.axes[2], true) > o.t_angle)
+      return false;
+    return true;
+  }
+
+  // The most common offset (up to sign) among `offs`, skipping those within
+  // 30 degrees of `not_along` (if non-zero); returns the mean of its
+  // supporters, and their number in `support`.
+  Vec3 mode(const std::vector<Vec3>& offs, const Vec3& not_along, std::size_t& support) const {
+    const bool exclude = norm(not_along) > 0;
+    std::vector<std::size_t> pool;
+    for (std::size_t i = 0; i < offs.size(); ++i)
+      if (!exclude || angle(offs[i], not_along, true) > 0.5236) pool.push_back(i);
+    support = 0;
+    Vec3 best{0, 0, 0};
+    const std::size_t stride = std::max<std::size_t>(1, pool.size() / 500);
+    for (std::size_t c = 0; c < pool.size(); c += stride) {
+      const Vec3& s = offs[pool[c]];
+      std::size_t count = 0;
+      Vec3 sum{0, 0, 0};
+      for (std::size_t i : pool)
+        if (parallel(offs[i], s)) ++count, sum = add(sum, dot(offs[i], s) >= 0 ? offs[i] : scale(offs[i], -1));
+      if (count > support) support = count, best = scale(sum, 1.0 / static_cast<double>(count));
+    }
+    return best;
+  }
+
+  struct Member {
+    std::uint32_t id;
+    int i, j;
+    Vec3 c;
+  };
+
+  // Least-squares fit c = o + i u + j v over the members (v kept zero for a path).
+  static bool fit(const std::vector<Member>& m, bool two_d, Vec3& origin, Vec3& u, Vec3& v) {
+    const int dim = two_d ? 3 : 2;
+    double a[3][3] = {}, rhs[3][3] = {};
+    for (const Member& x : m) {
+      const double row[3] = {1.0, static_cast<double>(x.i), static_cast<double>(x.j)};
+      for (int r = 0; r < dim; ++r) {
+        for (int s = 0; s < dim; ++s) a[r][s] += row[r] * row[s];
+        for (int k = 0; k < 3; ++k) rhs[r][k] += row[r] * x.c[k];
+      }
+    }
+    // Gaussian elimination with partial pivoting on the small normal system.
+    for (int col = 0; col < dim; ++col) {
+      int piv = col;
+      for (int r = col + 1; r < dim; ++r)
+        if (std::abs(a[r][col]) > std::abs(a[piv][col])) piv = r;
+      if (std::abs(a[piv][col]) < 1e-9) return false;
+      std::swap(a[piv], a[col]);
+      std::swap(rhs[piv], rhs[col]);
+      for (int r = 0; r < dim; ++r) {
+        if (r == col) continue;
+        const double f = a[r][col] / a[col][col];
+        for (int s = 0; s < dim; ++s) a[r][s] -= f * a[col][s];
+        for (int k = 0; k < 3; ++k) rhs[r][k] -= f * rhs[col][k];
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      origin[k] = rhs[0][k] / a[0][0];
+      u[k] = rhs[1][k] / a[1][1];
+      v[k] = two_d ? rhs[2][k] / a[2][2] : 0;
+    }
+    return true;
+  }
+
+  void run(const std::vector<std::uint32_t>& group, std::vector<CandidateGroup>& out) const {
+    const std::size_t min_regular = static_cast<std::size_t>(std::max(3, o.min_size));
+    std::vector<std::uint32_t> remaining = group;
+    while (remaining.size() >= min_regular) {
+      std::vector<Vec3> c;
+      for (std::uint32_t id : remaining) c.push_back(d[id].centroid);
+      const PointGrid grid(c);
+      std::vector<Vec3> offs;
+      for (std::size_t p = 0; p < c.size(); ++p)
+        for (std::size_t q : grid.k_nearest(c[p], 6, p)) offs.push_back(sub(c[q], c[p]));
+      std::size_t support_u = 0, support_v = 0;
+      const Vec3 u = mode(offs, {0, 0, 0}, support_u);
+      if (support_u < 2 || !(norm(u) > 0)) break;
+      Vec3 v = mode(offs, u, support_v);
+      const bool has_v = support_v >= 2 && norm(v) > 0;
+      if (!has_v) v = {0, 0, 0};
+
+      // Components of the lattice relation, grown from the lowest free id.
+      std::vector<int> comp(c.size(), -1);
+      std::vector<std::vector<Member>> comps;
+      for (std::size_t seed = 0; seed < c.size(); ++seed) {
+        if (comp[seed] >= 0) continue;
+        const int id = static_cast<int>(comps.size());
+        std::map<std::pair<int, int>, std::size_t> cells{{{0, 0}, seed}};
+        std::vector<std::size_t> queue{seed};
+        std::vector<Member> members{{remaining[seed], 0, 0, c[seed]}};
+        comp[seed] = id;
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+          const std::size_t p = queue[head];
+          const Member mp = members[head];
+          const std::pair<Vec3, std::pair<int, int>> steps[4] = {
+              {u, {1, 0}}, {scale(u, -1), {-1, 0}}, {v, {0, 1}}, {scale(v, -1), {0, -1}}};
+          for (int s = 0; s < (has_v ? 4 : 2); ++s) {
+            std::size_t q = 0;
+            grid.nearest(add(c[p], steps[s].first), 0, &q);
+            const std::pair<int, int> cell{mp.i + steps[s].second.first, mp.j + steps[s].second.second};
+            if (q == p || comp[q] >= 0 || cells.count(cell) || !step(sub(c[q], c[p]), steps[s].first) ||
+                !same_frame(remaining[p], remaining[q]))
+              continue;
+            comp[q] = id;
+            cells[cell] = q;
+            queue.push_back(q);
+            members.push_back({remaining[q], cell.first, cell.second, c[q]});
+          }
+        }
+        comps.push_back(std::move(members));
+      }
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < comps.size(); ++k)
+        if (comps[k].size() > comps[best].size()) best = k;  // ties: the one with the lower first id
+      std::vector<Member> m = std::move(comps[best]);
+      if (m.size() < min_regular) break;
+      emit(m, has_v, remaining, out);
+      std::vector<std::uint32_t> taken;
+      for (const Member& x : m) taken.push_back(x.id);
+      std::sort(taken.begin(), taken.end());
+      std::vector<std::uint32_t> rest;
+      std::set_difference(remaining.begin(), remaining.end(), taken.begin(), taken.end(), std::back_inserter(rest));
+      remaining = std::move(rest);
+    }
+  }
+
+  // Refits the lattice, takes in free lattice points, normalises the
+  // orientation and appends the group if eq. 3.2 holds. `m` receives the
+  // final members (so the caller removes them all).
+  void emit(std::vector<Member>& m, bool has_v, const std::vector<std::uint32_t>& remaining,
+            std::vector<CandidateGroup>& out) const {
+    bool two_d = false;
+    if (has_v)
+      for (const Member& x : m) two_d = two_d || x.j != m[0].j;
+    Vec3 origin{}, u{}, v{};
+    if (!fit(m, two_d, origin, u, v)) return;
+    auto range = [&](int& imin, int& imax, int& jmin, int& jmax) {
+      imin = jmin = 1 << 30, imax = jmax = -(1 << 30);
+      for (const Member& x : m)
+        imin = std::min(imin, x.i), imax = std::max(imax, x.i), jmin = std::min(jmin, x.j), jmax = std::max(jmax, x.j);
+    };
+    int imin, imax, jmin, jmax;
+    range(imin, imax, jmin, jmax);
+
+    // Free lattice points inside the grid: elements the path search could not
+    // reach across a hole.
+    std::map<std::pair<int, int>, bool> used;
+    std::vector<std::uint32_t> in;
+    for (const Member& x : m) used[{x.i, x.j}] = true, in.push_back(x.id);
+    std::sort(in.begin(), in.end());
+    const double uu = dot(u, u), uv = dot(u, v), vv = dot(v, v), det = uu * vv - uv * uv;
+    const double tol = o.t_l * (two_d ? std::min(norm(u), norm(v)) : norm(u));
+    for (std::uint32_t id : remaining) {
+      if (std::binary_search(in.begin(), in.end(), id) || !same_frame(id, m[0].id)) continue;
+      const Vec3 r = sub(d[id].centroid, origin);
+      double a = dot(r, u) / uu, b = 0;
+      if (two_d) {
+        if (!(std::abs(det) > 0)) break;
+        a = (vv * dot(r, u) - uv * dot(r, v)) / det;
+        b = (uu * dot(r, v) - uv * dot(r, u)) / det;
+      }
+      const int i = static_cast<int>(std::lround(a)), j = two_d ? static_cast<int>(std::lround(b)) : m[0].j;
+      if (i < imin || i > imax || j < jmin || j > jmax || used.count({i, j})) continue;
+      if (norm(sub(r, add(scale(u, i), scale(v, j)))) > tol) continue;
+      used[{i, j}] = true;
+      m.push_back({id, i, j, d[id].centroid});
+    }
+
+    // Orientation: u the more horizontal basis vector, v pointing up.
+    if (two_d && std::abs(u[2]) / norm(u) > std::abs(v[2]) / norm(v)) {
+      std::swap(u, v);
+      for (Member& x : m) std::swap(x.i, x.j);
+    }
+    auto dominant_positive = [](const Vec3& w) {
+      int k = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(w[a]) > std::abs(w[k]) + 1e-12) k = a;
+      return w[k] >= 0;
+    };
+    if (!dominant_positive(u)) {
+      u = scale(u, -1);
+      for (Member& x : m) x.i = -x.i;
+    }
+    if (two_d && (std::abs(v[2]) > 1e-9 * norm(v) ? v[2] < 0 : !dominant_positive(v))) {
+      v = scale(v, -1);
+      for (Member& x : m) x.j = -x.j;
+    }
+    range(imin, imax, jmin, jmax);
+
+    // eq. 3.2 on the neighbour edges of each family.
+    std::map<std::pair<int, int>, Vec3> at;
+    for (const Member& x : m) at[{x.i, x.j}] = x.c;
+    auto regular = [&](int di, int dj, double& mean) {
+      std::vector<double> len;
+      for (const auto& [cell, p] : at) {
+        auto q = at.find({cell.first + di, cell.second + dj});
+        if (q != at.end()) len.push_back(norm(sub(q->second, p)));
+      }
+      if (len.empty()) return false;
+      mean = std::accumulate(len.begin(), len.end(), 0.0) / static_cast<double>(len.size());
+      double dev = 0;
+      for (double l : len) dev += std::abs(l - mean);
+      return dev / static_cast<double>(len.size()) < o.t_l * mean;
+    };
+    double spacing = 0, spacing_v = 0;
+    if (!regular(1, 0, spacing) || (two_d && !regular(0, 1, spacing_v))) return;
+
+    CandidateGroup g;
+    g.type = GroupType::regularity;
+    std::sort(m.begin(), m.end(), [](const Member& a, const Member& b) { return a.j != b.j ? a.j < b.j : a.i < b.i; });
+    for (const Member& x : m) g.order.push_back(x.id), g.elements.push_back(x.id);
+    std::sort(g.elements.begin(), g.elements.end());
+    g.spacing = spacing;
+    g.step_u = u;
+    g.step_v = two_d ? v : Vec3{0, 0, 0};
+    if (two_d) {
+      g.rows = jmax - jmin + 1, g.columns = imax - imin + 1;
+    } else if (std::abs(u[2]) > 0.7 * norm(u)) {
+      g.rows = imax - imin + 1, g.columns = 1;
+    } else {
+      g.rows = 1, g.columns = imax - imin + 1;
+    }
+    out.push_back(std::move(g));
+  }
+};
+
+}  // namespace
+
+const char* group_type_name(GroupType t) {
+  switch (t) {
+    case GroupType::proximity: return "proximity";
+    case GroupType::similarity: return "similarity";
+    case GroupType::regularity: return "regularity";
+  }
+  return "?";
+}
+
+double proximity_threshold(const std::vector<mesh::Descriptor>& descriptors, const CandidateOptions& options) {
+  if (options.t_p > 0) return options.t_p;
+  if (descriptors.empty()) return 0;
+  Vec3 lo = descriptors[0].aabb_min, hi = descriptors[0].aabb_max;
+  for (const mesh::Descriptor& d : descriptors)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], d.aabb_min[k]), hi[k] = std::max(hi[k], d.aabb_max[k]);
+  return options.t_p_relative * norm(sub(hi, lo));
+}
+
+std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std::vector<mesh::Descriptor>& descriptors,
+                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options) {
+  const std::size_t n = model.elements.size();
+  if (descriptors.size() != n)
+    throw InputError("candidate_groups", std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) +
+                                             " elements");
+  for (const ProximityEdge& e : edges)
+    if (e.a >= n || e.b >= n)
+      throw InputError("candidate_groups", "edge " + std::to_string(e.a) + "-" + std::to_string(e.b) +
+                                               " names an element that does not exist");
+  std::vector<CandidateGroup> out;
+  const std::size_t min_size = static_cast<std::size_t>(std::max(2, options.min_size));
+
+  // Proximity groups: components of G below t_p.
+  const double t_p = proximity_threshold(descriptors, options);
+  UnionFind near(n);
+  for (const ProximityEdge& e : edges)
+    if (e.weight < t_p) near.unite(e.a, e.b);
+  auto group = [](GroupType t, std::vector<std::uint32_t> members) {
+    CandidateGroup g;
+    g.type = t;
+    g.elements = std::move(members);
+    return g;
+  };
+  for (auto& members : components(near, min_size)) out.push_back(group(GroupType::proximity, std::move(members)));
+
+  // Similarity groups, and regularity inside each.
+  std::vector<bool> usable(n);
+  for (std::size_t i = 0; i < n; ++i) usable[i] = !model.elements[i].positions.empty();
+  const auto similar = similarity_components(descriptors, edges, usable, options);
+  const Regularity regularity{descriptors, options};
+  for (const auto& members : similar) {
+    out.push_back(group(GroupType::similarity, members));
+    regularity.run(members, out);
+  }
+
+  std::sort(out.begin(), out.end(), [](const CandidateGroup& a, const CandidateGroup& b) {
+    if (a.type != b.type) return a.type < b.type;
+    if (a.elements.front() != b.elements.front()) return a.elements.front() < b.elements.front();
+    if (a.elements.size() != b.elements.size()) return a.elements.size() > b.elements.size();
+    return a.elements < b.elements;
+  });
+  return out;
+}
+
+}  // namespace gf::gestalt

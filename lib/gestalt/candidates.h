@@ -1,0 +1,71 @@
+// Candidate Gestalt groups of gestalt-group (thesis 3.3): proximity,
+// similarity and regularity groups found on the proximity graph G
+// (gestalt/proximity.h). Candidates overlap; the graph cut picks among them.
+//
+// - proximity: connected components of G over edges with weight < t_p.
+// - similarity: elements linked by G edges or by their `similarity_k` nearest
+//   centroids, merged by complete linkage: two components join only if every
+//   pair across them (up to 64 x 64 spread members for very large ones) has
+//   descriptor_similarity > t_s ("a similarity between all their elements that
+//   is larger than ts"), so chains window ~ big window ~ wall never form.
+// - regularity: inside each similarity group, a lattice o + i u + j v of the
+//   centroids (eqs. 3.2, 3.3): u and v are the most common neighbour offsets
+//   (v not parallel to u), elements are joined along +-u, +-v when the offset's
+//   length is within t_l |u| and its direction within t_angle, and their PCA
+//   frames agree (translational regularity: the rotation between consecutive
+//   elements is the identity; an axis is checked only where PCA defines it).
+//   o, u, v are then refit by least squares and further members of the
+//   similarity group that lie within t_l min(|u|,|v|) of a free lattice point
+//   inside the grid are taken in. A 2D lattice is ONE group (rows x columns of
+//   its bounding lattice, holes allowed); a 1D one is a path. Repeats on the
+//   rest of the similarity group (another facade) until nothing regular is
+//   left. Regularity groups have at least max(3, min_size) elements.
+//
+// Output is sorted by type (proximity, similarity, regularity), then by the
+// smallest element id, then by size (larger first). `elements` is sorted;
+// `order` (regularity) is row-major: rows bottom to top (along v), columns
+// along u. Deterministic. Bad input (descriptor count, edge ids out of range)
+// throws InputError.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gestalt/proximity.h"
+#include "mesh/descriptors.h"
+#include "mesh/model.h"
+
+namespace gf::gestalt {
+
+enum class GroupType { proximity, similarity, regularity };
+
+struct CandidateGroup {
+  GroupType type = GroupType::proximity;
+  std::vector<std::uint32_t> elements;  // sorted ids
+  // Regularity only:
+  std::vector<std::uint32_t> order;  // row-major lattice order (paths: along the path)
+  double spacing = 0;                // mean centroid distance between neighbours along u, metres
+  int rows = 0, columns = 0;         // bounding lattice; a path is 1 x n (n x 1 if mostly vertical)
+  Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};  // lattice basis (metres); step_v zero for a path
+};
+
+struct CandidateOptions {
+  double t_p = 0;               // proximity threshold, metres; <= 0: t_p_relative x model box diagonal
+  double t_p_relative = 0.03;   // used when t_p <= 0
+  double t_s = 0.85;            // similarity threshold on mesh::descriptor_similarity, in [0, 1]
+  double t_l = 0.15;            // spacing tolerance, relative to the mean spacing (eq. 3.2)
+  double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance
+  int min_size = 2;             // smallest proximity/similarity group
+  int similarity_k = 8;         // nearest centroids linked for similarity besides G's edges
+  mesh::SimilarityWeights weights{};
+};
+
+// The t_p actually used for `model` (resolves the relative default).
+double proximity_threshold(const std::vector<mesh::Descriptor>& descriptors, const CandidateOptions& options);
+
+std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std::vector<mesh::Descriptor>& descriptors,
+                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options);
+
+const char* group_type_name(GroupType t);  // "proximity", "similarity", "regularity"
+
+}  // namespace gf::gestalt
