@@ -29,6 +29,16 @@ double angle(const Vec3& a, const Vec3& b, bool unsigned_ = false) {
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
+// angle(a, b, unsigned_) <= limit, without the arc cosine (a hot test):
+// the cosine of the angle against the cosine of the limit.
+bool within_angle(const Vec3& a, const Vec3& b, double limit, bool unsigned_ = false) {
+  const double na = norm(a), nb = norm(b);
+  if (!(na > 0) || !(nb > 0)) return false;
+  double c = dot(a, b) / (na * nb);
+  if (unsigned_) c = std::abs(c);
+  return std::clamp(c, -1.0, 1.0) >= std::cos(limit);
+}
+
 struct UnionFind {
   std::vector<std::uint32_t> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
@@ -110,9 +120,12 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
     if (!all) continue;
     uf.unite(ra, rb);
     const std::uint32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
+    // Both lists are sorted: merge them in linear time.
+    const auto middle = static_cast<std::ptrdiff_t>(members[keep].size());
     members[keep].insert(members[keep].end(), members[gone].begin(), members[gone].end());
-    std::sort(members[keep].begin(), members[keep].end());
+    std::inplace_merge(members[keep].begin(), members[keep].begin() + middle, members[keep].end());
     members[gone].clear();
+    members[gone].shrink_to_fit();
   }
   return components(uf, static_cast<std::size_t>(std::max(2, o.min_size)));
 }
@@ -124,8 +137,8 @@ struct Regularity {
   const CandidateOptions& o;
 
   bool same_length(const Vec3& a, const Vec3& s) const { return std::abs(norm(a) - norm(s)) <= o.t_l * norm(s); }
-  bool parallel(const Vec3& a, const Vec3& s) const { return same_length(a, s) && angle(a, s, true) <= o.t_angle; }
-  bool step(const Vec3& a, const Vec3& s) const { return same_length(a, s) && angle(a, s) <= o.t_angle; }
+  bool parallel(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_angle(a, s, o.t_angle, true); }
+  bool step(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_angle(a, s, o.t_angle); }
 
   // Translational regularity: the rotation between neighbours is the
   // identity. An axis is compared only where PCA fixes it (distinct spreads).
@@ -148,7 +161,7 @@ struct Regularity {
     const bool exclude = norm(not_along) > 0;
     std::vector<std::size_t> pool;
     for (std::size_t i = 0; i < offs.size(); ++i)
-      if (!exclude || angle(offs[i], not_along, true) > 0.5236) pool.push_back(i);
+      if (!exclude || !within_angle(offs[i], not_along, 0.5236, true)) pool.push_back(i);
     support = 0;
     Vec3 best{0, 0, 0};
     const std::size_t stride = std::max<std::size_t>(1, pool.size() / 500);

@@ -1,0 +1,91 @@
+// Visibility terms of the grouping energy (thesis 3.4, eq. 3.4-3.7), by ray
+// casting with Embree.
+//
+//   element visibility A(p)   eq. 3.7: the share of rays from points on
+//                             element p's surface, over the sphere of
+//                             directions, that leave the scene without
+//                             hitting another element (elements of p's own
+//                             group do not block).
+//   group dominance tau(g)    eq. 3.4-3.6, averaged over view directions D
+//                             (Poisson-disk on the sphere): per direction an
+//                             orthographic ID buffer; rho = projected area of
+//                             the group / sum of its elements' projected
+//                             areas (self-occlusion), sigma = visible
+//                             projected area of the group with the rest of
+//                             the scene present / its area alone (occlusion
+//                             by others), tau = rho * sigma.
+// Deterministic: directions and sample points come from the seed; results do
+// not depend on the thread count. Metres, z up.
+//
+// Bad input: a group_of of the wrong size, or a group naming an element that
+// does not exist, throws InputError. An element without triangles blocks
+// nothing and has A = 1; an empty group, or one that covers no pixel from
+// any direction, has tau-bar = 0. No elements: empty results.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/progress.h"
+#include "mesh/model.h"
+
+namespace gf::gestalt {
+
+struct VisibilityOptions {
+  int views = 64;              // view directions for group dominance (Poisson-disk on the sphere, see
+                               // view_directions)
+  int resolution = 256;        // ID-buffer side, pixels
+  int rays_per_element = 256;  // rays for element visibility
+  std::uint64_t seed = 1;
+  // A camera for view-dependent values (3.7.3): when set, only this
+  // direction (from the camera towards the model) is used.
+  bool has_camera = false;
+  double camera_direction[3] = {0.0, 0.0, -1.0};
+};
+
+// A(p) for every element; `group_of[p]` names p's group (elements of one
+// group do not occlude each other); -1 = p is alone.
+std::vector<double> element_visibility(const mesh::Model& model, const std::vector<std::int32_t>& group_of,
+                                       const VisibilityOptions& options, Progress& progress);
+
+// tau-bar(g) for every group (lists of element ids).
+std::vector<double> group_dominance(const mesh::Model& model, const std::vector<std::vector<std::uint32_t>>& groups,
+                                    const VisibilityOptions& options, Progress& progress);
+
+// The view directions group_dominance uses (unit vectors, rays travel along
+// them): with has_camera the normalised camera direction alone; otherwise
+// `views` points by dart throwing on the sphere with minimum geodesic
+// distance sqrt(4 pi / views) / 1.5 (shrunk by 10% whenever 200 darts in a
+// row fail), from the seed.
+std::vector<mesh::Vec3> view_directions(const VisibilityOptions& options);
+
+namespace detail {
+
+// The model's elements in one Embree scene, geometry id = element id
+// (lib/adapters/embree_visibility.cpp, the only file that includes Embree
+// for this). Thread safe after construction.
+class ElementScene {
+ public:
+  explicit ElementScene(const mesh::Model& model);
+  ~ElementScene();
+  ElementScene(const ElementScene&) = delete;
+  ElementScene& operator=(const ElementScene&) = delete;
+
+  // True when the ray origin + t direction, t > 0, meets an element that is
+  // not `self` and not in `self`'s group (group_of[self] >= 0).
+  bool blocked(const mesh::Vec3& origin, const mesh::Vec3& direction, std::uint32_t self,
+               const std::vector<std::int32_t>& group_of) const;
+
+  // Every element the ray meets (each once, unordered) into `hits`; returns
+  // the nearest one, or -1 when it meets none.
+  std::int64_t all_hits(const mesh::Vec3& origin, const mesh::Vec3& direction, std::vector<std::uint32_t>& hits) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace detail
+
+}  // namespace gf::gestalt
