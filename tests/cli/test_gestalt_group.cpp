@@ -1,0 +1,158 @@
+// gestalt-group end to end: a synthetic facade written here, a real LoD3
+// building from ../shared (skipped without it), broken inputs.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_util.h"
+
+namespace {
+
+using cli::Json;
+
+// Outward quads of a box, vertex k at lo + size * (k&1, k>>1&1, k>>2&1).
+constexpr int box_quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+
+void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
+             double sy, double sz) {
+  out << "g " << name << "\n";
+  for (int k = 0; k < 8; ++k)
+    out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
+  for (const auto& q : box_quads)
+    out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
+  base += 8;
+}
+
+// A 12 x 10 m wall with a 5 x 4 grid of 1 x 1.2 m windows standing 5 cm proud of it.
+std::string facade_obj() {
+  std::ostringstream out;
+  int base = 1;
+  obj_box(out, base, "wall", 0, 0, 0, 12, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c)
+      obj_box(out, base, "window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r,
+              1.0, 0.1, 1.2);
+  return out.str();
+}
+
+void check_required(const Json& j, const std::vector<std::string>& keys, const std::string& where) {
+  ASSERT_TRUE(j.is_object()) << where;
+  for (const auto& k : keys) EXPECT_TRUE(j.contains(k)) << where << " lacks " << k;
+}
+
+// The output against the schema's `required` lists (by hand, no schema library).
+void check_schema(const Json& out) {
+  const Json schema = cli::read_json(cli::config_dir() + "/gestalt-groups.schema.json");
+  check_required(out, schema["required"], "output");
+  const Json& props = schema["properties"];
+  for (const auto& e : out["elements"]) check_required(e, props["elements"]["items"]["required"], "element");
+  for (const char* key : {"groups", "candidates"})
+    for (const auto& g : out[key]) check_required(g, schema["$defs"]["group"]["required"], key);
+  check_required(out["parameters"], props["parameters"]["required"], "parameters");
+  check_required(out["parameters"]["energy"], props["parameters"]["properties"]["energy"]["required"], "energy");
+  check_required(out["generator"], props["generator"]["required"], "generator");
+  EXPECT_EQ(out["generator"]["tool"], "gestalt-group");
+}
+
+}  // namespace
+
+TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--preview",
+                                                 tmp.file("g.png"), "--views", "16", "--rays", "64"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("g.png")));
+  const Json out = cli::read_json(tmp.file("g.json"));
+  check_schema(out);
+  ASSERT_EQ(out["elements"].size(), 21u);
+  std::set<std::uint32_t> windows;
+  for (const auto& e : out["elements"])
+    if (e["name"].get<std::string>().rfind("window", 0) == 0) windows.insert(e["id"].get<std::uint32_t>());
+  ASSERT_EQ(windows.size(), 20u);
+  int found = 0;
+  for (const auto& g : out["groups"]) {
+    const auto ids = g["elements"].get<std::vector<std::uint32_t>>();
+    EXPECT_FALSE(std::binary_search(ids.begin(), ids.end(), 0u)) << "the wall is in group " << g["id"];
+    if (std::set<std::uint32_t>(ids.begin(), ids.end()) == windows) {
+      ++found;
+      EXPECT_EQ(g["type"], "regularity");
+      EXPECT_EQ(g["rows"].get<int>() * g["columns"].get<int>(), 20);
+      EXPECT_EQ(g["order"].size(), 20u);
+    }
+  }
+  EXPECT_EQ(found, 1) << cli::read_text(tmp.file("g.json"));
+  EXPECT_EQ(out["elements"][0]["group"], -1);
+}
+
+TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
+  const std::string model = cli::shared_data("meshes/ingolstadt-lod3/4018257.obj");
+  const std::string labels = cli::shared_data("meshes/ingolstadt-lod3/4018257.labels.csv");
+  if (!std::filesystem::exists(model) || !std::filesystem::exists(labels)) GTEST_SKIP() << "no shared data";
+  std::map<std::string, std::string> label_of;  // OBJ group name -> label
+  {
+    std::ifstream in(labels);
+    std::string line;
+    std::getline(in, line);  // group,label,...
+    while (std::getline(in, line)) {
+      const auto a = line.find(','), b = line.find(',', a + 1);
+      label_of[line.substr(0, a)] = line.substr(a + 1, b - a - 1);
+    }
+  }
+  cli::TempDir tmp;
+  const auto r1 = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("a.json")}, tmp);
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const auto r2 = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("b.json")}, tmp);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("a.json"))),
+            cli::without_generator_line(cli::read_text(tmp.file("b.json"))));
+  const Json out = cli::read_json(tmp.file("a.json"));
+  check_schema(out);
+  std::vector<std::string> label;
+  for (const auto& e : out["elements"]) label.push_back(label_of.at(e["name"].get<std::string>()));
+  int window_groups = 0, grouped_windows = 0;
+  for (const auto& g : out["groups"]) {
+    std::map<std::string, int> count;
+    for (auto id : g["elements"].get<std::vector<std::size_t>>()) ++count[label.at(id)];
+    if (!count.count("Window")) continue;
+    ++window_groups;
+    grouped_windows += count["Window"];
+    // A door is tolerated only where the similarity stage itself put it among windows.
+    if (count.count("Door")) {
+      EXPECT_EQ(g["type"], "similarity") << g.dump();
+    }
+    for (const auto& [l, n] : count) EXPECT_TRUE(l == "Window" || l == "Door") << l << " x" << n << " in " << g.dump();
+  }
+  EXPECT_GE(window_groups, 1);
+  EXPECT_GE(grouped_windows, 80);  // of 99
+  std::printf("ingolstadt 4018257: %zu final groups, %d with windows, %d windows grouped\n", out["groups"].size(),
+              window_groups, grouped_windows);
+}
+
+TEST(GestaltGroup, BadInputsExitOneWithoutOutput) {
+  cli::TempDir tmp;
+  std::ostringstream one;
+  int base = 1;
+  obj_box(one, base, "only", 0, 0, 0, 1, 1, 1);
+  cli::write_text(tmp.file("single.obj"), one.str());
+  cli::write_text(tmp.file("empty.obj"), "# nothing\n");
+  cli::write_text(tmp.file("nan.obj"), "g a\nv 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\ng b\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n");
+  for (const std::string name : {"missing.obj", "empty.obj", "single.obj", "nan.obj"}) {
+    const std::string out = tmp.file(name + ".json");
+    const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file(name), "-o", out}, tmp);
+    EXPECT_EQ(r.code, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("gestalt-group: error:"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << name;
+  }
+}
+
+TEST(GestaltGroup, HelpExitsZero) {
+  cli::TempDir tmp;
+  const auto r = cli::run_tool("gestalt-group", {"--help"}, tmp);
+  EXPECT_EQ(r.code, 0);
+  for (const char* flag : {"--preview", "--elements", "--up", "--views", "--k", "--t-p", "--t-s", "--seed", "--no-visibility"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+}
