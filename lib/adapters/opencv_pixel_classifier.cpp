@@ -403,18 +403,8 @@ CoverageResult classify(const CoverageModel& model, const Raster& raster, const 
   r.mask.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     r.mask[i] = (b.valid.empty() || b.valid[i]) && r.index[i] > r.threshold ? 255 : 0;
-  open_close(r.mask, w, h, options.open_radius, options.close_radius);
-  remove_small_regions(r.mask, w, h, options.min_region_area);
-  std::size_t on = 0, count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!b.valid.empty() && !b.valid[i]) {
-      r.mask[i] = 0;
-      continue;
-    }
-    ++count;
-    on += r.mask[i] != 0;
-  }
-  r.vegetation_fraction = count ? static_cast<double>(on) / count : 0.0;
+  r.vegetation_fraction =
+      finish_mask(r.mask, w, h, b.valid, options.open_radius, options.close_radius, options.min_region_area);
   return r;
 }
 

@@ -109,19 +109,25 @@ CoverageResult coverage_map(const Raster& raster, const CoverageOptions& options
   r.mask.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     r.mask[i] = (valid.empty() || valid[i]) && (dark.empty() || dark[i]) && r.index[i] > r.threshold ? 255 : 0;
-  open_close(r.mask, r.width, r.height, options.open_radius, options.close_radius);
-  remove_small_regions(r.mask, r.width, r.height, options.min_region_area);
+  r.vegetation_fraction =
+      finish_mask(r.mask, r.width, r.height, valid, options.open_radius, options.close_radius, options.min_region_area);
+  return r;
+}
+
+double finish_mask(std::vector<std::uint8_t>& mask, int width, int height, const std::vector<std::uint8_t>& valid,
+                   int open_radius, int close_radius, int min_region_area) {
+  open_close(mask, width, height, open_radius, close_radius);
+  remove_small_regions(mask, width, height, min_region_area);
   std::size_t on = 0, count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < mask.size(); ++i) {
     if (!valid.empty() && !valid[i]) {
-      r.mask[i] = 0;
+      mask[i] = 0;
       continue;
     }
     ++count;
-    on += r.mask[i] != 0;
+    on += mask[i] != 0;
   }
-  r.vegetation_fraction = count ? static_cast<double>(on) / count : 0.0;
-  return r;
+  return count ? static_cast<double>(on) / count : 0.0;
 }
 
 MaskScore score_mask(const std::vector<std::uint8_t>& predicted, const std::vector<std::uint8_t>& truth) {

@@ -63,6 +63,12 @@ BandLayout resolve_bands(const Raster& raster, BandLayout bands);
 // upper class. For a constant image, returns that value.
 double otsu_threshold(const std::vector<float>& values, const std::vector<std::uint8_t>& valid = {});
 
+// The clean-up every method shares after thresholding: opening and closing,
+// small-region removal, no-data pixels cleared; returns the vegetation
+// fraction of the valid pixels (`valid` may be empty = all valid).
+double finish_mask(std::vector<std::uint8_t>& mask, int width, int height, const std::vector<std::uint8_t>& valid,
+                   int open_radius, int close_radius, int min_region_area);
+
 // The range a guarded automatic threshold is clamped to, per index.
 std::pair<double, double> plausible_threshold_range(VegetationIndex index);
 
