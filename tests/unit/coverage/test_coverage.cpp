@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -31,16 +33,8 @@ fs::path shared_imagery() {
   const fs::path data_dir = shared_imagery() / (sub);                                     \
   if (!fs::is_directory(data_dir)) GTEST_SKIP() << "shared data not found: " << data_dir
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gf_coverage_" + name);
-  fs::create_directories(d);
-  return d;
-}
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
+using gf_test::temp_dir;
+using gf_test::write_bytes;
 
 Raster rgb_raster(int w, int h, float r, float g, float b) {
   Raster im;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,16 +25,8 @@ const fs::path kSource = fs::path(__FILE__).parent_path();
 const fs::path kConfigs = kSource / "../../../configs";
 const fs::path kShared = kSource / "../../../../shared/data/imagery";
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gf_pixel_" + name);
-  fs::create_directories(d);
-  return d;
-}
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
+using gf_test::temp_dir;
+using gf_test::write_bytes;
 
 // A scene of grey "pavement" with smooth green "lawn" blocks and rough
 // dark-green "crowns"; truth = lawn and crowns.
