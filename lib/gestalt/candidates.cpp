@@ -29,14 +29,14 @@ double angle(const Vec3& a, const Vec3& b, bool unsigned_ = false) {
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
-// angle(a, b, unsigned_) <= limit, without the arc cosine (a hot test):
-// the cosine of the angle against the cosine of the limit.
-bool within_angle(const Vec3& a, const Vec3& b, double limit, bool unsigned_ = false) {
+// angle(a, b, unsigned_) <= acos(cos_limit), without the arc cosine (a hot
+// test): the cosine of the angle against the cosine of the limit.
+bool within_cosine(const Vec3& a, const Vec3& b, double cos_limit, bool unsigned_ = false) {
   const double na = norm(a), nb = norm(b);
   if (!(na > 0) || !(nb > 0)) return false;
   double c = dot(a, b) / (na * nb);
   if (unsigned_) c = std::abs(c);
-  return std::clamp(c, -1.0, 1.0) >= std::cos(limit);
+  return std::clamp(c, -1.0, 1.0) >= cos_limit;
 }
 
 struct UnionFind {
@@ -135,10 +135,11 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
 struct Regularity {
   const std::vector<mesh::Descriptor>& d;
   const CandidateOptions& o;
+  double cos_t = std::cos(o.t_angle);
 
   bool same_length(const Vec3& a, const Vec3& s) const { return std::abs(norm(a) - norm(s)) <= o.t_l * norm(s); }
-  bool parallel(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_angle(a, s, o.t_angle, true); }
-  bool step(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_angle(a, s, o.t_angle); }
+  bool parallel(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_cosine(a, s, cos_t, true); }
+  bool step(const Vec3& a, const Vec3& s) const { return same_length(a, s) && within_cosine(a, s, cos_t); }
 
   // Translational regularity: the rotation between neighbours is the
   // identity. An axis is compared only where PCA fixes it (distinct spreads).
@@ -161,7 +162,7 @@ struct Regularity {
     const bool exclude = norm(not_along) > 0;
     std::vector<std::size_t> pool;
     for (std::size_t i = 0; i < offs.size(); ++i)
-      if (!exclude || !within_angle(offs[i], not_along, 0.5236, true)) pool.push_back(i);
+      if (!exclude || !within_cosine(offs[i], not_along, 0.8660254037844387, true)) pool.push_back(i);  // 30 degrees
     support = 0;
     Vec3 best{0, 0, 0};
     const std::size_t stride = std::max<std::size_t>(1, pool.size() / 500);
@@ -429,9 +430,32 @@ std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std
   for (std::size_t i = 0; i < n; ++i) usable[i] = !model.elements[i].positions.empty();
   const auto similar = similarity_components(descriptors, edges, usable, options);
   const Regularity regularity{descriptors, options};
-  for (const auto& members : similar) {
+  // Regular paths run along G (eq. 3.2-3.3), so the lattice search runs on
+  // each part of a similarity group that G connects: identical windows of
+  // separate facades are searched facade by facade, not all together.
+  std::vector<std::vector<std::uint32_t>> adjacent(n);
+  for (const ProximityEdge& e : edges) adjacent[e.a].push_back(e.b), adjacent[e.b].push_back(e.a);
+  std::vector<std::int32_t> mark(n, -1);
+  for (std::size_t s = 0; s < similar.size(); ++s) {
+    const auto& members = similar[s];
     out.push_back(group(GroupType::similarity, members));
-    regularity.run(members, out);
+    for (std::uint32_t m : members) mark[m] = static_cast<std::int32_t>(s);
+    std::vector<std::uint32_t> stack;
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      if (mark[members[k]] != static_cast<std::int32_t>(s)) continue;  // already in a part
+      std::vector<std::uint32_t> part;
+      stack.assign(1, members[k]);
+      mark[members[k]] = -2;
+      while (!stack.empty()) {
+        const std::uint32_t p = stack.back();
+        stack.pop_back();
+        part.push_back(p);
+        for (std::uint32_t q : adjacent[p])
+          if (mark[q] == static_cast<std::int32_t>(s)) mark[q] = -2, stack.push_back(q);
+      }
+      std::sort(part.begin(), part.end());
+      regularity.run(part, out);
+    }
   }
 
   std::sort(out.begin(), out.end(), [](const CandidateGroup& a, const CandidateGroup& b) {

@@ -30,7 +30,7 @@
 namespace gf::mesh {
 
 struct DescriptorOptions {
-  std::size_t d2_pairs = 16384;  // random point pairs for the D2 histogram
+  std::size_t d2_pairs = 4096;   // random point pairs for the D2 histogram (error about 1.5 % per bin of 32)
   int d2_bins = 32;              // histogram bins over [0, d2_range) x mean distance
   double d2_range = 3.0;         // distances beyond are counted in the last bin
   double weld_tolerance = 1e-6;  // metres, for the closedness test
