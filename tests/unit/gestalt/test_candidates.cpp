@@ -251,7 +251,8 @@ TEST(CandidateGroups, JitteredRowOfColumnsIsARegularPath) {
     irregular.elements.push_back(make_box({x, 0, 0}, {0.3, 0.3, 3}, "column"));
     if (i < 5) x += wild[i];
   }
-  for (const CandidateGroup* g : of_type(analyse(irregular), GroupType::regularity)) {
+  const Analysis wild_analysis = analyse(irregular);  // keep it alive: of_type points into it
+  for (const CandidateGroup* g : of_type(wild_analysis, GroupType::regularity)) {
     EXPECT_LT(g->elements.size(), 6u);
   }
 }
