@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "../test_util.h"
+#include "mask_quality.h"
 
 #include <cmath>
 #include <cstdio>
@@ -306,30 +307,12 @@ struct Labelled {
   std::vector<std::uint8_t> truth;
 };
 
-struct Quality {
-  double mean_iou = 0, pooled_iou = 0, mean_abs_fraction_error = 0, mean_fraction_error = 0;
-};
+using gf_test::Quality;
 
 Quality evaluate(const std::vector<Labelled>& set, const CoverageOptions& o) {
-  Quality q;
-  double inter = 0, uni = 0;
-  for (const Labelled& l : set) {
-    const CoverageResult r = coverage_map(l.image, o);
-    const MaskScore s = score_mask(r.mask, l.truth);
-    q.mean_iou += s.iou;
-    q.mean_abs_fraction_error += std::fabs(s.fraction_error());
-    q.mean_fraction_error += s.fraction_error();
-    for (std::size_t i = 0; i < r.mask.size(); ++i) {
-      inter += r.mask[i] && l.truth[i];
-      uni += r.mask[i] || l.truth[i];
-    }
-  }
-  const double n = static_cast<double>(set.size());
-  q.mean_iou /= n;
-  q.mean_abs_fraction_error /= n;
-  q.mean_fraction_error /= n;
-  q.pooled_iou = uni > 0 ? inter / uni : 1.0;
-  return q;
+  gf_test::QualityAccumulator acc;
+  for (const Labelled& l : set) acc.add(coverage_map(l.image, o).mask, l.truth);
+  return acc.result();
 }
 
 CoverageOptions method(VegetationIndex index, CoverageOptions::Threshold mode, double t = 0.0) {

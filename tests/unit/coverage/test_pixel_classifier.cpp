@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "../test_util.h"
+#include "mask_quality.h"
 
 #include <chrono>
 #include <cmath>
@@ -218,31 +219,16 @@ TEST(PixelClassifier, OnnxConvolutionComputesExcessGreen) {
 
 // ---- Held-out quality of the shipped model -------------------------------------
 
-struct Quality {
-  double mean_iou = 0, pooled_iou = 0, mean_abs_fraction_error = 0, mean_fraction_error = 0;
-};
+using gf_test::Quality;
 
 Quality evaluate(const CoverageModel& model, const std::vector<LabelledImage>& set, const char* name) {
-  Quality q;
-  double inter = 0, uni = 0;
+  gf_test::QualityAccumulator acc;
   for (const LabelledImage& l : set) {
-    const CoverageResult r = classify(model, l.image, {});
-    const MaskScore s = score_mask(r.mask, l.truth);
-    q.mean_iou += s.iou;
-    q.mean_abs_fraction_error += std::fabs(s.fraction_error());
-    q.mean_fraction_error += s.fraction_error();
-    for (std::size_t i = 0; i < r.mask.size(); ++i) {
-      inter += r.mask[i] && l.truth[i];
-      uni += r.mask[i] || l.truth[i];
-    }
+    const MaskScore s = acc.add(classify(model, l.image, {}).mask, l.truth);
     std::printf("  %-60s IoU %.3f  fraction %.3f (truth %.3f)\n", fs::path(l.image.path).filename().c_str(), s.iou,
                 s.predicted_fraction, s.truth_fraction);
   }
-  const double n = static_cast<double>(set.size());
-  q.mean_iou /= n;
-  q.mean_abs_fraction_error /= n;
-  q.mean_fraction_error /= n;
-  q.pooled_iou = uni > 0 ? inter / uni : 1.0;
+  const Quality q = acc.result();
   std::printf("%-7s pixel model, %zu held-out images: mean IoU %.3f  pooled IoU %.3f  mean |fraction error| %.3f  "
               "mean fraction error %+.3f\n",
               name, set.size(), q.mean_iou, q.pooled_iou, q.mean_abs_fraction_error, q.mean_fraction_error);
