@@ -163,18 +163,31 @@ struct Regularity {
     std::vector<std::size_t> pool;
     for (std::size_t i = 0; i < offs.size(); ++i)
       if (!exclude || !within_cosine(offs[i], not_along, 0.8660254037844387, true)) pool.push_back(i);  // 30 degrees
+    // Up to 500 candidates, each counted on up to 2,000 offsets spread over
+    // the pool (exact for groups of up to about 330 elements; large groups
+    // of many facades would otherwise cost candidates x offsets per lattice
+    // found). The winner's mean is then taken over the whole pool.
+    auto spread_of = [&](std::size_t cap) {
+      std::vector<std::size_t> out;
+      const std::size_t m = std::min(cap, pool.size());
+      for (std::size_t k = 0; k < m; ++k) out.push_back(pool[k * pool.size() / m]);
+      return out;
+    };
+    const std::vector<std::size_t> candidates = spread_of(500), probe = spread_of(2000);
     support = 0;
-    Vec3 best{0, 0, 0};
-    const std::size_t stride = std::max<std::size_t>(1, pool.size() / 500);
-    for (std::size_t c = 0; c < pool.size(); c += stride) {
-      const Vec3& s = offs[pool[c]];
+    std::size_t winner = 0, most = 0;
+    for (std::size_t c : candidates) {
+      const Vec3& s = offs[c];
       std::size_t count = 0;
-      Vec3 sum{0, 0, 0};
-      for (std::size_t i : pool)
-        if (parallel(offs[i], s)) ++count, sum = add(sum, dot(offs[i], s) >= 0 ? offs[i] : scale(offs[i], -1));
-      if (count > support) support = count, best = scale(sum, 1.0 / static_cast<double>(count));
+      for (std::size_t i : probe) count += parallel(offs[i], s);
+      if (count > most) most = count, winner = c;
     }
-    return best;
+    if (most == 0) return {0, 0, 0};
+    const Vec3& s = offs[winner];
+    Vec3 sum{0, 0, 0};
+    for (std::size_t i : pool)
+      if (parallel(offs[i], s)) ++support, sum = add(sum, dot(offs[i], s) >= 0 ? offs[i] : scale(offs[i], -1));
+    return scale(sum, 1.0 / static_cast<double>(support));
   }
 
   struct Member {

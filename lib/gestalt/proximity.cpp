@@ -90,6 +90,14 @@ void PointGrid::cell_of(const Vec3& q, long long c[3]) const {
   for (int k = 0; k < 3; ++k) c[k] = static_cast<long long>(std::clamp(std::floor((q[k] - origin_[k]) / cell_), -1e9, 1e9));
 }
 
+int PointGrid::first_ring(const Vec3& q) const {
+  long long c[3];
+  cell_of(q, c);
+  long long r = 0;
+  for (int k = 0; k < 3; ++k) r = std::max({r, -c[k], c[k] - (dims_[k] - 1)});
+  return static_cast<int>(std::min<long long>(r, std::numeric_limits<int>::max()));
+}
+
 int PointGrid::last_ring(const Vec3& q) const {
   long long c[3];
   cell_of(q, c);
@@ -102,7 +110,7 @@ double PointGrid::nearest(const Vec3& q, double good_enough, std::size_t* index)
   double best = inf;
   std::size_t best_i = 0;
   const int last = last_ring(q);
-  for (int r = 0; r <= last; ++r) {
+  for (int r = first_ring(q); r <= last; ++r) {
     visit_ring(q, r, [&](std::size_t i) {
       const double d = distance(q, points_[i]);
       if (d < best || (d == best && i < best_i)) best = d, best_i = i;
@@ -116,7 +124,7 @@ double PointGrid::nearest(const Vec3& q, double good_enough, std::size_t* index)
 std::vector<std::size_t> PointGrid::k_nearest(const Vec3& q, std::size_t k, std::size_t skip) const {
   std::priority_queue<std::pair<double, std::size_t>> heap;  // largest (d, index) on top
   const int last = last_ring(q);
-  for (int r = 0; r <= last && k > 0; ++r) {
+  for (int r = first_ring(q); r <= last && k > 0; ++r) {
     visit_ring(q, r, [&](std::size_t i) {
       if (i == skip) return;
       const std::pair<double, std::size_t> item{distance(q, points_[i]), i};

@@ -89,10 +89,12 @@ class PointGrid {
   // Ring traversal for callers with their own bounds: visit(r, f) calls
   // f(input index) for every point in cells exactly r rings from q's cell;
   // every point beyond ring r is more than ring_bound(r) away from q (in
-  // every norm); rings past last_ring(q) are empty.
+  // every norm); rings before first_ring(q) (the query's distance in cells
+  // from the grid's box) and past last_ring(q) are empty.
   template <class F>
   void visit_ring(const Vec3& q, int r, F&& f) const;
   double ring_bound(int r) const { return r * cell_; }
+  int first_ring(const Vec3& q) const;
   int last_ring(const Vec3& q) const;
 
  private:

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh/descriptors.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -174,6 +177,20 @@ Descriptor describe(const Element& e, Rng& rng, const DescriptorOptions& options
     }
   }
   return d;
+}
+
+std::vector<Descriptor> describe_all(const Model& model, Rng& rng, const DescriptorOptions& options,
+                                     const std::function<void()>& done) {
+  const std::uint64_t seed = rng.bits();
+  std::vector<Descriptor> out(model.elements.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 4), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      Rng local(derive_seed(seed, static_cast<std::uint64_t>(i)));
+      out[i] = describe(model.elements[i], local, options);
+      if (done) done();
+    }
+  });
+  return out;
 }
 
 double descriptor_similarity(const Descriptor& a, const Descriptor& b, const SimilarityWeights& w) {

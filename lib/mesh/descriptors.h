@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "core/rng.h"
@@ -50,6 +51,13 @@ struct Descriptor {
 };
 
 Descriptor describe(const Element& e, Rng& rng, const DescriptorOptions& options = {});
+
+// describe() for every element of `model`, in parallel: element i draws from
+// Rng(derive_seed(s, i)) with s = rng.bits() (one draw), so the result does
+// not depend on the thread count. `done` (may be empty) is called once per
+// element, from worker threads.
+std::vector<Descriptor> describe_all(const Model& model, Rng& rng, const DescriptorOptions& options = {},
+                                     const std::function<void()>& done = {});
 
 // `n` points uniformly distributed over the surface (area-weighted triangle
 // choice, uniform barycentric coordinates); empty if the area is 0.

@@ -51,8 +51,7 @@ int main() {
     const mesh::Model model = facades(n);
     const auto t0 = std::chrono::steady_clock::now();
     Rng rng(1);
-    std::vector<mesh::Descriptor> d;
-    for (const mesh::Element& e : model.elements) d.push_back(mesh::describe(e, rng));
+    const std::vector<mesh::Descriptor> d = mesh::describe_all(model, rng);
     const double t_desc = seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
     const auto edges = gestalt::proximity_graph(model, d, gestalt::ProximityOptions{}, rng);

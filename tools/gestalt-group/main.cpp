@@ -173,10 +173,8 @@ int main(int argc, char** argv) {
         gf::Progress progress(common.progress_mode());
 
         gf::Rng rng(common.seed);
-        std::vector<gf::mesh::Descriptor> descriptors;
-        descriptors.reserve(n);
         progress.begin("descriptors", n);
-        for (const auto& e : model.elements) descriptors.push_back(gf::mesh::describe(e, rng)), progress.advance();
+        const auto descriptors = gf::mesh::describe_all(model, rng, {}, [&] { progress.advance(); });
         progress.finish();
         gs::ProximityOptions po;
         po.k = f.k;
