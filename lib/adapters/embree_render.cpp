@@ -67,9 +67,12 @@ std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOption
 
   EmbreeScene es;
   std::vector<Rgb> colour_of;  // by geometry id
+  std::vector<int> layer_of;   // by geometry id
   for (const RenderMesh& m : meshes) {
     if (m.indices.size() < 3) continue;
+    if (m.layer < 0 || m.layer > 31) throw InputError("preview", "layer " + std::to_string(m.layer) + " is not in 0..31");
     RTCGeometry g = rtcNewGeometry(es.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryMask(g, 1u << m.layer);
     const std::size_t nv = m.positions.size() / 3, nt = m.indices.size() / 3;
     auto* v = static_cast<float*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
@@ -80,14 +83,16 @@ std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOption
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(es.scene, g);
     rtcReleaseGeometry(g);
-    if (colour_of.size() <= id) colour_of.resize(id + 1);
+    if (colour_of.size() <= id) colour_of.resize(id + 1), layer_of.resize(id + 1);
     colour_of[id] = m.colour;
+    layer_of[id] = m.layer;
   }
   rtcCommitScene(es.scene);
 
   // Camera on a circle around the centre, far enough to see the whole box.
   const V3 centre{0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.35 * (lo.z + hi.z)};
   const double radius = 0.5 * std::sqrt(dot(hi - lo, hi - lo)) + 1.0;
+  const float depth_tolerance = static_cast<float>(kLayerDepth * radius);
   const double fov = o.fov_deg * M_PI / 180.0;
   const V3 back = direction(o.azimuth_deg, o.elevation_deg);
   const V3 eye = centre + back * (0.75 * radius / std::sin(0.5 * fov));
@@ -113,6 +118,19 @@ std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOption
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(es.scene, &ctx, &rh);
+    // A higher layer within the depth tolerance of the hit wins.
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && layer_of[rh.hit.geomID] < 31) {
+      RTCRayHit up = rh;
+      const float t = rh.ray.tfar;
+      up.ray.tnear = std::max(0.0f, t - depth_tolerance);
+      up.ray.tfar = t + depth_tolerance;
+      up.ray.mask = ~((2u << layer_of[rh.hit.geomID]) - 1u);
+      up.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      RTCIntersectContext uctx;
+      rtcInitIntersectContext(&uctx);
+      rtcIntersect1(es.scene, &uctx, &up);
+      if (up.hit.geomID != RTC_INVALID_GEOMETRY_ID) rh = up;
+    }
     // The ground plane z = 0 where the ray meets it before any mesh.
     const double t_ground = dir.z < 0 ? -origin.z / dir.z : std::numeric_limits<double>::infinity();
     const bool mesh_hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && rh.ray.tfar < t_ground;

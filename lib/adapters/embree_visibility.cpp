@@ -27,6 +27,7 @@ struct BlockContext {
 struct CollectContext {
   RTCIntersectContext base;
   std::vector<std::uint32_t>* hits;
+  std::vector<double>* distances;  // may be null
   float nearest_t;
   std::int64_t nearest;
 };
@@ -48,7 +49,14 @@ void collect_filter(const RTCFilterFunctionNArguments* args) {
     if (!args->valid[i]) continue;
     const unsigned g = RTCHitN_geomID(args->hit, args->N, i);
     const float t = RTCRayN_tfar(args->ray, args->N, i);  // the hit distance while filtering
-    if (std::find(c->hits->begin(), c->hits->end(), g) == c->hits->end()) c->hits->push_back(g);
+    const auto at = std::find(c->hits->begin(), c->hits->end(), g);
+    if (at == c->hits->end()) {
+      c->hits->push_back(g);
+      if (c->distances) c->distances->push_back(t);
+    } else if (c->distances) {
+      double& d = (*c->distances)[static_cast<std::size_t>(at - c->hits->begin())];
+      d = std::min(d, static_cast<double>(t));
+    }
     if (t < c->nearest_t) {
       c->nearest_t = t;
       c->nearest = g;
@@ -140,11 +148,23 @@ bool ElementScene::blocked(const mesh::Vec3& origin, const mesh::Vec3& direction
 
 std::int64_t ElementScene::all_hits(const mesh::Vec3& origin, const mesh::Vec3& direction,
                                     std::vector<std::uint32_t>& hits) const {
+  return collect(origin, direction, hits, nullptr);
+}
+
+std::int64_t ElementScene::all_hits(const mesh::Vec3& origin, const mesh::Vec3& direction,
+                                    std::vector<std::uint32_t>& hits, std::vector<double>& distances) const {
+  distances.clear();
+  return collect(origin, direction, hits, &distances);
+}
+
+std::int64_t ElementScene::collect(const mesh::Vec3& origin, const mesh::Vec3& direction,
+                                   std::vector<std::uint32_t>& hits, std::vector<double>* distances) const {
   hits.clear();
   CollectContext c{};
   rtcInitIntersectContext(&c.base);
   c.base.filter = collect_filter;
   c.hits = &hits;
+  c.distances = distances;
   c.nearest_t = std::numeric_limits<float>::infinity();
   c.nearest = -1;
   RTCRayHit rh{};

@@ -62,8 +62,11 @@ Draft facade(Rng& shape, Noise& noise) {
   const double sx = w + shape.uniform(0.8, 1.4), sz = h + shape.uniform(0.8, 1.4), margin = 1.0;
   // A ground floor of wide shop windows (a second truth group) and a door
   // (no group) below the grid of windows: like parts must not merge.
-  const int shops = std::max(2, cols / 2);
-  const double shop_w = 2.2 * w, shop_h = 1.3 * h, shop_s = ((cols - 1) * sx + w - shop_w) / (shops - 1 + 0.5);
+  // At least three: a pair is the weakest of groups, and the cut (eq. 3.8)
+  // rarely pays a label for two elements.
+  const int shops = std::max(3, cols / 2);
+  const double shop_s = ((cols - 1) * sx + w) / (shops + 0.5);  // pitch; the door takes the last half pitch
+  const double shop_w = std::min(2.2 * w, 0.75 * shop_s), shop_h = 1.3 * h;
   const double ground = shop_h + 1.2;  // storey height of the ground floor
   Draft d;
   mesh::Element wall;

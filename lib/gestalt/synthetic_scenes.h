@@ -5,8 +5,10 @@
 // Scenes are z up, in metres; every element is one or two closed boxes or
 // prisms (12 or 8 outward-facing triangles each), named "e<id>", ids in
 // order 0, 1, ... with no gaps. Kinds:
-// - facade: a wall box (id 0) and an r x c grid of window boxes standing on
-//   its front face (y < 0); truth: the window grid. The wall is in no group.
+// - facade: a wall box (id 0), an r x c grid of window boxes standing on its
+//   front face (y < 0), below them a ground floor of at least three wide shop
+//   windows and a door; truth: the window grid (group 0) and the shop windows
+//   (group 1). The wall and the door are in no group.
 // - colonnade: a floor slab (id 0), a row of n column boxes on it, an
 //   architrave resting on the columns (last id); truth: the columns.
 // - stairs: a flight of n identical step blocks, constant rise and run, each

@@ -80,8 +80,14 @@ class ElementScene {
   // Every element the ray meets (each once, unordered) into `hits`; returns
   // the nearest one, or -1 when it meets none.
   std::int64_t all_hits(const mesh::Vec3& origin, const mesh::Vec3& direction, std::vector<std::uint32_t>& hits) const;
+  // The same, with the distance along the ray of the first hit on each
+  // element in `distances` (parallel to `hits`).
+  std::int64_t all_hits(const mesh::Vec3& origin, const mesh::Vec3& direction, std::vector<std::uint32_t>& hits,
+                        std::vector<double>& distances) const;
 
  private:
+  std::int64_t collect(const mesh::Vec3& origin, const mesh::Vec3& direction, std::vector<std::uint32_t>& hits,
+                       std::vector<double>* distances) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -19,7 +19,14 @@ struct RenderMesh {
   std::vector<float> positions;         // x, y, z per vertex
   std::vector<std::uint32_t> indices;   // three per triangle
   Rgb colour{128, 128, 128};
+  // 0..31. Where surfaces of different layers meet a ray within
+  // kLayerDepth x the scene's radius of each other, the higher layer is
+  // drawn: a window modelled in (or just behind) the plane of its wall shows
+  // instead of flickering with it or hiding.
+  int layer = 0;
 };
+
+inline constexpr double kLayerDepth = 0.01;
 
 struct RenderOptions {
   int width = 1200, height = 800;   // pixels

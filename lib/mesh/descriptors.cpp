@@ -198,9 +198,15 @@ double descriptor_similarity(const Descriptor& a, const Descriptor& b, const Sim
   const std::size_t n = std::max(a.d2.size(), b.d2.size());
   for (std::size_t i = 0; i < n; ++i) l1 += std::abs((i < a.d2.size() ? a.d2[i] : 0) - (i < b.d2.size() ? b.d2[i] : 0));
   const double d2 = std::clamp(1 - l1 / 2, 0.0, 1.0);
-  const double ratios =
-      std::clamp(1 - 0.5 * (std::abs(a.extent_ratios[0] - b.extent_ratios[0]) + std::abs(a.extent_ratios[1] - b.extent_ratios[1])),
-                 0.0, 1.0);
+  // Extent ratios compared relatively: a bar ten times longer than wide and
+  // one 26 times are different sections, although both ratios are small.
+  // The offset keeps flat parts (ratio 0) and thin slabs alike.
+  auto relative = [](double x, double y) {
+    constexpr double offset = 0.02;
+    return (std::min(x, y) + offset) / (std::max(x, y) + offset);
+  };
+  const double ratios = std::clamp(
+      0.5 * (relative(a.extent_ratios[0], b.extent_ratios[0]) + relative(a.extent_ratios[1], b.extent_ratios[1])), 0.0, 1.0);
   const double ea = std::max({a.extents[0], a.extents[1], a.extents[2]}), eb = std::max({b.extents[0], b.extents[1], b.extents[2]});
   const double size = ea > 0 && eb > 0 ? std::min(ea, eb) / std::max(ea, eb) : (ea == eb ? 1.0 : 0.0);
   const double total = w.d2 + w.ratios + w.size;

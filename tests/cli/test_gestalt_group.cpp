@@ -132,6 +132,62 @@ TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
               window_groups, grouped_windows);
 }
 
+// The IFC steel frame (42 columns of five section types, 43 beams, walls,
+// slabs): like sections group, unlike parts stay apart.
+TEST(GestaltGroup, SteelFrameColumnsGroupBySectionAndUnlikePartsStayApart) {
+  const std::string model = cli::shared_data("meshes/ifc-steel-frame/example.obj");
+  const std::string labels = cli::shared_data("meshes/ifc-steel-frame/example.labels.csv");
+  if (!std::filesystem::exists(model) || !std::filesystem::exists(labels)) GTEST_SKIP() << "no shared data";
+  struct Part {
+    std::string ifc_class, section;  // e.g. IfcColumn, "Concrete-Rectangular-Column:300x300"
+  };
+  std::map<std::string, Part> part_of;  // OBJ group name -> part
+  {
+    std::ifstream in(labels);
+    std::string line;
+    std::getline(in, line);  // group,ifc_class,express_id,global_id,name
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      ASSERT_GE(f.size(), 5u) << line;
+      const std::string name = f[4];
+      part_of[f[0]] = {f[1], name.substr(0, name.rfind(':'))};  // the type without its instance number
+    }
+  }
+  cli::TempDir tmp;
+  const auto r = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("g.json"), "--up", "z"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json out = cli::read_json(tmp.file("g.json"));
+  std::vector<Part> part;
+  std::map<std::string, int> columns_of;  // section -> column count
+  for (const auto& e : out["elements"]) {
+    part.push_back(part_of.at(e["name"].get<std::string>()));
+    if (part.back().ifc_class == "IfcColumn") ++columns_of[part.back().section];
+  }
+  ASSERT_EQ(part.size(), 115u);
+  std::map<std::string, int> best_group_of;  // section -> most columns of it in one group
+  for (const auto& g : out["groups"]) {
+    if (g["type"] == "proximity") continue;  // proximity gathers unlike parts by design
+    std::set<std::string> classes, column_sections;
+    std::map<std::string, int> count;
+    for (auto id : g["elements"].get<std::vector<std::size_t>>()) {
+      classes.insert(part.at(id).ifc_class);
+      if (part.at(id).ifc_class == "IfcColumn") column_sections.insert(part.at(id).section), ++count[part.at(id).section];
+    }
+    for (const auto& [a, b] : {std::pair{"IfcColumn", "IfcWallStandardCase"}, {"IfcColumn", "IfcSlab"},
+                               {"IfcWallStandardCase", "IfcSlab"}, {"IfcBeam", "IfcWallStandardCase"}})
+      EXPECT_FALSE(classes.count(a) && classes.count(b)) << a << " and " << b << " merged by " << g.dump();
+    EXPECT_LE(column_sections.size(), 1u) << "columns of different sections in " << g.dump();
+    for (const auto& [section, k] : count) best_group_of[section] = std::max(best_group_of[section], k);
+  }
+  for (const auto& [section, total] : columns_of) {
+    std::printf("steel frame: %-40s %2d columns, %2d in its largest group\n", section.c_str(), total,
+                best_group_of[section]);
+    if (total >= 4) EXPECT_GE(2 * best_group_of[section], total) << section << ": fewer than half in one group";
+  }
+}
+
 TEST(GestaltGroup, BadInputsExitOneWithoutOutput) {
   cli::TempDir tmp;
   std::ostringstream one;

@@ -18,10 +18,10 @@
 #include "gestalt/candidates.h"
 #include "gestalt/energy.h"
 #include "gestalt/graph_cut.h"
+#include "gestalt/preview.h"
 #include "gestalt/proximity.h"
 #include "gestalt/visibility.h"
 #include "io/geojson.h"
-#include "io/render.h"
 #include "mesh/descriptors.h"
 #include "mesh/read.h"
 
@@ -66,23 +66,6 @@ std::vector<std::vector<double>> visibility_in_groups(const gf::mesh::Model& mod
       if (group_of[e] >= 0) a[static_cast<std::size_t>(group_of[e])].push_back(v[e]);
   }
   return a;  // members in increasing id order = `elements` order
-}
-
-// A deterministic palette: golden-ratio steps of hue, fixed saturation and value.
-gf::io::Rgb group_colour(std::size_t i) {
-  const double h = std::fmod(0.07 + 0.6180339887498949 * static_cast<double>(i), 1.0) * 6.0;
-  const double s = 0.7, v = 0.92, c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
-  double r = 0, g = 0, b = 0;
-  switch (static_cast<int>(h)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
-  }
-  auto byte = [&](double t) { return static_cast<int>(std::lround((t + m) * 255)); };
-  return {byte(r), byte(g), byte(b)};
 }
 
 Json group_json(std::size_t id, const gs::CandidateGroup& c, std::uint32_t candidate,
@@ -294,51 +277,7 @@ int main(int argc, char** argv) {
                             {"seed", common.seed}}}};
         gf::OutputSet outputs;
         outputs.add(f.output, dump_groups(doc));
-        if (!f.preview.empty()) {
-          std::vector<gf::io::RenderMesh> meshes;
-          for (std::size_t e = 0; e < n; ++e) {
-            gf::io::RenderMesh rm;
-            for (const auto& p : model.elements[e].positions)
-              for (double c : p) rm.positions.push_back(static_cast<float>(c));
-            rm.indices = model.elements[e].triangles;
-            rm.colour = group_of[e] >= 0 ? group_colour(static_cast<std::size_t>(group_of[e])) : gf::io::Rgb{170, 170, 170};
-            meshes.push_back(std::move(rm));
-          }
-          // The view from the side where the groups face: of eight azimuths,
-          // the one that sees the largest share of each group's
-          // outward-facing area, summed over the groups (so that small
-          // window groups count as much as a big wall group).
-          gf::io::RenderOptions view;
-          double best = -1.0;
-          std::size_t group_count = 0;
-          for (std::size_t e = 0; e < n; ++e)
-            if (group_of[e] >= 0) group_count = std::max(group_count, static_cast<std::size_t>(group_of[e]) + 1);
-          for (int k = 0; k < 8; ++k) {
-            const double az = 22.5 + 45.0 * k, a = az * M_PI / 180.0, el = view.elevation_deg * M_PI / 180.0;
-            const double bx = std::sin(a) * std::cos(el), by = std::cos(a) * std::cos(el), bz = std::sin(el);
-            std::vector<double> seen(group_count, 0.0), total(group_count, 0.0);
-            for (std::size_t e = 0; e < n; ++e) {
-              if (group_of[e] < 0) continue;
-              const auto g = static_cast<std::size_t>(group_of[e]);
-              const auto& el_ = model.elements[e];
-              for (std::size_t t = 0; t + 2 < el_.triangles.size(); t += 3) {
-                const auto& p0 = el_.positions[el_.triangles[t]];
-                const auto& p1 = el_.positions[el_.triangles[t + 1]];
-                const auto& p2 = el_.positions[el_.triangles[t + 2]];
-                const double ux = p1[0] - p0[0], uy = p1[1] - p0[1], uz = p1[2] - p0[2];
-                const double vx = p2[0] - p0[0], vy = p2[1] - p0[1], vz = p2[2] - p0[2];
-                const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-                seen[g] += std::max(0.0, nx * bx + ny * by + nz * bz);
-                total[g] += std::sqrt(nx * nx + ny * ny + nz * nz);
-              }
-            }
-            double score = 0.0;
-            for (std::size_t g = 0; g < group_count; ++g)
-              if (total[g] > 0.0) score += seen[g] / total[g];
-            if (score > best) best = score, view.azimuth_deg = az;
-          }
-          outputs.add(f.preview, gf::io::render_png(meshes, view));
-        }
+        if (!f.preview.empty()) outputs.add(f.preview, gs::group_preview_png(model, descriptors, group_of));
         outputs.commit();
       },
       /*presets=*/false);
