@@ -409,7 +409,12 @@ double proximity_threshold(const std::vector<mesh::Descriptor>& descriptors, con
   Vec3 lo = descriptors[0].aabb_min, hi = descriptors[0].aabb_max;
   for (const mesh::Descriptor& d : descriptors)
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], d.aabb_min[k]), hi[k] = std::max(hi[k], d.aabb_max[k]);
-  return options.t_p_relative * norm(sub(hi, lo));
+  std::vector<double> sizes;
+  for (const mesh::Descriptor& d : descriptors) sizes.push_back(norm(sub(d.aabb_max, d.aabb_min)));
+  std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
+  const double median = sizes[sizes.size() / 2];
+  const double t_p = options.t_p_relative * norm(sub(hi, lo));
+  return median > 0 ? std::min(t_p, options.t_p_element * median) : t_p;
 }
 
 std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std::vector<mesh::Descriptor>& descriptors,

@@ -50,8 +50,12 @@ struct CandidateGroup {
 };
 
 struct CandidateOptions {
-  double t_p = 0;               // proximity threshold, metres; <= 0: t_p_relative x model box diagonal
-  double t_p_relative = 0.03;   // used when t_p <= 0
+  double t_p = 0;               // proximity threshold, metres; <= 0: the default below
+  // Default t_p: t_p_relative x the model's box diagonal, but at most
+  // t_p_element x the median element's box diagonal, so that a long street
+  // of many facades does not become one proximity group.
+  double t_p_relative = 0.03;
+  double t_p_element = 1.0;
   double t_s = 0.85;            // similarity threshold on mesh::descriptor_similarity, in [0, 1]
   double t_l = 0.15;            // spacing tolerance, relative to the mean spacing (eq. 3.2)
   double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance

@@ -164,7 +164,12 @@ GroupingEnergy grouping_energy(const EnergyInput& in, const EnergyOptions& o) {
     if (edge.a >= n || edge.b >= n) throw InputError("energy", "proximity edge out of range");
     const std::int32_t sa = ge.element_site[edge.a], sb = ge.element_site[edge.b];
     if (sa < 0 || sb < 0 || sa == sb) continue;
-    const double w = o.smoothness / (1.0 + std::max(0.0, edge.weight) / scale);
+    // Contrast-sensitive: cutting a wall from its windows is cheap, cutting
+    // a row of like windows is not.
+    const double like = edge.a < in.descriptors.size() && edge.b < in.descriptors.size()
+                            ? mesh::descriptor_similarity(in.descriptors[edge.a], in.descriptors[edge.b], o.weights)
+                            : 1.0;
+    const double w = o.smoothness * like / (1.0 + std::max(0.0, edge.weight) / scale);
     if (std::isfinite(w) && w > 0)
       pb.edges.push_back({static_cast<std::uint32_t>(sa), static_cast<std::uint32_t>(sb), w});
   }

@@ -32,8 +32,11 @@
 //   A = A(p, g) = element visibility with g as p's group (A(p) with p alone for
 //   its singleton); a_floor = 0.25 keeps the geometric evidence when an element
 //   is fully visible (plain (1 - A) would make every label free there).
-// Smoothness: V_pq = w / (1 + d_pq / scale) on proximity edges whose ends take
-//   different labels, d_pq the edge's Hausdorff distance (metres).
+// Smoothness: V_pq = w s_pq / (1 + d_pq / scale) on proximity edges whose ends
+//   take different labels, d_pq the edge's Hausdorff distance (metres), s_pq
+//   the descriptor similarity of p and q (contrast-sensitive, as in image
+//   segmentation: parting a wall from its windows is cheap, cutting a row of
+//   like windows is not).
 // Label costs: h_g = h0 (1 - tau-bar_g) for a candidate, h_single for each
 //   singleton label.
 //

@@ -38,6 +38,21 @@ std::string facade_obj() {
   return out.str();
 }
 
+// A street of `count` such facades 3 m apart (61 elements each).
+std::string street_obj(int count) {
+  std::ostringstream out;
+  int base = 1;
+  for (int f = 0; f < count; ++f) {
+    const double x0 = 15.0 * f;
+    obj_box(out, base, "wall_" + std::to_string(f), x0, 0, 0, 12, 0.3, 10);
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 5; ++c)
+        obj_box(out, base, "window_" + std::to_string(f) + "_" + std::to_string(r) + "_" + std::to_string(c),
+                x0 + 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+  }
+  return out.str();
+}
+
 void check_required(const Json& j, const std::vector<std::string>& keys, const std::string& where) {
   ASSERT_TRUE(j.is_object()) << where;
   for (const auto& k : keys) EXPECT_TRUE(j.contains(k)) << where << " lacks " << k;
@@ -88,6 +103,32 @@ TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
   EXPECT_EQ(out["elements"][0]["group"], -1);
 }
 
+// Twenty facades in a row: each grid stays its own regularity group. (With
+// t_p at 3 % of the street's diagonal, 9 m, each facade became one proximity
+// group of wall and windows.)
+TEST(GestaltGroup, StreetOfFacadesGivesOneGridPerFacade) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("street.obj"), street_obj(20));
+  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("street.obj"), "-o", tmp.file("g.json"), "--views",
+                                                 "16", "--rays", "64"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json out = cli::read_json(tmp.file("g.json"));
+  ASSERT_EQ(out["elements"].size(), 20u * 21u);
+  std::map<std::string, int> grid_of_facade;  // facade -> regularity groups holding exactly its 20 windows
+  for (const auto& g : out["groups"]) {
+    std::set<std::string> facades;
+    bool windows_only = true;
+    for (auto id : g["elements"].get<std::vector<std::size_t>>()) {
+      const std::string name = out["elements"][id]["name"];
+      windows_only = windows_only && name.rfind("window_", 0) == 0;
+      facades.insert(name.substr(name.find('_') + 1, name.find('_', name.find('_') + 1) - name.find('_') - 1));
+    }
+    if (g["type"] == "regularity" && windows_only && facades.size() == 1 && g["elements"].size() == 20u)
+      ++grid_of_facade[*facades.begin()];
+  }
+  EXPECT_EQ(grid_of_facade.size(), 20u) << cli::read_text(tmp.file("g.json")).substr(0, 4000);
+}
+
 TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
   const std::string model = cli::shared_data("meshes/ingolstadt-lod3/4018257.obj");
   const std::string labels = cli::shared_data("meshes/ingolstadt-lod3/4018257.labels.csv");
@@ -128,6 +169,16 @@ TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
   }
   EXPECT_GE(window_groups, 1);
   EXPECT_GE(grouped_windows, 80);  // of 99
+  // The window grid of a facade is one group: a 2D lattice, rows and columns
+  // its two path families.
+  int grids = 0;
+  for (const auto& g : out["groups"])
+    if (g["type"] == "regularity" && g["rows"].get<int>() >= 2 && g["columns"].get<int>() >= 2) {
+      ++grids;
+      for (auto id : g["elements"].get<std::vector<std::size_t>>()) EXPECT_EQ(label.at(id), "Window") << g.dump();
+      EXPECT_GE(g["elements"].size(), 0.75 * g["rows"].get<int>() * g["columns"].get<int>()) << g.dump();
+    }
+  EXPECT_GE(grids, 1) << "no window grid found";
   std::printf("ingolstadt 4018257: %zu final groups, %d with windows, %d windows grouped\n", out["groups"].size(),
               window_groups, grouped_windows);
 }

@@ -131,7 +131,8 @@ int main(int argc, char** argv) {
         app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
             ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
         app.add_option("--t-p", f.t_p,
-                       "Proximity threshold on the Hausdorff distance, metres (0 = 3 % of the model's box diagonal)")
+                       "Proximity threshold on the Hausdorff distance, metres (0 = 3 % of the model's box diagonal, at most "
+                       "the median element's box diagonal)")
             ->check(CLI::Range(0.0, 1e9))->capture_default_str()->group(m);
         app.add_option("--t-s", f.t_s, "Similarity threshold of similarity groups, in [0, 1]")
             ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(m);
