@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -10,6 +11,7 @@
 #include <utility>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
@@ -67,6 +69,7 @@ struct PlantState {
   std::vector<Node> nodes;
   Rng rng{0};
   std::size_t created = 0;
+  std::vector<Vec3> grown;  // positions of this cycle's new internodes
   double step = 0.0, r_perceive = 0.0, r_occupy = 0.0, cos_perceive = 0.0;
   // Per cycle: light per node; marker count, direction sum and Q per bud slot.
   std::vector<double> light;
@@ -503,10 +506,11 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
   // distance as float bits << 32 | bud number) so that the lowest key wins:
   // the lower distance, then the lower (plant, node, slot). Reset by the
   // winner after each cycle's tally, so no pass over all markers is needed.
+  // Atomic: nodes compete in parallel; a minimum does not depend on order.
   constexpr std::uint64_t kNone = ~std::uint64_t{0};
-  std::vector<std::uint64_t> best;
+  std::vector<std::atomic<std::uint64_t>> best;
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> contested;  // markers bid for this cycle
   std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
-  std::vector<std::pair<std::size_t, Vec3>> new_nodes;                    // plant, position
   PointGrid marker_grid;
 
   auto rebuild_marker_grid = [&]() {
@@ -519,13 +523,14 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     // not depend on the numbering (marker directions are summed exactly).
     marker_grid.renumber(markers);
     alive.assign(markers.size(), 1);
-    best.assign(markers.size(), kNone);
+    best = std::vector<std::atomic<std::uint64_t>>(markers.size());
+    for (auto& b : best) b.store(kNone, std::memory_order_relaxed);
   };
   auto occupy = [&](Vec3 p, double r) {
     const double r2 = r * r;
     marker_grid.near(p, r, [&](std::uint32_t m, Vec3 q) {
       const Vec3 d = q - p;
-      if (dot(d, d) < r2) alive[m] = 0;
+      if (dot(d, d) < r2) std::atomic_ref<std::uint8_t>(alive[m]).store(0, std::memory_order_relaxed);
     });
   };
 
@@ -592,9 +597,11 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
       }
     }
 
-    // Shedding of badly lit lateral branches (Palubicki 4.3).
-    for (PlantState& s : ps) {
-      if (cycle < s.start) continue;
+    // Shedding of badly lit lateral branches (Palubicki 4.3). Plants are
+    // independent here (the light field is only read): in parallel.
+    tbb::parallel_for(std::size_t{0}, ps.size(), [&](std::size_t pi) {
+      PlantState& s = ps[pi];
+      if (cycle < s.start) return;
       const std::size_t n = s.nodes.size();
       std::vector<double> sum(n);
       std::vector<int> cnt(n, 1);
@@ -611,7 +618,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
       });
       s.light.resize(s.nodes.size());
       for (std::size_t i = 0; i < s.nodes.size(); ++i) s.light[i] = grid.light(s.nodes[i].pos);
-    }
+    });
 
     // Space colonisation: every marker goes to the closest bud that perceives
     // it (within its radius and cone); ties go to the lower (plant, slot).
@@ -628,9 +635,9 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
       PlantState& s = ps[pi];
       if (cycle < s.start) continue;
       const double r2 = s.r_perceive * s.r_perceive;
-      // Lists of nodes are independent: made or filtered in parallel; the
-      // competition between buds below runs in node order.
-      auto prepare = [&](Node& nd) {
+      // Lists of nodes are independent: made, filtered and competed for in
+      // parallel (one pass per list; the winner per marker is a minimum).
+      auto scan = [&](Node& nd) {
         if (!nd.buds) {
           if (!nd.seen.empty()) std::vector<Seen>().swap(nd.seen);  // buds do not come back (but at a cut)
           nd.scanned = true;
@@ -650,55 +657,69 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
                 mask |= static_cast<std::uint8_t>(1u << slot);
             if (mask) nd.seen.push_back({m, static_cast<float>(d2), mask});
           });
-        } else {
-          // Drop markers taken since, and those only dead buds perceived.
-          std::erase_if(nd.seen, [&](const Seen& e) { return !alive[e.marker] || !(e.slots & nd.buds); });
         }
       };
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.nodes.size(), 64), [&](const auto& range) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) prepare(s.nodes[i]);
-      });
-      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-        const Node& nd = s.nodes[i];
-        const std::uint64_t id0 = slot0[pi] + i * kSlots;
-        for (const Seen& e : nd.seen) {
-          // The lowest live slot that perceives it stands for the node.
-          const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) +
-                                    id0 + static_cast<std::uint64_t>(std::countr_zero<unsigned>(e.slots & nd.buds));
-          best[e.marker] = std::min(best[e.marker], key);
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          Node& nd = s.nodes[i];
+          const bool fresh = !nd.scanned;
+          scan(nd);
+          const std::uint64_t id0 = slot0[pi] + i * kSlots;
+          std::size_t kept = 0;
+          for (std::size_t j = 0; j < nd.seen.size(); ++j) {
+            const Seen e = nd.seen[j];
+            // An old list drops the markers taken since, and those that only
+            // dead buds perceived.
+            if (!fresh && (!alive[e.marker] || !(e.slots & nd.buds))) continue;
+            nd.seen[kept++] = e;
+            // The lowest live slot that perceives it stands for the node.
+            const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) +
+                                      id0 + static_cast<std::uint64_t>(std::countr_zero<unsigned>(e.slots & nd.buds));
+            std::atomic<std::uint64_t>& b = best[e.marker];
+            std::uint64_t cur = b.load(std::memory_order_relaxed);
+            while (key < cur)
+              if (b.compare_exchange_weak(cur, key, std::memory_order_relaxed)) {
+                if (cur == kNone) contested.local().push_back(e.marker);  // first bid this cycle
+                break;
+              }
+          }
+          nd.seen.resize(kept);
         }
-      }
+      });
       s.count.assign(s.nodes.size() * kSlots, 0);
       s.dir_sum.assign(s.nodes.size() * kSlots, {0, 0, 0});
     }
-    // Tally per bud; the winner resets the marker's entry for the next cycle.
-    for (std::size_t pi = 0; pi < ps.size(); ++pi) {
-      PlantState& s = ps[pi];
-      if (cycle < s.start) continue;
-      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-        const Node& nd = s.nodes[i];
-        const std::uint64_t id0 = slot0[pi] + i * kSlots;
-        for (const Seen& e : nd.seen) {
-          const unsigned k = static_cast<unsigned>(std::countr_zero<unsigned>(e.slots & nd.buds));
-          const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) + id0 + k;
-          if (best[e.marker] != key) continue;
-          best[e.marker] = kNone;
-          const std::size_t slot = i * kSlots + k;
-          ++s.count[slot];
-          const Vec3 u = normalized(markers[e.marker] - nd.pos);
-          std::array<std::int64_t, 3>& sum = s.dir_sum[slot];
-          sum[0] += std::llround(u.x * kDirScale), sum[1] += std::llround(u.y * kDirScale),
-              sum[2] += std::llround(u.z * kDirScale);
-        }
+    // Tally per bud: one pass over the markers some bud bid for this cycle
+    // (each listed once, by the thread that made the first bid), fewer than
+    // the list entries (a marker is in the list of every bud that perceives
+    // it). The key's low bits are the winning bud's number: plant by slot0,
+    // then node and slot. Each entry is reset for the next cycle. Counts and
+    // sums are of integers, so their order does not matter.
+    for (std::vector<std::uint32_t>& list : contested) {
+      for (const std::uint32_t m : list) {
+        const std::uint64_t bud = best[m].load(std::memory_order_relaxed) & 0xffffffffu;
+        best[m].store(kNone, std::memory_order_relaxed);
+        const std::size_t pi =
+            static_cast<std::size_t>(std::upper_bound(slot0.begin(), slot0.end(), bud) - slot0.begin()) - 1;
+        PlantState& s = ps[pi];
+        const std::size_t slot = static_cast<std::size_t>(bud - slot0[pi]);
+        ++s.count[slot];
+        const Vec3 u = normalized(markers[m] - s.nodes[slot / kSlots].pos);
+        std::array<std::int64_t, 3>& sum = s.dir_sum[slot];
+        sum[0] += std::llround(u.x * kDirScale), sum[1] += std::llround(u.y * kDirScale),
+            sum[2] += std::llround(u.z * kDirScale);
       }
+      list.clear();
     }
 
     // Resource: Q = light where a bud has space, gathered basipetally and
     // distributed acropetally by Borchert-Honda (Palubicki eq. 3-4).
-    new_nodes.clear();
-    for (std::size_t pi = 0; pi < ps.size(); ++pi) {
+    // Each plant reads only its own state and the fixed obstacles (the
+    // light field and the markers are not changed here): in parallel.
+    tbb::parallel_for(std::size_t{0}, ps.size(), [&](std::size_t pi) {
       PlantState& s = ps[pi];
-      if (cycle < s.start) continue;
+      s.grown.clear();
+      if (cycle < s.start) return;
       const GrowthParams& g = *s.params;
       const std::size_t n = s.nodes.size();
       std::vector<double> qm(n, 0.0), ql(n, 0.0), qsub(n), v(n, 0.0), unit_m(n, 0.0), unit_l(n, 0.0);
@@ -757,7 +778,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
             nd.phi = first_lateral ? s.rng.uniform(0.0, 2.0 * kPi) : s.nodes[cur].phi + g.divergence_angle * kDeg;
             set_lateral_buds(nd, g, s.rng, g.buds_per_node, g.branch_angle * kDeg);
             s.nodes.push_back(std::move(nd));
-            new_nodes.emplace_back(pi, p);
+            s.grown.push_back(p);
             cur = s.nodes.size() - 1;
             ++made;
             ++s.created;
@@ -769,8 +790,12 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           }
         }
       }
-    }
-    for (const auto& [pi, p] : new_nodes) occupy(p, ps[pi].r_occupy);
+    });
+    // New internodes take the markers in their occupancy zones (each write
+    // sets alive to 0, so their order does not matter).
+    tbb::parallel_for(std::size_t{0}, ps.size(), [&](std::size_t pi) {
+      for (const Vec3& p : ps[pi].grown) occupy(p, ps[pi].r_occupy);
+    });
     marker_grid.compact([&](std::uint32_t m) { return alive[m] != 0; });  // drops the markers just taken
   }
 
