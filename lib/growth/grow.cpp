@@ -510,6 +510,10 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
   constexpr std::uint64_t kNone = ~std::uint64_t{0};
   std::vector<std::atomic<std::uint64_t>> best;
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> contested;  // markers bid for this cycle
+  struct Chunk {
+    std::size_t plant, first, last;  // nodes [first, last) of one plant
+  };
+  std::vector<Chunk> chunks;
   std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
   PointGrid marker_grid;
 
@@ -631,12 +635,18 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
       }
       if (slots > 0xffffffffu) throw std::length_error("grow_lot: too many buds in one lot");
     }
-    for (std::size_t pi = 0; pi < ps.size(); ++pi) {
+    // Lists of nodes are independent: made, filtered and competed for in
+    // parallel (one pass per list; the winner per marker is a minimum), in
+    // chunks of up to 64 nodes over all the lot's plants at once.
+    chunks.clear();
+    for (std::size_t pi = 0; pi < ps.size(); ++pi)
+      if (cycle >= ps[pi].start)
+        for (std::size_t b = 0; b < ps[pi].nodes.size(); b += 64)
+          chunks.push_back({pi, b, std::min(b + 64, ps[pi].nodes.size())});
+    tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
+      const auto [pi, first, last] = chunks[c];
       PlantState& s = ps[pi];
-      if (cycle < s.start) continue;
       const double r2 = s.r_perceive * s.r_perceive;
-      // Lists of nodes are independent: made, filtered and competed for in
-      // parallel (one pass per list; the winner per marker is a minimum).
       auto scan = [&](Node& nd) {
         if (!nd.buds) {
           if (!nd.seen.empty()) std::vector<Seen>().swap(nd.seen);  // buds do not come back (but at a cut)
@@ -659,33 +669,34 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           });
         }
       };
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.nodes.size(), 64), [&](const auto& range) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          Node& nd = s.nodes[i];
-          const bool fresh = !nd.scanned;
-          scan(nd);
-          const std::uint64_t id0 = slot0[pi] + i * kSlots;
-          std::size_t kept = 0;
-          for (std::size_t j = 0; j < nd.seen.size(); ++j) {
-            const Seen e = nd.seen[j];
-            // An old list drops the markers taken since, and those that only
-            // dead buds perceived.
-            if (!fresh && (!alive[e.marker] || !(e.slots & nd.buds))) continue;
-            nd.seen[kept++] = e;
-            // The lowest live slot that perceives it stands for the node.
-            const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) +
-                                      id0 + static_cast<std::uint64_t>(std::countr_zero<unsigned>(e.slots & nd.buds));
-            std::atomic<std::uint64_t>& b = best[e.marker];
-            std::uint64_t cur = b.load(std::memory_order_relaxed);
-            while (key < cur)
-              if (b.compare_exchange_weak(cur, key, std::memory_order_relaxed)) {
-                if (cur == kNone) contested.local().push_back(e.marker);  // first bid this cycle
-                break;
-              }
-          }
-          nd.seen.resize(kept);
+      for (std::size_t i = first; i != last; ++i) {
+        Node& nd = s.nodes[i];
+        const bool fresh = !nd.scanned;
+        scan(nd);
+        const std::uint64_t id0 = slot0[pi] + i * kSlots;
+        std::size_t kept = 0;
+        for (std::size_t j = 0; j < nd.seen.size(); ++j) {
+          const Seen e = nd.seen[j];
+          // An old list drops the markers taken since, and those that only
+          // dead buds perceived.
+          if (!fresh && (!alive[e.marker] || !(e.slots & nd.buds))) continue;
+          nd.seen[kept++] = e;
+          // The lowest live slot that perceives it stands for the node.
+          const std::uint64_t key = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(e.d2)) << 32) + id0 +
+                                    static_cast<std::uint64_t>(std::countr_zero<unsigned>(e.slots & nd.buds));
+          std::atomic<std::uint64_t>& b = best[e.marker];
+          std::uint64_t cur = b.load(std::memory_order_relaxed);
+          while (key < cur)
+            if (b.compare_exchange_weak(cur, key, std::memory_order_relaxed)) {
+              if (cur == kNone) contested.local().push_back(e.marker);  // first bid this cycle
+              break;
+            }
         }
-      });
+        nd.seen.resize(kept);
+      }
+    });
+    for (PlantState& s : ps) {
+      if (cycle < s.start) continue;
       s.count.assign(s.nodes.size() * kSlots, 0);
       s.dir_sum.assign(s.nodes.size() * kSlots, {0, 0, 0});
     }
@@ -754,8 +765,8 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           const int shoot = std::min(static_cast<int>(std::floor(vb)), g.max_shoot_internodes);
           if (shoot < 1) continue;
           const auto& ds = s.dir_sum[sid];
-          const Vec3 marker_dir = normalized(Vec3{static_cast<double>(ds[0]), static_cast<double>(ds[1]),
-                                                  static_cast<double>(ds[2])});
+          const Vec3 marker_dir =
+              normalized(Vec3{static_cast<double>(ds[0]), static_cast<double>(ds[1]), static_cast<double>(ds[2])});
           const Vec3 photo = grid.gradient(s.nodes[i].pos);
           Vec3 d = s.nodes[i].bud_dir[static_cast<std::size_t>(slot)];
           std::size_t cur = i;
