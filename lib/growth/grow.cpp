@@ -514,6 +514,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     std::size_t plant, first, last;  // nodes [first, last) of one plant
   };
   std::vector<Chunk> chunks;
+  std::vector<std::uint32_t> flat;  // the contested markers of all threads
   std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
   PointGrid marker_grid;
 
@@ -705,23 +706,27 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     // the list entries (a marker is in the list of every bud that perceives
     // it). The key's low bits are the winning bud's number: plant by slot0,
     // then node and slot. Each entry is reset for the next cycle. Counts and
-    // sums are of integers, so their order does not matter.
-    for (std::vector<std::uint32_t>& list : contested) {
-      for (const std::uint32_t m : list) {
+    // sums are of integers, added atomically in parallel: their order does
+    // not matter.
+    flat.clear();
+    for (std::vector<std::uint32_t>& list : contested) flat.insert(flat.end(), list.begin(), list.end()), list.clear();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, flat.size(), 1024), [&](const auto& range) {
+      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+        const std::uint32_t m = flat[k];
         const std::uint64_t bud = best[m].load(std::memory_order_relaxed) & 0xffffffffu;
         best[m].store(kNone, std::memory_order_relaxed);
         const std::size_t pi =
             static_cast<std::size_t>(std::upper_bound(slot0.begin(), slot0.end(), bud) - slot0.begin()) - 1;
         PlantState& s = ps[pi];
         const std::size_t slot = static_cast<std::size_t>(bud - slot0[pi]);
-        ++s.count[slot];
+        std::atomic_ref<int>(s.count[slot]).fetch_add(1, std::memory_order_relaxed);
         const Vec3 u = normalized(markers[m] - s.nodes[slot / kSlots].pos);
         std::array<std::int64_t, 3>& sum = s.dir_sum[slot];
-        sum[0] += std::llround(u.x * kDirScale), sum[1] += std::llround(u.y * kDirScale),
-            sum[2] += std::llround(u.z * kDirScale);
+        std::atomic_ref<std::int64_t>(sum[0]).fetch_add(std::llround(u.x * kDirScale), std::memory_order_relaxed);
+        std::atomic_ref<std::int64_t>(sum[1]).fetch_add(std::llround(u.y * kDirScale), std::memory_order_relaxed);
+        std::atomic_ref<std::int64_t>(sum[2]).fetch_add(std::llround(u.z * kDirScale), std::memory_order_relaxed);
       }
-      list.clear();
-    }
+    });
 
     // Resource: Q = light where a bud has space, gathered basipetally and
     // distributed acropetally by Borchert-Honda (Palubicki eq. 3-4).
