@@ -62,6 +62,10 @@ struct SyntheticPair {
   std::array<double, 6> target{};  // values of model_params
   std::vector<double> features;    // lot_features
   std::size_t plants = 0;
+  // The plants the engine placed before tau thinned them (the same lot
+  // placed again with tau = 1: thinning draws come after placement). Known
+  // only here, not from the raster: tau_bound_r2 in train.h uses it.
+  std::size_t generated = 0;
 };
 
 // The lot, strategy and parameters of pair `index` (no placement yet).

@@ -1,9 +1,11 @@
 #include "coverage/train.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "core/error.h"
 #include "coverage/lot_features.h"
@@ -28,6 +30,24 @@ double r_squared(const std::vector<double>& truth, const std::vector<double>& pr
     tot += (truth[i] - m) * (truth[i] - m);
   }
   return tot > 0 ? 1.0 - res / tot : std::numeric_limits<double>::quiet_NaN();
+}
+
+// E[tau | k of n samples kept], tau uniform on [lo, hi], by quadrature.
+double tau_posterior_mean(std::size_t k, std::size_t n, double lo, double hi) {
+  constexpr int steps = 400;
+  double num = 0, den = 0, top = -std::numeric_limits<double>::infinity();
+  std::vector<double> logw(steps + 1);
+  for (int j = 0; j <= steps; ++j) {
+    const double t = std::min(lo + (hi - lo) * j / steps, 1.0 - 1e-12);
+    logw[static_cast<std::size_t>(j)] = static_cast<double>(k) * std::log(t) + static_cast<double>(n - k) * std::log1p(-t);
+    top = std::max(top, logw[static_cast<std::size_t>(j)]);
+  }
+  for (int j = 0; j <= steps; ++j) {
+    const double w = std::exp(logw[static_cast<std::size_t>(j)] - top);
+    num += (lo + (hi - lo) * j / steps) * w;
+    den += w;
+  }
+  return num / den;
 }
 
 }  // namespace
@@ -65,6 +85,20 @@ TrainReport evaluate_param_model(const ParamModel& model, const std::vector<Synt
     report.r2[k] = r_squared(truth, guess);
     report.r2_pairs[k] = truth.size();
     for (std::size_t s = 0; s < ppm::strategy_count; ++s) report.r2_by_strategy[s][k] = r_squared(st[s], sg[s]);
+  }
+  {
+    const std::size_t k = 2;  // tau
+    std::vector<double> truth, bound;
+    std::array<std::vector<double>, ppm::strategy_count> st, sb;
+    for (const SyntheticPair& p : test) {
+      const double b = tau_posterior_mean(p.plants, std::max(p.generated, p.plants), model_param_ranges[k][0],
+                                          model_param_ranges[k][1]);
+      truth.push_back(p.target[k]), bound.push_back(b);
+      st[static_cast<std::size_t>(p.strategy)].push_back(p.target[k]);
+      sb[static_cast<std::size_t>(p.strategy)].push_back(b);
+    }
+    report.tau_bound_r2 = r_squared(truth, bound);
+    for (std::size_t s = 0; s < ppm::strategy_count; ++s) report.tau_bound_r2_by_strategy[s] = r_squared(st[s], sb[s]);
   }
   return report;
 }

@@ -46,6 +46,13 @@ struct TrainReport {
   std::array<double, 6> r2_multi{};
   double accuracy_multi = 0.0;
   std::array<std::array<std::size_t, ppm::strategy_count>, ppm::strategy_count> confusion{};  // [true][predicted]
+  // What any estimator of tau could reach: the R^2 of the posterior mean of
+  // tau (uniform prior on its training range) given the kept and generated
+  // plant counts (SyntheticPair::generated), which no raster shows. tau thins
+  // the samples at random, so a lot of few samples cannot tell its tau
+  // precisely; pooled and per true strategy (NaN as in r2_by_strategy).
+  double tau_bound_r2 = 0.0;
+  std::array<double, ppm::strategy_count> tau_bound_r2_by_strategy{};
   double generate_seconds = 0.0, train_seconds = 0.0;
   std::uintmax_t model_bytes = 0;  // size of the written file (0 when not written)
 };

@@ -196,7 +196,16 @@ void run_train(const TrainFlags& f, gf::CommonOptions& common) {
     const char* name = gf::ppm::param_info(cov::model_params[k]).name;
     report["r2"][name] = r.r2[k];
     report["r2_at_least_two_plants"][name] = r.r2_multi[k];
+    for (std::size_t st = 0; st < gf::ppm::strategy_count; ++st)
+      if (cov::strategy_uses(static_cast<gf::ppm::Strategy>(st), k) && std::isfinite(r.r2_by_strategy[st][k]))
+        report["r2_by_strategy"][gf::ppm::strategy_name(static_cast<gf::ppm::Strategy>(st))][name] =
+            r.r2_by_strategy[st][k];
   }
+  report["tau_bound_r2"] = r.tau_bound_r2;
+  for (std::size_t st = 0; st < gf::ppm::strategy_count; ++st)
+    if (std::isfinite(r.tau_bound_r2_by_strategy[st]))
+      report["tau_bound_r2_by_strategy"][gf::ppm::strategy_name(static_cast<gf::ppm::Strategy>(st))] =
+          r.tau_bound_r2_by_strategy[st];
   Json confusion = Json::array();
   for (const auto& row : r.confusion) confusion.push_back(row);
   report["confusion"] = confusion;
