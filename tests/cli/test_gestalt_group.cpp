@@ -239,6 +239,54 @@ TEST(GestaltGroup, SteelFrameColumnsGroupBySectionAndUnlikePartsStayApart) {
   }
 }
 
+// --config changes the method settings (flags win over it); --camera makes
+// dominance view-dependent: the window grid is dominant from the front and
+// hidden from behind the wall.
+TEST(GestaltGroup, ConfigAndCameraFiles) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("config.json"),
+                  R"({"proximity": {"k": 8}, "energy": {"group_cost": 0.7}, "visibility": {"rays_per_element": 32}})");
+  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--config",
+                                                 tmp.file("config.json"), "--k", "5", "--views", "8"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json p = cli::read_json(tmp.file("g.json"))["parameters"];
+  EXPECT_EQ(p["k"], 5);  // the flag wins
+  EXPECT_EQ(p["rays"], 32);
+  EXPECT_EQ(p["views"], 8);
+  EXPECT_DOUBLE_EQ(p["energy"]["group_cost"].get<double>(), 0.7);
+  EXPECT_FALSE(p.contains("camera"));
+
+  for (const char* bad : {R"({"energy": {"group_cots": 1}})", R"({"proximity": {"k": 0}})", R"({"extra": {}})", "[1]",
+                          "{not json"}) {
+    cli::write_text(tmp.file("bad.json"), bad);
+    const auto b = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("bad-out.json"),
+                                                   "--config", tmp.file("bad.json")}, tmp);
+    EXPECT_EQ(b.code, 1) << bad << "\n" << b.err;
+    EXPECT_NE(b.err.find("bad.json"), std::string::npos) << b.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("bad-out.json"))) << bad;
+  }
+
+  // The windows stand on the wall's front (y < 0): a camera at y = -30 sees them.
+  auto grid_dominance = [&](const std::string& camera) {
+    cli::write_text(tmp.file("camera.json"), camera);
+    const auto c = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("c.json"), "--camera",
+                                                   tmp.file("camera.json"), "--rays", "32"}, tmp);
+    EXPECT_EQ(c.code, 0) << c.err;
+    const Json out = cli::read_json(tmp.file("c.json"));
+    EXPECT_TRUE(out["parameters"].contains("camera"));
+    double best = -1;
+    for (const auto& g : out["candidates"])
+      if (g["type"] == "regularity") best = std::max(best, g["dominance"].get<double>());
+    return best;
+  };
+  const double front = grid_dominance(R"({"position": [6, -30, 5], "target": [6, 0, 5]})");
+  const double back = grid_dominance(R"({"direction": [0, -1, 0]})");
+  EXPECT_GT(front, 0.5);
+  EXPECT_LT(back, 0.05);
+  std::printf("window grid dominance: %.3f from the front, %.3f from behind the wall\n", front, back);
+}
+
 TEST(GestaltGroup, BadInputsExitOneWithoutOutput) {
   cli::TempDir tmp;
   std::ostringstream one;

@@ -20,6 +20,7 @@
 #include "gestalt/graph_cut.h"
 #include "gestalt/preview.h"
 #include "gestalt/proximity.h"
+#include "gestalt/settings.h"
 #include "gestalt/visibility.h"
 #include "io/geojson.h"
 #include "mesh/descriptors.h"
@@ -31,7 +32,9 @@ namespace gs = gf::gestalt;
 using Json = nlohmann::json;
 
 struct Flags {
-  std::string input, output, preview;
+  std::string input, output, preview, config, camera;
+  // Set when given on the command line: they win over --config.
+  CLI::Option *k_opt = nullptr, *t_p_opt = nullptr, *t_s_opt = nullptr, *views_opt = nullptr, *rays_opt = nullptr;
   std::string elements = "auto", up = "z";
   int views = 64, rays = 256, k = 6;
   double t_p = 0, t_s = 0.85;
@@ -128,19 +131,27 @@ int main(int argc, char** argv) {
         app.add_option("--up", f.up, "Up axis of the file (glTF is always y up)")
             ->check(CLI::IsMember({"y", "z"}))->capture_default_str()->group(io);
         const std::string m = "Method";
-        app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
+        f.k_opt = app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
             ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
-        app.add_option("--t-p", f.t_p,
+        f.t_p_opt = app.add_option("--t-p", f.t_p,
                        "Proximity threshold on the Hausdorff distance, metres (0 = 3 % of the model's box diagonal, at most "
                        "the median element's box diagonal)")
             ->check(CLI::Range(0.0, 1e9))->capture_default_str()->group(m);
-        app.add_option("--t-s", f.t_s, "Similarity threshold of similarity groups, in [0, 1]")
+        f.t_s_opt = app.add_option("--t-s", f.t_s, "Similarity threshold of similarity groups, in [0, 1]")
             ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(m);
-        app.add_option("--views", f.views,
+        f.views_opt = app.add_option("--views", f.views,
                        "View directions for group dominance: fewer is faster, more is more accurate")
             ->check(CLI::Range(1, 4096))->capture_default_str()->group(m);
-        app.add_option("--rays", f.rays, "Rays per element for element visibility: fewer is faster, more is more accurate")
+        f.rays_opt = app.add_option("--rays", f.rays, "Rays per element for element visibility: fewer is faster, more is more accurate")
             ->check(CLI::Range(1, 65536))->capture_default_str()->group(m);
+        app.add_option("--config", f.config,
+                       "JSON file with method settings (proximity, candidates, similarity, energy, visibility; see "
+                       "lib/gestalt/settings.h); the flags above win over it")
+            ->group(m);
+        app.add_option("--camera", f.camera,
+                       "JSON file with a camera ({\"position\": [x,y,z], \"target\": [x,y,z]} or {\"direction\": "
+                       "[x,y,z]}, the output's frame): dominance from that view only (thesis 3.7.3)")
+            ->group(m);
         app.add_flag("--no-visibility", f.no_visibility,
                      "Skip ray casting: every A = 0 and every dominance = 0 (geometry and similarity alone decide)")
             ->group(m);
@@ -156,16 +167,30 @@ int main(int argc, char** argv) {
                                             " element: nothing to group (try --elements components to split it)");
         gf::Progress progress(common.progress_mode());
 
+        // Settings: defaults, then --config, then the flags given.
+        gs::GroupingSettings settings;
+        auto json_file = [](const std::string& path) {
+          try {
+            return Json::parse(gf::read_file(path));
+          } catch (const Json::parse_error& e) {
+            throw gf::InputError(path, std::string("invalid JSON: ") + e.what());
+          }
+        };
+        if (!f.config.empty()) gs::apply_grouping_config(json_file(f.config), f.config, settings);
+        if (!f.camera.empty()) gs::apply_camera(json_file(f.camera), f.camera, settings.visibility);
+        if (f.k_opt->count()) settings.proximity.k = f.k;
+        if (f.t_p_opt->count()) settings.candidates.t_p = f.t_p;
+        if (f.t_s_opt->count()) settings.candidates.t_s = f.t_s;
+        if (f.views_opt->count()) settings.visibility.views = f.views;
+        if (f.rays_opt->count()) settings.visibility.rays_per_element = f.rays;
+
         gf::Rng rng(common.seed);
         progress.begin("descriptors", n);
         const auto descriptors = gf::mesh::describe_all(model, rng, {}, [&] { progress.advance(); });
         progress.finish();
-        gs::ProximityOptions po;
-        po.k = f.k;
+        const gs::ProximityOptions po = settings.proximity;
         const auto edges = gs::proximity_graph(model, descriptors, po, rng);
-        gs::CandidateOptions co;
-        co.t_p = f.t_p;
-        co.t_s = f.t_s;
+        gs::CandidateOptions co = settings.candidates;
         const double t_p = gs::proximity_threshold(descriptors, co);
         co.t_p = t_p;
         const auto candidates = gs::candidate_groups(model, descriptors, edges, co);
@@ -174,9 +199,7 @@ int main(int argc, char** argv) {
 
         std::vector<std::vector<double>> in_group;
         std::vector<double> alone, dominance;
-        gs::VisibilityOptions vo;
-        vo.views = f.views;
-        vo.rays_per_element = f.rays;
+        gs::VisibilityOptions vo = settings.visibility;
         vo.seed = gf::derive_seed(common.seed, "visibility");
         if (!f.no_visibility) {
           alone = gs::element_visibility(model, std::vector<std::int32_t>(n, -1), vo, progress);
@@ -189,7 +212,7 @@ int main(int argc, char** argv) {
         std::vector<std::vector<gs::Vec3>> points;
         points.reserve(n);
         for (const auto& e : model.elements) points.push_back(e.positions);
-        gs::EnergyOptions eo;
+        gs::EnergyOptions eo = settings.energy;
         eo.smoothness_scale = t_p;
         gs::EnergyInput ei{points, descriptors, edges, candidates, alone, in_group, dominance};
         const gs::GroupingEnergy energy = gs::grouping_energy(ei, eo);
@@ -244,18 +267,18 @@ int main(int argc, char** argv) {
           cands.push_back(group_json(c, candidates[c], static_cast<std::uint32_t>(c), candidates[c].elements,
                                      dominance.empty() ? 0.0 : dominance[c],
                                      gs::candidate_cost(energy, static_cast<std::uint32_t>(c))));
-        const Json parameters = {
+        Json parameters = {
             {"elements", f.elements},
             {"up", f.up},
-            {"k", f.k},
+            {"k", po.k},
             {"proximity_samples", po.samples},
             {"t_p", r6(t_p)},
-            {"t_s", r6(f.t_s)},
+            {"t_s", r6(co.t_s)},
             {"t_l", r6(co.t_l)},
             {"t_angle", r6(co.t_angle)},
             {"visibility", !f.no_visibility},
-            {"views", f.views},
-            {"rays", f.rays},
+            {"views", vo.views},
+            {"rays", vo.rays_per_element},
             {"energy",
              {{"singleton_cost", r6(eo.singleton_cost)},
               {"visibility_floor", r6(eo.visibility_floor)},
@@ -267,6 +290,8 @@ int main(int argc, char** argv) {
               {"singleton_label_cost", r6(eo.singleton_label_cost)},
               {"total", r6(labeling.energy)},
               {"sweeps", labeling.sweeps}}}};
+        if (vo.has_camera)
+          parameters["camera"] = {r6(vo.camera_direction[0]), r6(vo.camera_direction[1]), r6(vo.camera_direction[2])};
         const Json doc = {{"elements", elements},
                           {"groups", groups},
                           {"candidates", cands},
