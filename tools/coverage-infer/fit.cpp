@@ -112,6 +112,16 @@ void calibrate_count(const gf::ppm::Lot& lot, gf::ppm::Layer& layer, std::size_t
     const double kappa = layer.patch[Param::kappa].value_or(10.0);
     layer.patch[Param::kappa] = std::clamp(kappa * std::sqrt(n / std::max(full, 1.0)), kappa, 20.0);
     full = full_count(lot, layer, presets, catalogue, seed);
+    if (full < 0.35 * n) {
+      // Even the widest clusters of Table 5.1 (5 of 20 m) hold fewer than a
+      // third of the trees: they would stand at well under 0.6 times their
+      // real spacing. The trees spread over the lot, so random placement
+      // describes them better.
+      layer.strategy = gf::ppm::Strategy::random;
+      layer.patch[Param::kappa].reset();
+      layer.patch[Param::pi].reset();
+      full = full_count(lot, layer, presets, catalogue, seed);
+    }
   }
   for (int k = 0; k < 3 && full < n; ++k) {
     const double mu = layer.patch[gf::ppm::Param::mu].value_or(3.0);
