@@ -235,7 +235,9 @@ TEST(GestaltGroup, SteelFrameColumnsGroupBySectionAndUnlikePartsStayApart) {
   for (const auto& [section, total] : columns_of) {
     std::printf("steel frame: %-40s %2d columns, %2d in its largest group\n", section.c_str(), total,
                 best_group_of[section]);
-    if (total >= 4) EXPECT_GE(2 * best_group_of[section], total) << section << ": fewer than half in one group";
+    if (total >= 4) {
+      EXPECT_GE(2 * best_group_of[section], total) << section << ": fewer than half in one group";
+    }
   }
 }
 
