@@ -56,7 +56,7 @@ struct CandidateOptions {
   // of many facades does not become one proximity group.
   double t_p_relative = 0.03;
   double t_p_element = 1.0;
-  double t_s = 0.85;            // similarity threshold on mesh::descriptor_similarity, in [0, 1]
+  double t_s = 0.9;             // similarity threshold on mesh::descriptor_similarity, in [0, 1]
   double t_l = 0.15;            // spacing tolerance, relative to the mean spacing (eq. 3.2)
   double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance
   int min_size = 2;             // smallest proximity/similarity group

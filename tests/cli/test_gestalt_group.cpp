@@ -161,11 +161,7 @@ TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
     if (!count.count("Window")) continue;
     ++window_groups;
     grouped_windows += count["Window"];
-    // A door is tolerated only where the similarity stage itself put it among windows.
-    if (count.count("Door")) {
-      EXPECT_EQ(g["type"], "similarity") << g.dump();
-    }
-    for (const auto& [l, n] : count) EXPECT_TRUE(l == "Window" || l == "Door") << l << " x" << n << " in " << g.dump();
+    for (const auto& [l, n] : count) EXPECT_EQ(l, "Window") << l << " x" << n << " in " << g.dump();
   }
   EXPECT_GE(window_groups, 1);
   EXPECT_GE(grouped_windows, 80);  // of 99

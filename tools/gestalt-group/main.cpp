@@ -37,7 +37,7 @@ struct Flags {
   CLI::Option *k_opt = nullptr, *t_p_opt = nullptr, *t_s_opt = nullptr, *views_opt = nullptr, *rays_opt = nullptr;
   std::string elements = "auto", up = "z";
   int views = 64, rays = 256, k = 6;
-  double t_p = 0, t_s = 0.85;
+  double t_p = 0, t_s = 0.9;
   bool no_visibility = false;
 };
 
