@@ -60,17 +60,22 @@ Json probabilities_json(const cov::ParamPrediction& p) {
   return j;
 }
 
-double median_nn_distance(const std::vector<Vec2>& pts) {
-  if (pts.size() < 2) return 0.0;
+// Nearest-neighbour distances of the points, sorted (empty for fewer than two).
+std::vector<double> nn_distances(const std::vector<Vec2>& pts) {
   std::vector<double> nn;
+  if (pts.size() < 2) return nn;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     double best = 1e300;
     for (std::size_t j = 0; j < pts.size(); ++j)
       if (i != j) best = std::min(best, gf::geo::distance(pts[i], pts[j]));
     nn.push_back(best);
   }
-  std::nth_element(nn.begin(), nn.begin() + static_cast<std::ptrdiff_t>(nn.size() / 2), nn.end());
-  return nn[nn.size() / 2];
+  std::sort(nn.begin(), nn.end());
+  return nn;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5)];
 }
 
 // Mean plant count of the lot planted with `layer` at tau = 1, over a few seeds.
@@ -112,10 +117,10 @@ void calibrate_count(const gf::ppm::Lot& lot, gf::ppm::Layer& layer, std::size_t
     const double kappa = layer.patch[Param::kappa].value_or(10.0);
     layer.patch[Param::kappa] = std::clamp(kappa * std::sqrt(n / std::max(full, 1.0)), kappa, 20.0);
     full = full_count(lot, layer, presets, catalogue, seed);
-    if (full < 0.35 * n) {
-      // Even the widest clusters of Table 5.1 (5 of 20 m) hold fewer than a
-      // third of the trees: they would stand at well under 0.6 times their
-      // real spacing. The trees spread over the lot, so random placement
+    if (full < 0.7 * n) {
+      // Even the widest clusters of Table 5.1 (5 of 20 m) hold under 70 % of
+      // the trees (and their capacity varies much with where the clusters
+      // fall): the trees spread wider than clusters can, so random placement
       // describes them better.
       layer.strategy = gf::ppm::Strategy::random;
       layer.patch[Param::kappa].reset();
@@ -276,12 +281,22 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
       props["ppm"] = mine.empty() ? Json{{"tau", 0.0}} : Json{{"tau", 1.0}};
       props["inferred"] = {{"points", mine.size()}};
     } else {
-      const double spacing = median_nn_distance(mine);
+      const std::vector<double> nn = nn_distances(mine);
+      const double spacing = quantile(nn, 0.5);
       const double disk = std::clamp(0.5 * spacing, 1.0, 6.0);
       const cov::LotRaster raster = cov::render_points(lot, mine, disk, kPixel);
       cov::InferredLot inferred = cov::infer_lot(model, lot, raster);
       const double model_tau = inferred.prediction[gf::ppm::Param::tau];
       calibrate_count(lot, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
+      if (inferred.layer.strategy == gf::ppm::Strategy::random && inferred.layer.patch[gf::ppm::Param::mu] &&
+          0.5 * quantile(nn, 0.1) < *inferred.layer.patch[gf::ppm::Param::mu]) {
+        // Random sampling keeps plants 2 mu apart: with mu at half the median
+        // spacing no plant would stand closer than the median tree does. The
+        // closest tenth of the trees sets the hard core instead, and tau thins
+        // the denser samples to the count again.
+        inferred.layer.patch[gf::ppm::Param::mu] = std::max(1.0, 0.5 * quantile(nn, 0.1));
+        calibrate_count(lot, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
+      }
       props["strategy"] = layer_json(inferred, spacing);
       props["inferred"] = {{"points", mine.size()},
                            {"disk_radius", gf::io::round_to(disk, 3)},
