@@ -164,28 +164,48 @@ class LightGrid {
     }
   }
 
-  void clear_dynamic() { std::fill(dynamic_.begin(), dynamic_.end(), 0.0f); }
+  void clear_dynamic() {
+    const std::size_t layer = static_cast<std::size_t>(nx_) * ny_;
+    tbb::parallel_for(0, nz_, [&](int k) {
+      std::fill(dynamic_.begin() + static_cast<std::ptrdiff_t>(k * layer),
+                dynamic_.begin() + static_cast<std::ptrdiff_t>((k + 1) * layer), 0.0f);
+    });
+  }
 
   // Shadow propagation (Palubicki et al. 2009, 4.1): every source voxel adds
   // w * b^-q to the (2q+1)^2 voxels q layers below it, q = 1..depth. Sources
-  // come sorted by voxel so that sums run in an order of their own.
+  // come sorted by voxel, and each layer below is filled by one task that
+  // takes the sources above it in that order: every voxel's sum runs in an
+  // order of its own, whatever the thread count.
   void propagate(std::vector<std::pair<std::size_t, float>>& sources, double b, int depth) {
     std::stable_sort(sources.begin(), sources.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<float> falloff(static_cast<std::size_t>(depth) + 1);
     for (int q = 0; q <= depth; ++q) falloff[static_cast<std::size_t>(q)] = static_cast<float>(std::pow(b, -q));
+    // Merged sources (one weight per voxel), in voxel order, hence by layer.
+    std::vector<std::pair<std::size_t, float>> merged;
     for (std::size_t s = 0; s < sources.size();) {
       const std::size_t v = sources[s].first;
       float w = 0.0f;
       for (; s < sources.size() && sources[s].first == v; ++s) w += sources[s].second;
-      const int i = static_cast<int>(v % static_cast<std::size_t>(nx_));
-      const int j = static_cast<int>((v / static_cast<std::size_t>(nx_)) % static_cast<std::size_t>(ny_));
-      const int k = static_cast<int>(v / (static_cast<std::size_t>(nx_) * ny_));
-      for (int q = 1; q <= depth && k - q >= 0; ++q) {
-        const float add = w * falloff[static_cast<std::size_t>(q)];
-        for (int jj = std::max(0, j - q); jj <= std::min(ny_ - 1, j + q); ++jj)
-          for (int ii = std::max(0, i - q); ii <= std::min(nx_ - 1, i + q); ++ii) dynamic_[index(ii, jj, k - q)] += add;
-      }
+      merged.emplace_back(v, w);
     }
+    const std::size_t layer = static_cast<std::size_t>(nx_) * ny_;
+    tbb::parallel_for(0, nz_, [&](int target) {
+      // Sources in layers target + 1 .. target + depth.
+      const auto first = std::lower_bound(merged.begin(), merged.end(), (static_cast<std::size_t>(target) + 1) * layer,
+                                          [](const auto& x, std::size_t v) { return x.first < v; });
+      const auto last = std::lower_bound(first, merged.end(), (static_cast<std::size_t>(target) + depth + 1) * layer,
+                                         [](const auto& x, std::size_t v) { return x.first < v; });
+      for (auto it = first; it != last; ++it) {
+        const std::size_t v = it->first;
+        const int i = static_cast<int>(v % static_cast<std::size_t>(nx_));
+        const int j = static_cast<int>((v / static_cast<std::size_t>(nx_)) % static_cast<std::size_t>(ny_));
+        const int q = static_cast<int>(v / layer) - target;
+        const float add = it->second * falloff[static_cast<std::size_t>(q)];
+        for (int jj = std::max(0, j - q); jj <= std::min(ny_ - 1, j + q); ++jj)
+          for (int ii = std::max(0, i - q); ii <= std::min(nx_ - 1, i + q); ++ii) dynamic_[index(ii, jj, target)] += add;
+      }
+    });
   }
 
  private:
@@ -232,6 +252,8 @@ class PointGrid {
       points[k] = items_[k].pos;
     }
   }
+
+  std::size_t size() const { return items_.size(); }
 
   // Drops the points for which keep(id) is false; the others keep their order.
   template <class Keep>
@@ -518,7 +540,9 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
   std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
   PointGrid marker_grid;
 
+  std::atomic<std::size_t> taken{0};  // markers taken since the grid was last compacted
   auto rebuild_marker_grid = [&]() {
+    taken = 0;
     marker_ids.clear();
     for (std::size_t m = 0; m < markers.size(); ++m)
       if (alive[m]) marker_ids.push_back(static_cast<std::uint32_t>(m));
@@ -535,7 +559,8 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     const double r2 = r * r;
     marker_grid.near(p, r, [&](std::uint32_t m, Vec3 q) {
       const Vec3 d = q - p;
-      if (dot(d, d) < r2) std::atomic_ref<std::uint8_t>(alive[m]).store(0, std::memory_order_relaxed);
+      if (dot(d, d) < r2 && std::atomic_ref<std::uint8_t>(alive[m]).exchange(0, std::memory_order_relaxed))
+        taken.fetch_add(1, std::memory_order_relaxed);
     });
   };
 
@@ -658,6 +683,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
           nd.scanned = true;
           nd.seen.clear();
           marker_grid.near(nd.pos, s.r_perceive, [&](std::uint32_t m, Vec3 q) {
+            if (!alive[m]) return;  // taken, not yet compacted away
             const Vec3 d = q - nd.pos;
             const double d2 = dot(d, d);
             if (d2 >= r2) return;
@@ -812,7 +838,12 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     tbb::parallel_for(std::size_t{0}, ps.size(), [&](std::size_t pi) {
       for (const Vec3& p : ps[pi].grown) occupy(p, ps[pi].r_occupy);
     });
-    marker_grid.compact([&](std::uint32_t m) { return alive[m] != 0; });  // drops the markers just taken
+    // Taken markers leave the grid once they are an eighth of it (scans skip
+    // them until then, so when this happens does not change the result).
+    if (8 * taken.load() > marker_grid.size()) {
+      marker_grid.compact([&](std::uint32_t m) { return alive[m] != 0; });
+      taken = 0;
+    }
   }
 
   // Skeletons with pipe-model radii (r^e = sum of the children's r^e).
