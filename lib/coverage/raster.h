@@ -75,6 +75,15 @@ std::string world_file_text(const GeoReference& g);
 // extension + "w").
 std::string world_file_path(const std::string& image_path);
 
+// The .prj text (ESRI WKT, as GIS programs read beside a world file) of an
+// "EPSG:n" CRS for the families the imagery here comes in: 4326 (WGS 84
+// lon/lat), 326zz / 327zz (WGS 84 / UTM zone zz north / south), 269zz
+// (NAD83 / UTM, zones 1-23), 258zz (ETRS89 / UTM, zones 28-38). "" for any
+// other CRS: then no .prj is written and the user names the CRS.
+std::string prj_text(const std::string& crs);
+// "a/b.png" -> "a/b.prj".
+std::string prj_path(const std::string& image_path);
+
 // Encodes a one-channel 8-bit mask (w*h bytes, row by row) as file bytes in
 // the format the name of `path_for_format` asks for: ".tif"/".tiff" gives a
 // GeoTIFF (PackBits, with the georeference tags when `g.valid`, and the EPSG

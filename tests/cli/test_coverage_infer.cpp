@@ -35,6 +35,11 @@ TEST(CoverageInferMap, NaipTileGivesGeoreferencedMapRegionsAndPreview) {
   const double x = regions["features"][0]["geometry"]["coordinates"][0][0][0].get<double>();
   EXPECT_GT(x, 100000.0);
   EXPECT_EQ(regions["generator"]["crs"], "EPSG:26910");
+  // As PNG: world file and .prj beside it.
+  const auto p = cli::run_tool("coverage-infer", {"-i", tif, "-o", t.file("cov.png")}, t);
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_TRUE(fs::exists(t.file("cov.pgw")));
+  EXPECT_NE(cli::read_text(t.file("cov.prj")).find("NAD_1983_UTM_Zone_10N"), std::string::npos);
 }
 
 TEST(CoverageInferMap, TruthReportsIouOnZurich) {

@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")->group(io);
         app.add_option("-o,--output", f.output,
-                       "Coverage raster: .png (+ world file when georeferenced), .tif/.tiff (GeoTIFF), '-' = PNG on stdout")
+                       "Coverage raster: .png (+ world file when georeferenced, + .prj for WGS 84, NAD83 and ETRS89 UTM or lon/lat), "
+                       ".tif/.tiff (GeoTIFF), '-' = PNG on stdout")
             ->group(io);
         app.add_option("--regions", f.regions, "Also write the covered regions as GeoJSON polygons (with holes)")->group(io);
         app.add_option("--preview", f.preview, "Also write a PNG: the image, coverage tinted, region outlines")->group(io);
@@ -246,7 +247,10 @@ int main(int argc, char** argv) {
 
         gf::OutputSet outputs;
         outputs.add(f.output, cov::encode_coverage(result.mask, result.width, result.height, g, f.output));
-        if (g.valid && f.output != "-" && ext == ".png") outputs.add(cov::world_file_path(f.output), cov::world_file_text(g));
+        if (g.valid && f.output != "-" && ext == ".png") {
+          outputs.add(cov::world_file_path(f.output), cov::world_file_text(g));
+          if (const std::string prj = cov::prj_text(g.crs); !prj.empty()) outputs.add(cov::prj_path(f.output), prj + "\n");
+        }
         if (!f.regions.empty()) {
           cov::RegionOptions ro;
           ro.simplify_px = f.simplify;

@@ -250,6 +250,21 @@ TEST(RasterIo, GeoTiffRoundTripKeepsGeoreference) {
   fs::remove_all(dir);
 }
 
+TEST(RasterIo, PrjTextForUtmAndLonLat) {
+  const std::string nad = prj_text("EPSG:26910");
+  EXPECT_NE(nad.find("PROJCS[\"NAD_1983_UTM_Zone_10N\""), std::string::npos) << nad;
+  EXPECT_NE(nad.find("\"Central_Meridian\",-123.0"), std::string::npos) << nad;
+  EXPECT_NE(nad.find("GRS_1980"), std::string::npos) << nad;
+  const std::string south = prj_text("EPSG:32733");
+  EXPECT_NE(south.find("WGS_1984_UTM_Zone_33S"), std::string::npos) << south;
+  EXPECT_NE(south.find("\"False_Northing\",10000000.0"), std::string::npos) << south;
+  EXPECT_NE(south.find("\"Central_Meridian\",15.0"), std::string::npos) << south;
+  EXPECT_NE(prj_text("EPSG:25832").find("ETRS_1989_UTM_Zone_32N"), std::string::npos);
+  EXPECT_EQ(prj_text("EPSG:4326").rfind("GEOGCS[\"GCS_WGS_1984\"", 0), 0u);
+  for (const char* other : {"EPSG:2056", "EPSG:26924", "EPSG:3857x", "", "WGS84"}) EXPECT_EQ(prj_text(other), "") << other;
+  EXPECT_EQ(fs::path(prj_path("a/b.png")).filename(), "b.prj");
+}
+
 TEST(RasterIo, BadFilesAreInputErrors) {
   const fs::path dir = temp_dir("bad");
   EXPECT_THROW(read_raster((dir / "missing.tif").string()), gf::InputError);

@@ -1,0 +1,58 @@
+// .prj text for the CRS families of coverage/raster.h's prj_text.
+#include <charconv>
+#include <filesystem>
+#include <string>
+
+#include "coverage/raster.h"
+
+namespace gf::coverage {
+
+namespace {
+
+struct Datum {
+  const char* gcs;       // "GCS_WGS_1984"
+  const char* datum;     // "D_WGS_1984"
+  const char* spheroid;  // "WGS_1984",6378137.0,298.257223563
+  const char* prefix;    // of the projected name: "WGS_1984"
+};
+
+constexpr Datum kWgs84{"GCS_WGS_1984", "D_WGS_1984", "\"WGS_1984\",6378137.0,298.257223563", "WGS_1984"};
+constexpr Datum kNad83{"GCS_North_American_1983", "D_North_American_1983", "\"GRS_1980\",6378137.0,298.257222101",
+                       "NAD_1983"};
+constexpr Datum kEtrs89{"GCS_ETRS_1989", "D_ETRS_1989", "\"GRS_1980\",6378137.0,298.257222101", "ETRS_1989"};
+
+std::string geogcs(const Datum& d) {
+  return std::string("GEOGCS[\"") + d.gcs + "\",DATUM[\"" + d.datum + "\",SPHEROID[" + d.spheroid +
+         "]],PRIMEM[\"Greenwich\",0.0],UNIT[\"Degree\",0.0174532925199433]]";
+}
+
+std::string utm(const Datum& d, int zone, bool north) {
+  const std::string z = std::to_string(zone) + (north ? "N" : "S");
+  return std::string("PROJCS[\"") + d.prefix + "_UTM_Zone_" + z + "\"," + geogcs(d) +
+         ",PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"False_Easting\",500000.0],PARAMETER[\"False_Northing\"," +
+         (north ? "0.0" : "10000000.0") + "],PARAMETER[\"Central_Meridian\"," + std::to_string(6 * zone - 183) +
+         ".0],PARAMETER[\"Scale_Factor\",0.9996],PARAMETER[\"Latitude_Of_Origin\",0.0],UNIT[\"Meter\",1.0]]";
+}
+
+}  // namespace
+
+std::string prj_text(const std::string& crs) {
+  if (crs.rfind("EPSG:", 0) != 0) return "";
+  int code = 0;
+  const char* first = crs.data() + 5;
+  const char* last = crs.data() + crs.size();
+  const auto [end, ec] = std::from_chars(first, last, code);
+  if (ec != std::errc() || end != last) return "";
+  if (code == 4326) return geogcs(kWgs84);
+  if (code >= 32601 && code <= 32660) return utm(kWgs84, code - 32600, true);
+  if (code >= 32701 && code <= 32760) return utm(kWgs84, code - 32700, false);
+  if (code >= 26901 && code <= 26923) return utm(kNad83, code - 26900, true);
+  if (code >= 25828 && code <= 25838) return utm(kEtrs89, code - 25800, true);
+  return "";
+}
+
+std::string prj_path(const std::string& image_path) {
+  return std::filesystem::path(image_path).replace_extension(".prj").string();
+}
+
+}  // namespace gf::coverage
