@@ -2,6 +2,9 @@
 
 #include <GeographicLib/UTMUPS.hpp>
 
+#include <charconv>
+#include <cmath>
+
 #include "core/error.h"
 
 namespace gf::geo {
@@ -53,6 +56,54 @@ std::string Projection::describe() const {
   if (units_ == Units::metres) return "local metres";
   if (zone_ == 0) return std::string("UPS ") + (north_ ? "north" : "south") + " (WGS84)";
   return "UTM zone " + std::to_string(zone_) + (north_ ? "N" : "S") + " (WGS84)";
+}
+
+std::optional<MapCrs> MapCrs::from_name(const std::string& crs) {
+  if (crs.rfind("EPSG:", 0) != 0) return std::nullopt;
+  int code = 0;
+  const char* last = crs.data() + crs.size();
+  const auto [end, ec] = std::from_chars(crs.data() + 5, last, code);
+  if (ec != std::errc() || end != last) return std::nullopt;
+  MapCrs m;
+  if (code == 4326) return m;
+  if (code == 3857) {
+    m.kind_ = Kind::web_mercator;
+    return m;
+  }
+  m.kind_ = Kind::utm;
+  if (code >= 32601 && code <= 32660) m.zone_ = code - 32600;
+  else if (code >= 32701 && code <= 32760) m.zone_ = code - 32700, m.north_ = false;
+  else if (code >= 26901 && code <= 26923) m.zone_ = code - 26900;
+  else if (code >= 25828 && code <= 25838) m.zone_ = code - 25800;
+  else return std::nullopt;
+  return m;
+}
+
+Vec2 MapCrs::from_lonlat(double lon, double lat) const {
+  switch (kind_) {
+    case Kind::lonlat: return {lon, lat};
+    case Kind::web_mercator: {
+      if (!(std::abs(lat) < 85.06))
+        throw InputError("projection", "latitude " + std::to_string(lat) + " is outside Web Mercator");
+      constexpr double r = 6378137.0, deg = 3.14159265358979323846 / 180.0;
+      return {r * lon * deg, r * std::log(std::tan(3.14159265358979323846 / 4 + lat * deg / 2))};
+    }
+    case Kind::utm: break;
+  }
+  int zone = 0;
+  bool north = false;
+  double x = 0, y = 0, gamma = 0, k = 0;
+  try {
+    GeographicLib::UTMUPS::Forward(lat, lon, zone, north, x, y, gamma, k, zone_);
+  } catch (const GeographicLib::GeographicErr& e) {
+    throw InputError("projection", std::string("lon/lat cannot be put in the map's UTM zone: ") + e.what());
+  }
+  if (north != north_) y += north_ ? -10000000.0 : 10000000.0;
+  return {x, y};
+}
+
+bool MapCrs::same_frame(const Projection& p) const {
+  return kind_ == Kind::utm && p.units() == Units::lonlat && p.zone() == zone_ && p.north() == north_;
 }
 
 }  // namespace gf::geo

@@ -8,6 +8,7 @@
 // coordinates are already planar metres and are written back unchanged.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "geo/polygon.h"
@@ -35,6 +36,29 @@ class Projection {
 
  private:
   Units units_ = Units::metres;
+  int zone_ = 0;
+  bool north_ = true;
+};
+
+// The CRS of a georeferenced map, for the families imagery comes in:
+// EPSG:4326 (WGS 84 lon/lat, degrees), EPSG:3857 (Web Mercator, metres),
+// 326zz / 327zz (WGS 84 / UTM zone zz north / south), 269zz (NAD83 / UTM,
+// zones 1-23) and 258zz (ETRS89 / UTM, zones 28-38). NAD83 and ETRS89 are
+// taken as WGS 84: they differ from it by about a metre, under a pixel of
+// the imagery here.
+class MapCrs {
+ public:
+  // "EPSG:n"; nullopt for any other CRS.
+  static std::optional<MapCrs> from_name(const std::string& crs);
+  // lon/lat (degrees) -> the map's coordinates. Throws InputError where the
+  // CRS does not reach (e.g. Web Mercator beyond 85 degrees).
+  Vec2 from_lonlat(double lon, double lat) const;
+  // Whether the map's coordinates are those of `p` (a UTM frame of the same
+  // zone and hemisphere), so no conversion is needed.
+  bool same_frame(const Projection& p) const;
+
+ private:
+  enum class Kind { lonlat, web_mercator, utm } kind_ = Kind::lonlat;
   int zone_ = 0;
   bool north_ = true;
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cli_util.h"
+#include "coverage/raster.h"
 
 namespace {
 
@@ -287,4 +288,70 @@ TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
   const auto placed = cli::run_ppm_place({"-i", t.file("veg.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
   ASSERT_EQ(placed.code, 0) << placed.err;
   EXPECT_GT(cli::load_plants(t.file("p.geojson")).size(), 0u);
+}
+
+// Lon/lat lots against maps in Web Mercator and in lon/lat: the covered
+// regions come back where the map shows them (a lon/lat box of about
+// 34 x 44 m), within a pixel or two.
+TEST(CoverageInferReconstruct, MapsInWebMercatorAndLonLatMeetLonLatLots) {
+  constexpr double lon0 = -121.84, lat0 = 39.73, kDeg = M_PI / 180.0;
+  const double veg[4] = {lon0 - 0.0003, lat0 - 0.0002, lon0 + 0.0001, lat0 + 0.0002};  // covered lon/lat box
+  cli::TempDir t;
+  Json lots = lot_fc({{lon0 - 0.0006, lat0 - 0.00045, lon0 + 0.0006, lat0 + 0.00045}});
+  cli::write_text(t.file("lots.geojson"), lots.dump());
+  struct Case {
+    const char* crs;
+    double (*x)(double lon);
+    double (*y)(double lat);
+    double pixel;
+  };
+  const Case cases[] = {
+      {"EPSG:3857", [](double lon) { return 6378137.0 * lon * kDeg; },
+       [](double lat) { return 6378137.0 * std::log(std::tan(M_PI / 4 + lat * kDeg / 2)); }, 0.5},
+      {"EPSG:4326", [](double lon) { return lon; }, [](double lat) { return lat; }, 0.000005}};
+  for (const Case& c : cases) {
+    // A map over lon0 +- 0.001, lat0 +- 0.001 in the case's CRS.
+    gf::coverage::GeoReference g;
+    g.valid = true;
+    g.crs = c.crs;
+    g.origin_x = c.x(lon0 - 0.001);
+    g.origin_y = c.y(lat0 + 0.001);
+    g.pixel_x = c.pixel;
+    g.pixel_y = -c.pixel;
+    const int w = static_cast<int>((c.x(lon0 + 0.001) - g.origin_x) / c.pixel);
+    const int h = static_cast<int>((g.origin_y - c.y(lat0 - 0.001)) / c.pixel);
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+    for (int row = 0; row < h; ++row)
+      for (int col = 0; col < w; ++col) {
+        const double x = g.origin_x + (col + 0.5) * c.pixel, y = g.origin_y - (row + 0.5) * c.pixel;
+        if (x >= c.x(veg[0]) && x <= c.x(veg[2]) && y >= c.y(veg[1]) && y <= c.y(veg[3]))
+          mask[static_cast<std::size_t>(row) * w + col] = 255;
+      }
+    const std::string map = t.file(std::string("map-") + (c.crs + 5) + ".tif");
+    cli::write_text(map, gf::coverage::encode_coverage(mask, w, h, g, map));
+    const std::string out = t.file(std::string("veg-") + (c.crs + 5) + ".geojson");
+    const auto r = cli::run_tool("coverage-infer", {"reconstruct", "-i", map, "--lots", t.file("lots.geojson"), "-o", out}, t);
+    ASSERT_EQ(r.code, 0) << c.crs << ": " << r.err;
+    double box[4] = {1e300, 1e300, -1e300, -1e300};
+    const Json v = cli::read_json(out);
+    ASSERT_GT(v["features"].size(), 0u) << c.crs;
+    for (const Json& f : v["features"])
+      for (const Json& p : f["geometry"]["coordinates"][0]) {
+        box[0] = std::min(box[0], p[0].get<double>()), box[1] = std::min(box[1], p[1].get<double>());
+        box[2] = std::max(box[2], p[0].get<double>()), box[3] = std::max(box[3], p[1].get<double>());
+      }
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k], veg[k], 0.00002) << c.crs << " side " << k;  // about 2 m
+  }
+  // A CRS that lon/lat cannot be related to: a clear error, no file.
+  gf::coverage::GeoReference swiss;
+  swiss.valid = true;
+  swiss.crs = "EPSG:2056";
+  swiss.origin_x = 2600000, swiss.origin_y = 1200000;
+  swiss.pixel_x = 1, swiss.pixel_y = -1;
+  cli::write_text(t.file("swiss.tif"), gf::coverage::encode_coverage(std::vector<std::uint8_t>(16, 0), 4, 4, swiss, "x.tif"));
+  const auto bad = cli::run_tool("coverage-infer", {"reconstruct", "-i", t.file("swiss.tif"), "--lots", t.file("lots.geojson"),
+                                                    "-o", t.file("bad.geojson")}, t);
+  EXPECT_EQ(bad.code, 1) << bad.err;
+  EXPECT_NE(bad.err.find("EPSG:2056"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(t.file("bad.geojson")));
 }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <optional>
 
 #include "core/error.h"
 #include "core/output.h"
@@ -18,6 +20,7 @@
 #include "coverage/raster.h"
 #include "coverage/regions.h"
 #include "coverage/train.h"
+#include "geo/projection.h"
 #include "io/geojson.h"
 #include "ppm/place.h"
 #include "ppm/presets.h"
@@ -323,8 +326,9 @@ CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
       "Stencils a coverage map (255 = vegetation; e.g. from coverage-infer -o) with each lot, infers the\n"
       "lot's strategy and parameters with the learned model, and writes the covered regions of every lot\n"
       "as lots (random strategy with the inferred mu, sigma, tau) so that ppm-place plants only where the\n"
-      "image shows vegetation (thesis 5.5.1). The map must be georeferenced in the lots' frame: a UTM CRS\n"
-      "(EPSG:326xx, 327xx, 269xx) for lon/lat lots, or any planar CRS for lots given with --units metres.");
+      "image shows vegetation (thesis 5.5.1). The map must be georeferenced: for lon/lat lots in WGS 84\n"
+      "lon/lat (EPSG:4326), Web Mercator (3857) or a WGS 84 / NAD83 / ETRS89 UTM zone (326xx, 327xx, 269xx,\n"
+      "258xx); for lots given with --units metres, in the lots' own planar CRS.");
   s->fallthrough();
   s->add_option("-i,--input", f.image, "Coverage map (one band, 0 / 255), georeferenced")->required();
   s->add_option("--lots", f.lots, "Lots GeoJSON")->required();
@@ -344,20 +348,25 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   const cov::GeoReference& g = map.georef;
   if (!g.valid) throw gf::InputError(f.image, "is not georeferenced (GeoTIFF tags or a world file are needed)");
   if (g.rotated()) throw gf::InputError(f.image, "rotated georeferences are not supported");
+  // A point of the lots' frame in the map's coordinates. Lon/lat lots are in
+  // the UTM zone of their centre; a map in another CRS of geo::MapCrs is
+  // reached through lon/lat. Lots in --units metres share the map's CRS.
+  std::function<Vec2(Vec2)> to_map = [](Vec2 p) { return p; };
   if (in.projection.units() == gf::geo::Units::lonlat) {
-    // Lon/lat lots are in the UTM zone of their centre; the map must be in that zone.
-    int epsg = 0;
-    if (g.crs.rfind("EPSG:", 0) == 0) epsg = std::atoi(g.crs.c_str() + 5);
-    const int zone = in.projection.zone();
-    const bool same = (in.projection.north() && (epsg == 32600 + zone || epsg == 26900 + zone)) ||
-                      (!in.projection.north() && epsg == 32700 + zone);
-    if (!same)
+    const std::optional<gf::geo::MapCrs> crs = gf::geo::MapCrs::from_name(g.crs);
+    if (!crs)
       throw gf::InputError(f.image, "its CRS (" + (g.crs.empty() ? std::string("unknown") : g.crs) +
-                                        ") is not the lots' frame (" + in.projection.describe() +
-                                        "): give the lots in the map's CRS with --units metres");
+                                        ") cannot be related to lon/lat lots (known: EPSG:4326, 3857, 326xx, "
+                                        "327xx, 269xx, 258xx): give the lots in the map's CRS with --units metres");
+    if (!crs->same_frame(in.projection))
+      to_map = [crs = *crs, &in](Vec2 p) {
+        const Vec2 ll = in.projection.reverse(p);
+        return crs.from_lonlat(ll.x, ll.y);
+      };
   }
   const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
-  auto covered_at = [&](Vec2 p) {
+  auto covered_at = [&](Vec2 lots_point) {
+    const Vec2 p = to_map(lots_point);
     const double col = (p.x - g.origin_x) / g.pixel_x, row = (p.y - g.origin_y) / g.pixel_y;
     if (col < 0 || row < 0 || col >= map.width || row >= map.height) return false;
     return map.at(static_cast<int>(col), static_cast<int>(row), 0) >= 0.5f;
@@ -406,7 +415,10 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
     drawn.label = gf::ppm::strategy_name(inferred.prediction.strategy);
     for (const gf::geo::Polygon& part : lot.shape) {
       std::vector<std::array<double, 2>> ring;
-      for (Vec2 p : part.outer) ring.push_back({(p.x - g.origin_x) / g.pixel_x, (p.y - g.origin_y) / g.pixel_y});
+      for (Vec2 q : part.outer) {
+        const Vec2 p = to_map(q);
+        ring.push_back({(p.x - g.origin_x) / g.pixel_x, (p.y - g.origin_y) / g.pixel_y});
+      }
       drawn.rings.push_back(std::move(ring));
     }
     style.lots.push_back(std::move(drawn));
