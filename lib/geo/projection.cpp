@@ -19,20 +19,30 @@ Projection Projection::for_lonlat(double lon, double lat) {
   return p;
 }
 
-Vec2 Projection::forward(double lon, double lat) const {
-  if (units_ == Units::metres) return {lon, lat};
-  int zone = 0;
-  bool north = false;
+namespace {
+
+// lon/lat -> easting/northing in UTM zone `zone` (0 = UPS), northings in the
+// convention of hemisphere `north` even across the equator.
+Vec2 utm_forward(double lon, double lat, int zone, bool north) {
+  int z = 0;
+  bool n = false;
   double x = 0, y = 0, gamma = 0, k = 0;
   try {
-    GeographicLib::UTMUPS::Forward(lat, lon, zone, north, x, y, gamma, k, zone_);
+    GeographicLib::UTMUPS::Forward(lat, lon, z, n, x, y, gamma, k, zone);
   } catch (const GeographicLib::GeographicErr& e) {
     throw InputError("projection", std::string("lon/lat (") + std::to_string(lon) + ", " + std::to_string(lat) +
                                        ") cannot be projected: " + e.what());
   }
-  // Keep one northing convention for the whole data set even if it crosses the equator.
-  if (north != north_) y += north_ ? -10000000.0 : 10000000.0;
+  if (n != north) y += north ? -10000000.0 : 10000000.0;
   return {x, y};
+}
+
+}  // namespace
+
+Vec2 Projection::forward(double lon, double lat) const {
+  if (units_ == Units::metres) return {lon, lat};
+  // One northing convention for the whole data set even if it crosses the equator.
+  return utm_forward(lon, lat, zone_, north_);
 }
 
 Vec2 Projection::reverse(Vec2 p) const {
@@ -90,16 +100,7 @@ Vec2 MapCrs::from_lonlat(double lon, double lat) const {
     }
     case Kind::utm: break;
   }
-  int zone = 0;
-  bool north = false;
-  double x = 0, y = 0, gamma = 0, k = 0;
-  try {
-    GeographicLib::UTMUPS::Forward(lat, lon, zone, north, x, y, gamma, k, zone_);
-  } catch (const GeographicLib::GeographicErr& e) {
-    throw InputError("projection", std::string("lon/lat cannot be put in the map's UTM zone: ") + e.what());
-  }
-  if (north != north_) y += north_ ? -10000000.0 : 10000000.0;
-  return {x, y};
+  return utm_forward(lon, lat, zone_, north_);
 }
 
 bool MapCrs::same_frame(const Projection& p) const {
