@@ -82,10 +82,25 @@ double quantile(const std::vector<double>& sorted, double q) {
 }
 
 // Mean plant count of the lot planted with `layer` at tau = 1, over a few seeds.
-double full_count(const gf::ppm::Lot& lot, const gf::ppm::Layer& layer, const gf::ppm::Presets& presets,
-                  const gf::ppm::SpeciesCatalogue& catalogue, std::uint64_t seed) {
+// The lot alone with what ppm-place will keep its plants from: the
+// buildings near it and the roads (attached as ppm-place attaches them).
+gf::ppm::Site lot_site(const gf::ppm::Lot& lot, const gf::ppm::Site& context) {
   gf::ppm::Site site;
   site.lots.push_back(lot);
+  gf::geo::Box reach = lot.box;
+  constexpr double margin = 30.0;  // m: wider than any building clearance
+  reach.min = reach.min - gf::geo::Vec2{margin, margin};
+  reach.max = reach.max + gf::geo::Vec2{margin, margin};
+  for (const gf::ppm::Building& b : context.buildings)
+    if (b.box.overlaps(reach)) site.buildings.push_back(b);
+  site.roads = context.roads;
+  gf::ppm::attach_roads(site);
+  return site;
+}
+
+double full_count(const gf::ppm::Site& lot_alone, const gf::ppm::Layer& layer, const gf::ppm::Presets& presets,
+                  const gf::ppm::SpeciesCatalogue& catalogue, std::uint64_t seed) {
+  gf::ppm::Site site = lot_alone;
   gf::ppm::Lot& l = site.lots.front();
   gf::ppm::Layer full = layer;
   full.patch[gf::ppm::Param::tau] = 1.0;
@@ -109,7 +124,7 @@ double full_count(const gf::ppm::Lot& lot, const gf::ppm::Layer& layer, const gf
 // known exactly, and the model's tau is a poor guide for sparse inventories.
 // When even tau = 1 gives fewer plants than trees, mu shrinks (the count of
 // a packing goes with 1 / mu^2); then tau = observed / full count.
-void calibrate_count(const gf::ppm::Lot& lot, gf::ppm::Layer& layer, std::size_t observed,
+void calibrate_count(const gf::ppm::Site& lot, gf::ppm::Layer& layer, std::size_t observed,
                      const gf::ppm::Presets& presets, const gf::ppm::SpeciesCatalogue& catalogue, std::uint64_t seed) {
   const double n = static_cast<double>(observed);
   double full = full_count(lot, layer, presets, catalogue, seed);
@@ -290,7 +305,8 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
       const cov::LotRaster raster = cov::render_points(lot, mine, disk, kPixel);
       cov::InferredLot inferred = cov::infer_lot(model, lot, raster);
       const double model_tau = inferred.prediction[gf::ppm::Param::tau];
-      calibrate_count(lot, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
+      const gf::ppm::Site alone = lot_site(lot, in.site);
+      calibrate_count(alone, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
       if (inferred.layer.strategy == gf::ppm::Strategy::random && inferred.layer.patch[gf::ppm::Param::mu] &&
           0.5 * quantile(nn, 0.1) < *inferred.layer.patch[gf::ppm::Param::mu]) {
         // Random sampling keeps plants 2 mu apart: with mu at half the median
@@ -298,7 +314,7 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
         // closest tenth of the trees sets the hard core instead, and tau thins
         // the denser samples to the count again.
         inferred.layer.patch[gf::ppm::Param::mu] = std::max(1.0, 0.5 * quantile(nn, 0.1));
-        calibrate_count(lot, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
+        calibrate_count(alone, inferred.layer, mine.size(), presets, catalogue, gf::derive_seed(common.seed, lot.id));
       }
       props["strategy"] = layer_json(inferred, spacing);
       props["inferred"] = {{"points", mine.size()},
