@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "coverage/raster.h"
+#include "geo/projection.h"
 
 namespace gf::coverage {
 
@@ -269,16 +270,9 @@ class TiffWriter {
 };
 
 std::optional<int> epsg_code(const std::string& crs) {
-  const std::string c = lower(crs);
-  if (c.rfind("epsg:", 0) != 0) return std::nullopt;
-  try {
-    std::size_t used = 0;
-    const int code = std::stoi(c.substr(5), &used);
-    if (used + 5 != c.size() || code <= 0 || code >= kUserDefined) return std::nullopt;
-    return code;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  const std::optional<int> code = geo::epsg_code(crs);
+  if (!code || *code >= kUserDefined) return std::nullopt;
+  return code;
 }
 
 std::string encode_geotiff(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g) {

@@ -1,9 +1,10 @@
 // .prj text for the CRS families of coverage/raster.h's prj_text.
-#include <charconv>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "coverage/raster.h"
+#include "geo/projection.h"
 
 namespace gf::coverage {
 
@@ -37,17 +38,18 @@ std::string utm(const Datum& d, int zone, bool north) {
 }  // namespace
 
 std::string prj_text(const std::string& crs) {
-  if (crs.rfind("EPSG:", 0) != 0) return "";
-  int code = 0;
-  const char* first = crs.data() + 5;
-  const char* last = crs.data() + crs.size();
-  const auto [end, ec] = std::from_chars(first, last, code);
-  if (ec != std::errc() || end != last) return "";
-  if (code == 4326) return geogcs(kWgs84);
-  if (code >= 32601 && code <= 32660) return utm(kWgs84, code - 32600, true);
-  if (code >= 32701 && code <= 32760) return utm(kWgs84, code - 32700, false);
-  if (code >= 26901 && code <= 26923) return utm(kNad83, code - 26900, true);
-  if (code >= 25828 && code <= 25838) return utm(kEtrs89, code - 25800, true);
+  const std::optional<geo::MapCrs> m = geo::MapCrs::from_name(crs);
+  if (!m) return "";
+  switch (m->kind()) {
+    case geo::MapCrs::Kind::lonlat: return geogcs(kWgs84);
+    case geo::MapCrs::Kind::web_mercator: return "";
+    case geo::MapCrs::Kind::utm: break;
+  }
+  switch (m->datum()) {
+    case geo::MapCrs::Datum::wgs84: return utm(kWgs84, m->zone(), m->north());
+    case geo::MapCrs::Datum::nad83: return utm(kNad83, m->zone(), m->north());
+    case geo::MapCrs::Datum::etrs89: return utm(kEtrs89, m->zone(), m->north());
+  }
   return "";
 }
 

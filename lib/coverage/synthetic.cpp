@@ -147,10 +147,13 @@ SyntheticPair synthetic_pair(std::uint64_t seed, std::size_t index, const Synthe
   for (std::size_t k = 0; k < model_params.size(); ++k) pair.target[k] = s.params[model_params[k]];
   pair.features = lot_features(lot, raster);
   pair.plants = plants[0].size();
-  ppm::Site untouched = s.site;
-  untouched.lots[0].patch[Param::tau] = 1.0;
-  const std::vector<ppm::LotPlan> all = ppm::plan_lots(untouched, synthetic_presets(), synthetic_species(), placement);
-  pair.generated = std::max(pair.plants, ppm::place_plants(untouched, all, synthetic_species(), placement, quiet)[0].size());
+  if (options.count_generated) {
+    ppm::Site untouched = s.site;
+    untouched.lots[0].patch[Param::tau] = 1.0;
+    const std::vector<ppm::LotPlan> all = ppm::plan_lots(untouched, synthetic_presets(), synthetic_species(), placement);
+    pair.generated =
+        std::max(pair.plants, ppm::place_plants(untouched, all, synthetic_species(), placement, quiet)[0].size());
+  }
   return pair;
 }
 

@@ -49,6 +49,9 @@ struct SyntheticOptions {
   // by rule (empty; one plant = single) without the model, so the model
   // learns only what it is asked. 0 keeps every pair.
   std::size_t min_plants = 2;
+  // Also place each lot again at tau = 1 for SyntheticPair::generated
+  // (held-out pairs only need it: train.h's tau bound).
+  bool count_generated = false;
 };
 
 struct SyntheticLot {
@@ -64,7 +67,8 @@ struct SyntheticPair {
   std::size_t plants = 0;
   // The plants the engine placed before tau thinned them (the same lot
   // placed again with tau = 1: thinning draws come after placement). Known
-  // only here, not from the raster: tau_bound_r2 in train.h uses it.
+  // only here, not from the raster: tau_bound_r2 in train.h uses it. 0
+  // unless SyntheticOptions::count_generated.
   std::size_t generated = 0;
 };
 

@@ -111,7 +111,9 @@ TrainReport train_param_model(const TrainOptions& options, Progress& progress, P
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SyntheticPair> train = synthetic_pairs(options.seed, 0, options.pairs, synthetic, progress);
-  const std::vector<SyntheticPair> test = synthetic_pairs(options.test_seed, 0, options.test_pairs, synthetic, progress);
+  SyntheticOptions held_out = synthetic;
+  held_out.count_generated = true;  // for the tau bound
+  const std::vector<SyntheticPair> test = synthetic_pairs(options.test_seed, 0, options.test_pairs, held_out, progress);
   const double generate = seconds_since(t0);
 
   std::vector<std::vector<double>> features;

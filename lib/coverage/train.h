@@ -57,7 +57,8 @@ struct TrainReport {
   std::uintmax_t model_bytes = 0;  // size of the written file (0 when not written)
 };
 
-// Measures `model` on `test` pairs (no training).
+// Measures `model` on `test` pairs (no training). tau_bound_r2 needs pairs
+// made with SyntheticOptions::count_generated.
 TrainReport evaluate_param_model(const ParamModel& model, const std::vector<SyntheticPair>& test);
 
 // Generates, trains, evaluates and (with model_path) writes. Throws

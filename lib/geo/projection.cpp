@@ -2,8 +2,9 @@
 
 #include <GeographicLib/UTMUPS.hpp>
 
-#include <charconv>
+#include <cctype>
 #include <cmath>
+#include <exception>
 
 #include "core/error.h"
 
@@ -68,12 +69,25 @@ std::string Projection::describe() const {
   return "UTM zone " + std::to_string(zone_) + (north_ ? "N" : "S") + " (WGS84)";
 }
 
+std::optional<int> epsg_code(const std::string& crs) {
+  if (crs.size() < 5) return std::nullopt;
+  std::string prefix = crs.substr(0, 5);
+  for (char& c : prefix) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (prefix != "epsg:") return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const int code = std::stoi(crs.substr(5), &used);
+    if (used + 5 != crs.size() || code <= 0) return std::nullopt;
+    return code;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 std::optional<MapCrs> MapCrs::from_name(const std::string& crs) {
-  if (crs.rfind("EPSG:", 0) != 0) return std::nullopt;
-  int code = 0;
-  const char* last = crs.data() + crs.size();
-  const auto [end, ec] = std::from_chars(crs.data() + 5, last, code);
-  if (ec != std::errc() || end != last) return std::nullopt;
+  const std::optional<int> epsg = epsg_code(crs);
+  if (!epsg) return std::nullopt;
+  const int code = *epsg;
   MapCrs m;
   if (code == 4326) return m;
   if (code == 3857) {
@@ -83,8 +97,8 @@ std::optional<MapCrs> MapCrs::from_name(const std::string& crs) {
   m.kind_ = Kind::utm;
   if (code >= 32601 && code <= 32660) m.zone_ = code - 32600;
   else if (code >= 32701 && code <= 32760) m.zone_ = code - 32700, m.north_ = false;
-  else if (code >= 26901 && code <= 26923) m.zone_ = code - 26900;
-  else if (code >= 25828 && code <= 25838) m.zone_ = code - 25800;
+  else if (code >= 26901 && code <= 26923) m.zone_ = code - 26900, m.datum_ = Datum::nad83;
+  else if (code >= 25828 && code <= 25838) m.zone_ = code - 25800, m.datum_ = Datum::etrs89;
   else return std::nullopt;
   return m;
 }

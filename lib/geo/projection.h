@@ -40,6 +40,9 @@ class Projection {
   bool north_ = true;
 };
 
+// The code n of a CRS named "EPSG:n" (any case), nullopt for other names.
+std::optional<int> epsg_code(const std::string& crs);
+
 // The CRS of a georeferenced map, for the families imagery comes in:
 // EPSG:4326 (WGS 84 lon/lat, degrees), EPSG:3857 (Web Mercator, metres),
 // 326zz / 327zz (WGS 84 / UTM zone zz north / south), 269zz (NAD83 / UTM,
@@ -57,8 +60,16 @@ class MapCrs {
   // zone and hemisphere), so no conversion is needed.
   bool same_frame(const Projection& p) const;
 
+  enum class Kind { lonlat, web_mercator, utm };
+  enum class Datum { wgs84, nad83, etrs89 };  // as named; all computed as WGS 84
+  Kind kind() const { return kind_; }
+  Datum datum() const { return datum_; }
+  int zone() const { return zone_; }  // UTM only
+  bool north() const { return north_; }
+
  private:
-  enum class Kind { lonlat, web_mercator, utm } kind_ = Kind::lonlat;
+  Kind kind_ = Kind::lonlat;
+  Datum datum_ = Datum::wgs84;
   int zone_ = 0;
   bool north_ = true;
 };

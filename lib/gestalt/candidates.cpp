@@ -9,16 +9,17 @@
 #include <utility>
 
 #include "core/error.h"
+#include "mesh/vec3.h"
 
 namespace gf::gestalt {
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+using mesh::add;
+using mesh::dot;
+using mesh::norm;
+using mesh::scale;
+using mesh::sub;
 
 // Angle between two directions, in [0, pi]; `unsigned_` folds a and -a together.
 double angle(const Vec3& a, const Vec3& b, bool unsigned_ = false) {

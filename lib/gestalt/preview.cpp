@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "gestalt/visibility.h"
 #include "io/render.h"
+#include "mesh/vec3.h"
 
 namespace gf::gestalt {
 
@@ -20,13 +21,9 @@ constexpr int kAzimuths = 8;
 constexpr int kProbe = 64;  // ID-buffer side for the view choice
 
 using V = mesh::Vec3;
-V add(const V& a, const V& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V scaled(const V& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-V cross(const V& a, const V& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-V unit(const V& a) {
-  const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  return l > 0 ? scaled(a, 1.0 / l) : V{0, 0, 1};
-}
+using mesh::add;
+using mesh::cross;
+using mesh::scale;
 
 }  // namespace
 
@@ -53,9 +50,8 @@ double preview_azimuth(const mesh::Model& model, const std::vector<std::int32_t>
     for (const V& p : e.positions)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
   if (groups == 0 || !(lo[0] <= hi[0])) return 22.5;
-  const V centre = scaled(add(lo, hi), 0.5);
-  const V diag{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-  const double radius = 0.5 * std::sqrt(diag[0] * diag[0] + diag[1] * diag[1] + diag[2] * diag[2]) + 1.0;
+  const V centre = scale(add(lo, hi), 0.5);
+  const double radius = 0.5 * mesh::norm(mesh::sub(hi, lo)) + 1.0;
   const double depth = io::kLayerDepth * radius;
   const detail::ElementScene scene(model);
 
@@ -63,8 +59,8 @@ double preview_azimuth(const mesh::Model& model, const std::vector<std::int32_t>
   for (int k = 0; k < kAzimuths; ++k) {
     const double a = (22.5 + 45.0 * k) * M_PI / 180.0, el = elevation_deg * M_PI / 180.0;
     const V back{std::sin(a) * std::cos(el), std::cos(a) * std::cos(el), std::sin(el)};
-    const V dir = scaled(back, -1.0);
-    const V right = unit(cross(dir, {0, 0, 1})), up = cross(right, dir);
+    const V dir = scale(back, -1.0);
+    const V right = mesh::normalised(cross(dir, {0, 0, 1}), {0, 0, 1}), up = cross(right, dir);
     won[k] = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, kProbe), std::vector<double>(groups, 0.0),
         [&](const tbb::blocked_range<int>& rows, std::vector<double> acc) {
@@ -73,7 +69,7 @@ double preview_azimuth(const mesh::Model& model, const std::vector<std::int32_t>
           for (int y = rows.begin(); y != rows.end(); ++y)
             for (int x = 0; x < kProbe; ++x) {
               const double u = ((x + 0.5) / kProbe * 2 - 1) * radius, v = ((y + 0.5) / kProbe * 2 - 1) * radius;
-              const V origin = add(add(centre, scaled(back, 2 * radius)), add(scaled(right, u), scaled(up, v)));
+              const V origin = add(add(centre, scale(back, 2 * radius)), add(scale(right, u), scale(up, v)));
               if (scene.all_hits(origin, dir, hits, t) < 0) continue;
               const double nearest = *std::min_element(t.begin(), t.end());
               // The highest layer within the depth tolerance wins the pixel;

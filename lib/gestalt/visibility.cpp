@@ -3,6 +3,7 @@
 // adapters/embree_visibility.cpp; this file samples directions and points and
 // turns hit lists into the measures.
 #include "gestalt/visibility.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,16 +25,11 @@ using mesh::Vec3;
 
 constexpr double kPi = 3.14159265358979323846;
 
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 normalised(const Vec3& a) {
-  const double l = std::sqrt(dot(a, a));
-  return l > 0 ? scale(a, 1.0 / l) : Vec3{0, 0, -1};
-}
+using mesh::add;
+using mesh::cross;
+using mesh::dot;
+using mesh::scale;
+Vec3 normalised(const Vec3& a) { return mesh::normalised(a, {0, 0, -1}); }
 
 // Uniform on the sphere from two uniforms (Archimedes: z uniform in [-1, 1]).
 Vec3 random_direction(Rng& rng) {

@@ -88,6 +88,14 @@ GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) 
   return doc;
 }
 
+Json read_json_file(const std::string& path) {
+  try {
+    return Json::parse(read_file(path));
+  } catch (const Json::parse_error& e) {
+    throw InputError(path, std::string("invalid JSON: ") + e.what());
+  }
+}
+
 GeoJsonDocument load_geojson(const std::string& path) { return parse_geojson(read_file(path), path); }
 
 geo::Box coordinate_bounds(const GeoJsonDocument& doc) {

@@ -29,6 +29,10 @@ struct GeoJsonDocument {
   Json root;
 };
 
+// Any JSON file (a configuration, a camera); InputError naming the path for
+// an unreadable file or invalid JSON.
+Json read_json_file(const std::string& path);
+
 // Parses a file and checks it is a FeatureCollection or a Feature.
 GeoJsonDocument load_geojson(const std::string& path);
 // Parses text (for tests and standard input); `path` is used in messages.

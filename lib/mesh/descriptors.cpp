@@ -10,17 +10,11 @@
 #include <utility>
 
 #include "mesh/read.h"
+#include "mesh/vec3.h"
 
 namespace gf::mesh {
 
 namespace {
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 double triangle_area(const Element& e, std::size_t t) {
   const Vec3& a = e.positions[e.triangles[t]];

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/output.h"
+#include "io/geojson.h"
 
 namespace gf::ppm {
 
@@ -60,14 +60,6 @@ SpeciesCatalogue parse_species(const nlohmann::json& doc, const std::string& whe
   return cat;
 }
 
-SpeciesCatalogue load_species(const std::string& path) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, std::string("invalid JSON: ") + e.what());
-  }
-  return parse_species(doc, path);
-}
+SpeciesCatalogue load_species(const std::string& path) { return parse_species(io::read_json_file(path), path); }
 
 }  // namespace gf::ppm

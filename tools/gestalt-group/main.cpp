@@ -169,15 +169,8 @@ int main(int argc, char** argv) {
 
         // Settings: defaults, then --config, then the flags given.
         gs::GroupingSettings settings;
-        auto json_file = [](const std::string& path) {
-          try {
-            return Json::parse(gf::read_file(path));
-          } catch (const Json::parse_error& e) {
-            throw gf::InputError(path, std::string("invalid JSON: ") + e.what());
-          }
-        };
-        if (!f.config.empty()) gs::apply_grouping_config(json_file(f.config), f.config, settings);
-        if (!f.camera.empty()) gs::apply_camera(json_file(f.camera), f.camera, settings.visibility);
+        if (!f.config.empty()) gs::apply_grouping_config(gf::io::read_json_file(f.config), f.config, settings);
+        if (!f.camera.empty()) gs::apply_camera(gf::io::read_json_file(f.camera), f.camera, settings.visibility);
         if (f.k_opt->count()) settings.proximity.k = f.k;
         if (f.t_p_opt->count()) settings.candidates.t_p = f.t_p;
         if (f.t_s_opt->count()) settings.candidates.t_s = f.t_s;

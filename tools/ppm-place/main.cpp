@@ -163,15 +163,8 @@ int main(int argc, char** argv) {
 
         // Presets and species.
         const std::string zones_path = gf::config_file("zones.json");
-        const Json builtin = Json::parse(gf::read_file(zones_path));
-        Json user;
-        if (!common.config.empty()) {
-          try {
-            user = Json::parse(gf::read_file(common.config));
-          } catch (const Json::parse_error& e) {
-            throw gf::InputError(common.config, std::string("invalid JSON: ") + e.what());
-          }
-        }
+        const Json builtin = gf::io::read_json_file(zones_path);
+        const Json user = common.config.empty() ? Json() : gf::io::read_json_file(common.config);
         const gf::ppm::Presets presets =
             gf::ppm::make_presets(builtin, common.config.empty() ? nullptr : &user, common.config, common.sets);
         const gf::ppm::SpeciesCatalogue catalogue =
