@@ -89,14 +89,19 @@ struct Reader {
       if (n.mesh >= static_cast<int>(m.meshes.size())) throw InputError(where, "mesh index out of range");
       const tinygltf::Mesh& mesh = m.meshes[n.mesh];
       const std::string base = !n.name.empty() ? n.name : !mesh.name.empty() ? mesh.name : "node-" + std::to_string(node);
+      // extras.label (as mesh/write.h writes it) labels every primitive of the node.
+      std::string label;
+      if (n.extras.IsObject() && n.extras.Has("label") && n.extras.Get("label").IsString())
+        label = n.extras.Get("label").Get<std::string>();
       for (std::size_t k = 0; k < mesh.primitives.size(); ++k)
-        add_primitive(mesh.primitives[k], world, mesh.primitives.size() > 1 ? base + ".p" + std::to_string(k) : base);
+        add_primitive(mesh.primitives[k], world, mesh.primitives.size() > 1 ? base + ".p" + std::to_string(k) : base,
+                      label);
     }
     for (const int c : n.children) visit(c, world);
     on_path.pop_back();
   }
 
-  void add_primitive(const tinygltf::Primitive& p, const Mat4& w, const std::string& name) {
+  void add_primitive(const tinygltf::Primitive& p, const Mat4& w, const std::string& name, const std::string& label) {
     if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP && p.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
       ++out.skipped_primitives;
       return;
@@ -113,6 +118,7 @@ struct Reader {
       throw InputError(where, "'" + name + "': POSITION must be float VEC3");
     Element e;
     e.name = name;
+    e.label = label;
     if (p.material >= 0 && p.material < static_cast<int>(m.materials.size())) e.material = m.materials[p.material].name;
     std::size_t stride = 0;
     const unsigned char* src = accessor_data(m, pa, 12, stride, where);

@@ -382,18 +382,36 @@ struct Regularity {
     g.spacing = spacing;
     g.step_u = u;
     g.step_v = two_d ? v : Vec3{0, 0, 0};
+    const bool upright_path = !two_d && std::abs(u[2]) > 0.7 * norm(u);
     if (two_d) {
       g.rows = jmax - jmin + 1, g.columns = imax - imin + 1;
-    } else if (std::abs(u[2]) > 0.7 * norm(u)) {
+    } else if (upright_path) {
       g.rows = imax - imin + 1, g.columns = 1;
     } else {
       g.rows = 1, g.columns = imax - imin + 1;
     }
+    for (const Member& x : m)  // in `order` order, as sorted above
+      g.cells.push_back(two_d ? std::array<int, 2>{x.j - jmin, x.i - imin}
+                        : upright_path ? std::array<int, 2>{x.i - imin, 0}
+                                       : std::array<int, 2>{0, x.i - imin});
     out.push_back(std::move(g));
   }
 };
 
 }  // namespace
+
+CandidateGroup restrict_group(const CandidateGroup& c, const std::vector<std::uint32_t>& elements) {
+  CandidateGroup g = c;
+  g.elements = elements;
+  g.order.clear();
+  g.cells.clear();
+  for (std::size_t k = 0; k < c.order.size(); ++k)
+    if (std::binary_search(elements.begin(), elements.end(), c.order[k])) {
+      g.order.push_back(c.order[k]);
+      if (k < c.cells.size()) g.cells.push_back(c.cells[k]);
+    }
+  return g;
+}
 
 const char* group_type_name(GroupType t) {
   switch (t) {

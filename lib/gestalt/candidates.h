@@ -28,6 +28,7 @@
 // throws InputError.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -47,7 +48,16 @@ struct CandidateGroup {
   double spacing = 0;                // mean centroid distance between neighbours along u, metres
   int rows = 0, columns = 0;         // bounding lattice; a path is 1 x n (n x 1 if mostly vertical)
   Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};  // lattice basis (metres); step_v zero for a path
+  // Per member of `order`, its [row, column] in the bounding lattice, from 0:
+  // rows along v, columns along u; a path counts along u in its one row (in
+  // its one column when it is n x 1). Always row < rows, column < columns.
+  std::vector<std::array<int, 2>> cells;
 };
+
+// `c` cut down to `elements` (sorted, a subset of c.elements), as a final
+// group that kept only some members: order and cells keep those members, in
+// their order; type, spacing, rows, columns and steps stay the candidate's.
+CandidateGroup restrict_group(const CandidateGroup& c, const std::vector<std::uint32_t>& elements);
 
 struct CandidateOptions {
   double t_p = 0;               // proximity threshold, metres; <= 0: the default below

@@ -9,6 +9,7 @@
 #include <map>
 #include <utility>
 
+#include "mesh/pca.h"
 #include "mesh/read.h"
 #include "mesh/vec3.h"
 
@@ -19,40 +20,6 @@ namespace {
 double triangle_area(const Element& e, std::size_t t) {
   const Vec3& a = e.positions[e.triangles[t]];
   return 0.5 * norm(cross(sub(e.positions[e.triangles[t + 1]], a), sub(e.positions[e.triangles[t + 2]], a)));
-}
-
-// Cyclic Jacobi for a symmetric 3x3 matrix: eigenvalues in `w`, eigenvectors
-// in the columns of `v`. Exact enough for PCA and never iterates unbounded.
-void jacobi3(std::array<std::array<double, 3>, 3> a, Vec3& w, std::array<std::array<double, 3>, 3>& v) {
-  v = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-  for (int sweep = 0; sweep < 50; ++sweep) {
-    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
-    if (off <= 1e-24 * diag) break;  // off-diagonal below 1e-12 relative
-    for (int p = 0; p < 2; ++p)
-      for (int q = p + 1; q < 3; ++q) {
-        if (a[p][q] == 0.0) continue;
-        const double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1));
-        const double c = 1 / std::sqrt(t * t + 1), s = t * c;
-        for (int k = 0; k < 3; ++k) {  // a = a * J
-          const double akp = a[k][p], akq = a[k][q];
-          a[k][p] = c * akp - s * akq;
-          a[k][q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < 3; ++k) {  // a = J^T * a
-          const double apk = a[p][k], aqk = a[q][k];
-          a[p][k] = c * apk - s * aqk;
-          a[q][k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < 3; ++k) {
-          const double vkp = v[k][p], vkq = v[k][q];
-          v[k][p] = c * vkp - s * vkq;
-          v[k][q] = s * vkp + c * vkq;
-        }
-      }
-  }
-  w = {a[0][0], a[1][1], a[2][2]};
 }
 
 }  // namespace
@@ -118,7 +85,7 @@ Descriptor describe(const Element& e, Rng& rng, const DescriptorOptions& options
     for (int j = 0; j < 3; ++j) cov[i][j] = second[i][j] / d.area - m[i] * m[j];
   Vec3 w;
   std::array<std::array<double, 3>, 3> v;
-  jacobi3(cov, w, v);
+  symmetric_eigen3(cov, w, v);
   std::array<int, 3> order{0, 1, 2};
   std::sort(order.begin(), order.end(), [&](int x, int y) { return w[x] > w[y] || (w[x] == w[y] && x < y); });
   for (int k = 0; k < 3; ++k) {

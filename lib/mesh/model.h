@@ -8,7 +8,8 @@
 // An element owns its vertices (indexed triangle list, no shared vertices
 // between elements). `id` is its position in file order (0, 1, ...) and stays
 // fixed for a given file and ElementMode; `name` comes from the file (OBJ
-// o/g name, glTF node name) or is made up as documented in read.h.
+// o/g name, glTF node name) or is made up as documented in read.h; `label`
+// is optional semantic information carried along (grouping does not use it).
 #pragma once
 
 #include <array>
@@ -33,6 +34,10 @@ struct Element {
   std::vector<Vec3> positions;           // metres, z up
   std::vector<std::uint32_t> triangles;  // 3 indices into positions per triangle
   std::string material;                  // material name from the file, or empty
+  // What the element is (e.g. "Window", "IfcColumn"), or empty: a glTF
+  // node's extras.label, or a labels CSV (mesh/labels.h). Kept by the GLB
+  // writer, not by OBJ (which has no place for it).
+  std::string label;
 
   std::size_t triangle_count() const { return triangles.size() / 3; }
 };

@@ -234,6 +234,7 @@ Element weld(const Element& e, double tolerance) {
   out.id = e.id;
   out.name = e.name;
   out.material = e.material;
+  out.label = e.label;
   std::vector<std::uint32_t> local(e.positions.size(), UINT32_MAX);
   for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3) {
     std::uint32_t v[3];
@@ -276,6 +277,7 @@ std::vector<Element> split_components(const Element& e, double tolerance) {
     c.id = e.id;
     c.name = e.name + "#" + std::to_string(k);
     c.material = e.material;
+    c.label = e.label;
     for (const std::uint32_t g : tris[k]) {
       if (local[g] == UINT32_MAX) {
         local[g] = static_cast<std::uint32_t>(c.positions.size());

@@ -12,7 +12,8 @@
 //               every root node), matrix or TRS transforms multiplied down
 //               the hierarchy, one element per primitive of a node's mesh,
 //               named by the node (fallback: mesh name, then "node-N"), with
-//               ".pK" appended when a mesh has several primitives. TRIANGLES,
+//               ".pK" appended when a mesh has several primitives; a node's
+//               extras.label (a string) becomes the label of its elements. TRIANGLES,
 //               TRIANGLE_STRIP and TRIANGLE_FAN are read; points and lines
 //               are skipped and counted (Model::skipped_primitives). glTF is
 //               always y up by its specification: `up` is ignored.
@@ -23,7 +24,8 @@
 // ElementMode: automatic/nodes/groups keep the file's own parts (for PLY/OFF
 // automatic = components, nodes/groups = one element). components splits
 // every part into connected components after welding vertices closer than
-// `weld_tolerance` metres; parts that split are named "<name>#K", K from 0.
+// `weld_tolerance` metres; parts that split are named "<name>#K", K from 0,
+// and keep the part's label.
 // Element ids are 0..n-1 in file order after the split.
 //
 // Errors: InputError naming the file (and line for OBJ) for an unreadable or

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "core/error.h"
 #include "io/gltf.h"
 
 namespace gf::mesh {
@@ -34,7 +35,6 @@ std::string write_obj(const Model& model, const ObjWriteOptions& options) {
     }
   }
   if (!options.mtllib.empty()) out += "mtllib " + one_line(options.mtllib) + "\n";
-  std::size_t base = 1;
   char buf[128];
   for (const Element& e : model.elements) {
     out += "g " + one_line(e.name) + "\n";
@@ -44,12 +44,12 @@ std::string write_obj(const Model& model, const ObjWriteOptions& options) {
       std::snprintf(buf, sizeof buf, "v %.6f %.6f %.6f\n", clean(q[0]), clean(q[1]), clean(q[2]));
       out += buf;
     }
+    // Relative indices: -1 is the element's last vertex.
+    const long long n = static_cast<long long>(e.positions.size());
     for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3) {
-      std::snprintf(buf, sizeof buf, "f %zu %zu %zu\n", base + e.triangles[t], base + e.triangles[t + 1],
-                    base + e.triangles[t + 2]);
+      std::snprintf(buf, sizeof buf, "f %lld %lld %lld\n", e.triangles[t] - n, e.triangles[t + 1] - n, e.triangles[t + 2] - n);
       out += buf;
     }
-    base += e.positions.size();
   }
   return out;
 }
@@ -63,7 +63,10 @@ std::string write_mtl(const Model& model) {
   return out;
 }
 
-std::string write_glb(const Model& model, const std::string& generator) {
+std::string write_glb(const Model& model, const std::string& generator, const std::vector<nlohmann::json>& node_extras) {
+  if (!node_extras.empty() && node_extras.size() != model.elements.size())
+    throw InputError("write_glb", "node extras for " + std::to_string(node_extras.size()) + " of " +
+                                      std::to_string(model.elements.size()) + " elements");
   io::gltf::Scene scene;
   scene.generator = generator;
   std::map<std::string, int> materials;
@@ -91,6 +94,9 @@ std::string write_glb(const Model& model, const std::string& generator) {
     node.mesh = scene.add_mesh(std::move(mesh));
     node.translation = io::gltf::z_up_to_y_up(c[0], c[1], c[2]);
     node.extras = nlohmann::json{{"id", e.id}};
+    if (!e.label.empty()) node.extras["label"] = e.label;
+    if (!node_extras.empty() && node_extras[&e - model.elements.data()].is_object())
+      for (const auto& [k, v] : node_extras[&e - model.elements.data()].items()) node.extras[k] = v;
     scene.roots.push_back(scene.add_node(std::move(node)));
   }
   return io::gltf::write_glb(scene);

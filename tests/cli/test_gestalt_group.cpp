@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "cli_util.h"
+#include "gestalt/groups_json.h"
+#include "mesh/read.h"
 
 namespace {
 
@@ -65,7 +67,13 @@ void check_schema(const Json& out) {
   const Json& props = schema["properties"];
   for (const auto& e : out["elements"]) check_required(e, props["elements"]["items"]["required"], "element");
   for (const char* key : {"groups", "candidates"})
-    for (const auto& g : out[key]) check_required(g, schema["$defs"]["group"]["required"], key);
+    for (const auto& g : out[key]) {
+      check_required(g, schema["$defs"]["group"]["required"], key);
+      // The lattice fields are optional in the schema: present exactly for regularity groups.
+      for (const char* lattice : {"step_u", "step_v", "cells"})
+        EXPECT_EQ(g.contains(lattice), g["type"] == "regularity") << key << " " << lattice << " " << g.dump();
+      for (const auto& [field, _] : g.items()) EXPECT_TRUE(schema["$defs"]["group"]["properties"].contains(field)) << field;
+    }
   check_required(out["parameters"], props["parameters"]["required"], "parameters");
   check_required(out["parameters"]["energy"], props["parameters"]["properties"]["energy"]["required"], "energy");
   check_required(out["generator"], props["generator"]["required"], "generator");
@@ -97,10 +105,27 @@ TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
       EXPECT_EQ(g["type"], "regularity");
       EXPECT_EQ(g["rows"].get<int>() * g["columns"].get<int>(), 20);
       EXPECT_EQ(g["order"].size(), 20u);
+      // The lattice: 2.2 m along x between columns, 2.3 m up between rows,
+      // and each window in its own cell (window_R_C in row R, column C).
+      const auto u = g["step_u"].get<std::vector<double>>(), v = g["step_v"].get<std::vector<double>>();
+      EXPECT_NEAR(u[0], 2.2, 1e-3) << g.dump();
+      EXPECT_NEAR(u[1], 0.0, 1e-3);
+      EXPECT_NEAR(v[2], 2.3, 1e-3) << g.dump();
+      ASSERT_EQ(g["cells"].size(), 20u);
+      for (std::size_t i = 0; i < 20; ++i) {
+        const std::string name = out["elements"][g["order"][i].get<std::size_t>()]["name"];
+        EXPECT_EQ(name, "window_" + std::to_string(g["cells"][i][0].get<int>()) + "_" +
+                            std::to_string(g["cells"][i][1].get<int>()));
+      }
     }
   }
   EXPECT_EQ(found, 1) << cli::read_text(tmp.file("g.json"));
   EXPECT_EQ(out["elements"][0]["group"], -1);
+  // The library's reader takes the file back and finds it made from this model.
+  const auto file = gf::gestalt::read_groups(tmp.file("g.json"));
+  EXPECT_EQ(file.groups.size(), out["groups"].size());
+  EXPECT_NO_THROW(gf::gestalt::check_groups_match_model(file, gf::mesh::read_model(tmp.file("facade.obj")),
+                                                        tmp.file("g.json")));
 }
 
 // Twenty facades in a row: each grid stays its own regularity group. (With
@@ -152,6 +177,8 @@ TEST(GestaltGroup, IngolstadtWindowGroupsHoldOnlyWindowsAndOutputIsStable) {
             cli::without_generator_line(cli::read_text(tmp.file("b.json"))));
   const Json out = cli::read_json(tmp.file("a.json"));
   check_schema(out);
+  EXPECT_NO_THROW(gf::gestalt::check_groups_match_model(gf::gestalt::read_groups(tmp.file("a.json")),
+                                                        gf::mesh::read_model(model), tmp.file("a.json")));
   std::vector<std::string> label;
   for (const auto& e : out["elements"]) label.push_back(label_of.at(e["name"].get<std::string>()));
   int window_groups = 0, grouped_windows = 0;
