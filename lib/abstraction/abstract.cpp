@@ -1,0 +1,540 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The abstraction of a grouped model (thesis 3.5, 3.7); see abstract.h.
+#include "abstraction/abstract.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "abstraction/containment.h"
+#include "abstraction/embrace.h"
+#include "abstraction/geometry.h"
+#include "abstraction/members.h"
+#include "abstraction/openings.h"
+#include "abstraction/outside.h"
+#include "abstraction/relief.h"
+#include "core/error.h"
+#include "mesh/vec3.h"
+
+namespace gf::abstraction {
+
+namespace {
+
+using mesh::add;
+using mesh::dot;
+using mesh::norm;
+using mesh::normalised;
+using mesh::scale;
+using mesh::sub;
+
+constexpr double kPlanar = 0.1;       // sigma3 / sigma2 at most for a base shape
+constexpr double kThin = 0.25;        // member width / spacing below which a regular group is thin
+constexpr double kMaxScale = 3.0;     // a summary that needs more becomes base shape
+constexpr int kSummaryMinimum = 21;   // automatic summaries for n > 20 (3.5.1)
+constexpr double kFrontGap = 0.005;   // metres in front of a filled host's surface
+
+double r6(double v) {
+  const double r = std::round(v * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;
+}
+
+std::string fixed(double v, int decimals = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+mesh::Element to_element(const TriangleMesh& m) {
+  mesh::Element e;
+  e.positions = m.positions;
+  e.triangles = m.triangles;
+  return e;
+}
+
+// The most common non-empty string (alphabetically first on ties), or "".
+std::string majority(const std::vector<std::string>& values) {
+  std::map<std::string, int> count;
+  for (const std::string& v : values)
+    if (!v.empty()) ++count[v];
+  std::string best;
+  int n = 0;
+  for (const auto& [v, c] : count)
+    if (c > n) best = v, n = c;
+  return best;
+}
+
+// Mean width of the members along a direction.
+double mean_width(const mesh::Model& model, const std::vector<std::uint32_t>& ids, const Vec3& dir) {
+  double sum = 0;
+  for (const std::uint32_t id : ids) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& p : model.elements.at(id).positions) lo = std::min(lo, dot(p, dir)), hi = std::max(hi, dot(p, dir));
+    if (std::isfinite(lo)) sum += hi - lo;
+  }
+  return ids.empty() ? 0.0 : sum / static_cast<double>(ids.size());
+}
+
+// What one operation makes, before it is put into the model.
+struct Made {
+  std::vector<mesh::Element> elements;  // names set by the caller
+  std::vector<std::uint32_t> kept;      // members left as they are (sorted)
+  std::string op;                       // "box", ..., "summary", "relief", "none"
+  nlohmann::json parameters = nlohmann::json::object();
+  std::string reason;
+  std::vector<std::string> warnings;
+};
+
+class Abstracter {
+ public:
+  Abstracter(const mesh::Model& model, const AbstractOptions& options)
+      : input_(model), options_(options), front_(sky_side(model)), openings_(model, front_) {
+    current_ = model.elements;
+    removed_.assign(model.elements.size(), false);
+    host_.assign(model.elements.size(), false);
+    inserted_.resize(model.elements.size());
+  }
+
+  void run(const Group& g, const OperationRequest* request) {
+    for (const std::uint32_t id : g.elements)
+      if (id >= input_.elements.size() || removed_[id])
+        throw InputError("", "group " + std::to_string(g.id) + " names element " + std::to_string(id) +
+                                 (id >= input_.elements.size() ? ", which the model does not have" : ", which an earlier operation replaced"));
+    // Members as they are now (a host filled earlier keeps its fill).
+    mesh::Model now;
+    now.elements = current_;
+    const Members m = gather_members(now, g.elements);
+    Made made = request ? requested(now, g, m, *request) : automatic(now, g, m);
+
+    OperationRecord rec;
+    rec.group = g.id;
+    rec.group_type = g.type;
+    rec.op = made.op;
+    rec.parameters = made.parameters;
+    rec.reason = made.reason;
+    rec.warnings = made.warnings;
+    rec.triangles_before = m.triangles;
+    if (made.op == "none") {
+      records_.push_back(std::move(rec));
+      return;
+    }
+    // The members replaced: all but those an operation kept as they are.
+    for (const std::uint32_t id : g.elements)
+      if (std::binary_search(made.kept.begin(), made.kept.end(), id))
+        rec.triangles_before -= current_[id].triangle_count();
+      else
+        rec.sources.push_back(id);
+    const std::vector<std::uint32_t>& sources = rec.sources;
+
+    // Holes the members sat in: fill them, and keep what replaces the members
+    // in front of those hosts' surfaces.
+    // Hosts count on both sides: triangles before and after their fills.
+    std::vector<std::size_t> holes;
+    std::map<std::uint32_t, std::size_t> host_before;
+    for (const std::uint32_t id : sources)
+      for (const std::size_t h : openings_.holes_of(current_[id], g.elements)) {
+        if (openings_.filled(h)) continue;
+        const std::uint32_t host = openings_.holes()[h].host;
+        if (removed_[host]) continue;
+        host_before.try_emplace(host, current_[host].triangle_count());
+        openings_.fill(h, current_[host]);
+        host_[host] = true;
+        holes.push_back(h);
+      }
+    for (const auto& [host, before] : host_before) {
+      rec.hosts.push_back(host);
+      rec.triangles_before += before;
+      rec.triangles_after += current_[host].triangle_count();
+    }
+    rec.holes_filled = holes.size();
+    if (!holes.empty()) keep_in_front(made.elements, holes);
+
+    const std::size_t index = records_.size();
+    const std::string base = "group-" + std::to_string(g.id) + "." + made.op;
+    std::vector<std::string> labels, materials;
+    for (const std::uint32_t id : sources) labels.push_back(current_[id].label), materials.push_back(current_[id].material);
+    for (std::size_t i = 0; i < made.elements.size(); ++i) {
+      mesh::Element& e = made.elements[i];
+      e.name = made.elements.size() > 1 || made.op == "summary" ? base + "." + std::to_string(i) : base;
+      if (e.label.empty()) e.label = majority(labels);
+      if (e.material.empty()) e.material = majority(materials);
+      rec.triangles_after += e.triangle_count();
+      rec.results.push_back(e.name);
+      nlohmann::json names = nlohmann::json::array();
+      for (const std::uint32_t id : sources) names.push_back(input_.elements[id].name);
+      nlohmann::json extras = {{"group", g.id}, {"operation", made.op}, {"sources", names}};
+      if (!e.label.empty()) extras["label"] = e.label;
+      inserted_[sources.front()].push_back({std::move(e), index, std::move(extras)});
+    }
+    for (const std::uint32_t id : sources) removed_[id] = true;
+    records_.push_back(std::move(rec));
+  }
+
+  AbstractResult finish() {
+    AbstractResult out;
+    out.model.source = input_.source;
+    out.model.up = input_.up;
+    std::uint32_t next_id = static_cast<std::uint32_t>(input_.elements.size());
+    for (std::size_t i = 0; i < current_.size(); ++i) {
+      if (!removed_[i]) {
+        out.model.elements.push_back(current_[i]);
+        out.made_by.push_back(host_[i] ? -2 : -1);
+        out.extras.emplace_back(nullptr);
+      }
+      for (auto& ins : inserted_[i]) {
+        ins.element.id = next_id++;
+        out.model.elements.push_back(std::move(ins.element));
+        out.made_by.push_back(static_cast<std::int32_t>(ins.record));
+        out.extras.push_back(std::move(ins.extras));
+      }
+    }
+    out.operations = std::move(records_);
+    return out;
+  }
+
+ private:
+  struct Inserted {
+    mesh::Element element;
+    std::size_t record;
+    nlohmann::json extras;
+  };
+
+  // Flat members on several planes (windows of two facades): the clusters of
+  // members whose planes agree (normals within 20 degrees, offsets within
+  // 0.5 m), or one cluster when any member is not flat or all share a plane.
+  std::vector<std::vector<std::uint32_t>> facets(const mesh::Model& now, const Members& m) const {
+    struct Plane {
+      Vec3 point, normal;
+    };
+    std::vector<Plane> planes;
+    std::vector<std::vector<std::uint32_t>> out;
+    const double cos_limit = std::cos(20.0 * M_PI / 180.0);
+    for (const std::uint32_t id : m.ids) {
+      const Members one = gather_members(now, {id});
+      if (one.soup.positions.size() < 3 || !is_flat(one, 0.01, 0.05)) return {m.ids};
+      const Vec3 n = outward_normal(one, front_);
+      std::size_t c = 0;
+      for (; c < planes.size(); ++c)
+        if (dot(planes[c].normal, n) >= cos_limit && std::abs(dot(sub(one.pca.mean, planes[c].point), planes[c].normal)) <= 0.5)
+          break;
+      if (c == planes.size()) planes.push_back({one.pca.mean, n}), out.emplace_back();
+      out[c].push_back(id);
+    }
+    return out;
+  }
+
+  // Embracing, one shape per facet (see facets) when the members lie on several planes.
+  Made embraced_by_facet(const mesh::Model& now, const Group& g, const Members& m, const std::string& why) {
+    const auto parts = facets(now, m);
+    if (parts.size() < 2) {
+      const EmbraceChoice c = choose_embrace_shape(now, m, g.dominance);
+      return embraced(now, m, c.shape, why + c.reason, true);
+    }
+    Made made;
+    made.reason = why + "its flat members lie on " + std::to_string(parts.size()) +
+                  " planes (normals over 20 degrees or offsets over 0.5 m apart): one shape per plane";
+    std::set<std::string> ops;
+    for (const auto& ids : parts) {
+      if (ids.size() < 2) {  // one part on its own plane: no group to embrace there
+        made.reason += "; " + now.elements[ids[0]].name + " kept (alone on its plane)";
+        made.kept.push_back(ids[0]);
+        continue;
+      }
+      const Members part = gather_members(now, ids);
+      const EmbraceChoice c = choose_embrace_shape(now, part, g.dominance);
+      Made one = embraced(now, part, c.shape, "", true);
+      if (one.op == "none") {  // this plane's members stay as they are
+        made.reason += "; " + std::to_string(ids.size()) + " kept (" + one.reason.substr(one.reason.rfind(';') + 2) + ")";
+        made.kept.insert(made.kept.end(), ids.begin(), ids.end());
+        continue;
+      }
+      ops.insert(one.op);
+      for (auto& e : one.elements) made.elements.push_back(std::move(e));
+    }
+    std::sort(made.kept.begin(), made.kept.end());
+    made.op = made.elements.empty() ? "none" : (ops.size() == 1 ? *ops.begin() : "embrace");
+    made.parameters["flat"] = true;
+    made.parameters["planes"] = parts.size();
+    return made;
+  }
+
+  Made embraced(const mesh::Model& now, const Members& m, EmbraceShape shape, const std::string& why, bool fall_back) {
+    Made made;
+    // wrap -> hull -> box: the first that has fewer triangles than the members.
+    std::vector<EmbraceShape> chain{shape};
+    if (fall_back) {
+      if (shape == EmbraceShape::wrap) chain.push_back(EmbraceShape::hull);
+      if (shape == EmbraceShape::wrap || shape == EmbraceShape::hull) chain.push_back(EmbraceShape::box);
+    }
+    std::string note;
+    for (const EmbraceShape s : chain) {
+      if (fall_back && s == EmbraceShape::wrap) {
+        // A wrap's facets are about alpha across: skip one that cannot beat the members.
+        const double alpha = wrap_alpha(now, m);
+        double area = 0;
+        try {
+          area = surface_area(convex_hull(m.soup.positions));
+        } catch (const InputError&) {
+          area = 0;
+        }
+        const double estimate = area / (0.43 * alpha * alpha);
+        if (estimate > 2.0 * static_cast<double>(m.triangles)) {
+          note += "a wrap at alpha " + fixed(alpha) + " m needs about " + std::to_string(std::lround(estimate)) +
+                  " triangles, more than the members' " + std::to_string(m.triangles) + "; ";
+          continue;
+        }
+      }
+      Embraced e;
+      try {
+        e = embrace(now, m, s, front_);
+      } catch (const InputError& err) {
+        if (!fall_back) throw;
+        note += std::string(embrace_shape_name(s)) + " failed (" + err.what() + "); ";
+        continue;
+      }
+      const std::vector<std::string> buried = e.flat ? std::vector<std::string>{} : swallowed(e.mesh, m);
+      if (!buried.empty()) {
+        const std::string what = std::string(embrace_shape_name(s)) + " would bury " + std::to_string(buried.size()) +
+                                 " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] + (buried.size() > 1 ? ", ..." : "") + ")";
+        if (fall_back) {
+          note += what + "; ";
+          continue;
+        }
+        made.warnings.push_back(what);
+      }
+      if (fall_back && e.mesh.triangle_count() > m.triangles) {
+        note += std::string(embrace_shape_name(s)) + " has " + std::to_string(e.mesh.triangle_count()) + " triangles, more than the members' " +
+                std::to_string(m.triangles) + "; ";
+        continue;
+      }
+      made.op = embrace_shape_name(s);
+      made.parameters["flat"] = e.flat;
+      if (s == EmbraceShape::wrap) made.parameters["alpha"] = r6(e.alpha), made.parameters["offset"] = r6(e.offset);
+      made.reason = why + (note.empty() ? "" : "; " + note + "so " + made.op);
+      made.elements.push_back(to_element(e.mesh));
+      return made;
+    }
+    made.op = "none";
+    made.reason = why + "; " + note + "no embracing shape has fewer triangles than the members: left as it is";
+    return made;
+  }
+
+  // Elements that are not members (nor replaced) whose centroid lies deeper
+  // inside `shape` than max(0.25 m, 2 % of its diagonal): an embracing shape
+  // must not swallow parts it does not stand for.
+  std::vector<std::string> swallowed(const TriangleMesh& shape, const Members& m) const {
+    Vec3 lo = shape.positions.empty() ? Vec3{0, 0, 0} : shape.positions[0], hi = lo;
+    for (const Vec3& p : shape.positions)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    const double tol = std::max(0.25, 0.02 * norm(sub(hi, lo)));
+    std::vector<std::string> out;
+    for (std::uint32_t i = 0; i < current_.size(); ++i) {
+      if (!removed_[i] && !std::binary_search(m.ids.begin(), m.ids.end(), i) && !current_[i].positions.empty() &&
+          depth_inside(shape, surface_centroid(current_[i])) > tol)
+        out.push_back(current_[i].name);
+      for (const Inserted& ins : inserted_[i])  // what earlier operations made
+        if (depth_inside(shape, surface_centroid(ins.element)) > tol) out.push_back(ins.element.name);
+    }
+    return out;
+  }
+
+  Made summarized(const mesh::Model& now, const Group& g, SummaryDirection dir, int k, const std::string& why) {
+    Made made;
+    const SummaryResult s = summarize(now, g.lattice, dir, k);
+    made.op = "summary";
+    made.reason = why;
+    made.parameters = {{"direction", summary_direction_name(s.direction)},
+                       {"n", s.n},
+                       {"k", s.k},
+                       {"spacing", r6(s.spacing)},
+                       {"length", r6(s.length)},
+                       {"extent", r6(s.extent)},
+                       {"new_spacing", r6(s.new_spacing)},
+                       {"new_length", r6(s.new_length)},
+                       {"scale", r6(s.scale)},
+                       {"axis_angle_deg", r6(s.max_axis_angle_deg)}};
+    if (s.max_axis_angle_deg > 15.0)
+      made.warnings.push_back("the scaled principal axis is " + fixed(s.max_axis_angle_deg, 1) +
+                              " degrees from the lattice direction (more than 15): exemplars are sheared (3.7.4)");
+    if (s.scale > kMaxScale)
+      made.warnings.push_back("exemplars are scaled by " + fixed(s.scale, 2) + ", more than " + fixed(kMaxScale, 0));
+    for (const Exemplar& ex : s.exemplars) {
+      mesh::Element e = ex.element;
+      e.label = now.elements[ex.source].label;
+      made.elements.push_back(std::move(e));
+    }
+    return made;
+  }
+
+  Made relief(const mesh::Model& now, const Members& m, double depth, const std::string& why) {
+    Made made;
+    ReliefOptions ro;
+    ro.depth = depth;
+    ro.min_thickness = options_.min_thickness;
+    const Relief r = base_shape(now, m, front_, ro);
+    made.op = "relief";
+    made.reason = why;
+    made.parameters = {{"thickness", r6(r.thickness)}, {"depth", r6(r.depth)},       {"diameter", r6(r.diameter)},
+                       {"planarity", r6(r.planarity)}, {"raised", r.raised},          {"engraved", r.engraved}};
+    made.elements.push_back(to_element(r.mesh));
+    return made;
+  }
+
+  Made requested(const mesh::Model& now, const Group& g, const Members& m, const OperationRequest& q) {
+    const std::string asked = "asked for (--op " + std::to_string(g.id) + ":" + operator_name(q.op) + ")";
+    switch (q.op) {
+      case Operator::embrace: return embraced_by_facet(now, g, m, asked + ": ");
+      case Operator::box: return embraced(now, m, EmbraceShape::box, asked, false);
+      case Operator::aabb: return embraced(now, m, EmbraceShape::aabb, asked, false);
+      case Operator::obb: return embraced(now, m, EmbraceShape::obb, asked, false);
+      case Operator::hull: return embraced(now, m, EmbraceShape::hull, asked, false);
+      case Operator::wrap: return embraced(now, m, EmbraceShape::wrap, asked, false);
+      case Operator::summary: {
+        if (g.type != "regularity")
+          throw InputError("", "group " + std::to_string(g.id) + " is a " + g.type +
+                                   " group: only regularity groups can be summarized");
+        const LatticeAxis axis = lattice_axis(g.lattice, q.direction);
+        const int k = q.k > 0 ? q.k : summary_count(axis.cells, options_.strength, g.dominance);
+        return summarized(now, g, axis.direction, k, asked);
+      }
+      case Operator::relief: {
+        const double p = planarity(m);
+        if (p > kPlanar)
+          throw InputError("", "group " + std::to_string(g.id) + " is not on a plane: sigma3/sigma2 = " + fixed(p) +
+                                   " (a base shape needs at most " + fixed(kPlanar, 1) + ")");
+        return relief(now, m, q.depth, asked);
+      }
+    }
+    return {};
+  }
+
+  Made automatic(const mesh::Model& now, const Group& g, const Members& m) {
+    if (g.type == "regularity" && !g.lattice.cells.empty()) {
+      const LatticeAxis axis = lattice_axis(g.lattice, SummaryDirection::automatic);
+      const SummaryDirection dir = axis.direction;
+      const double spacing = norm(axis.step);
+      const double width = spacing > 0 ? mean_width(now, g.elements, normalised(axis.step, Vec3{1, 0, 0})) : 0.0;
+      const double p = planarity(m);
+      const bool planar = p <= kPlanar;
+      if (planar && spacing > 0 && width < kThin * spacing)
+        return relief(now, m, 0, "regular group of thin members (width " + fixed(width) + " m < " + fixed(kThin, 2) +
+                                     " x spacing " + fixed(spacing) + " m) on a plane (sigma3/sigma2 " + fixed(p) +
+                                     "): base shape (3.5.2)");
+      if (static_cast<int>(g.elements.size()) >= kSummaryMinimum && spacing > 0) {
+        const int n = axis.cells;
+        const int k = summary_count(n, options_.strength, g.dominance);
+        const std::string why = "regular group of " + std::to_string(g.elements.size()) + " > 20, dominance " +
+                                fixed(g.dominance) + ": " + std::to_string(n) + " cells along its " +
+                                summary_direction_name(dir) + " become " + std::to_string(k);
+        if (k < n) {
+          const double s_new = [&] {
+            const SummaryResult probe = summarize(now, g.lattice, dir, k);
+            return probe.scale;
+          }();
+          if (s_new <= kMaxScale) return summarized(now, g, dir, k, why);
+          if (planar)
+            return relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
+          const EmbraceChoice c = choose_embrace_shape(now, m, g.dominance);
+          return embraced(now, m, c.shape, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: " + c.reason, true);
+        }
+      }
+    }
+    return embraced_by_facet(now, g, m, g.type + " group: ");
+  }
+
+  // Moves each new element so its front-most point lies kFrontGap in front
+  // of the surfaces of the filled holes near it (centroids within 0.5 m of
+  // its box), along their mean outward normal.
+  void keep_in_front(std::vector<mesh::Element>& made, const std::vector<std::size_t>& holes) const {
+    for (mesh::Element& e : made) {
+      if (e.positions.empty()) continue;
+      Vec3 lo = e.positions[0], hi = lo;
+      for (const Vec3& p : e.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      std::vector<std::size_t> near;
+      for (const std::size_t h : holes) {
+        const Vec3& c = openings_.holes()[h].centroid;
+        bool inside = true;
+        for (int k = 0; k < 3; ++k) inside = inside && c[k] >= lo[k] - 0.5 && c[k] <= hi[k] + 0.5;
+        if (inside) near.push_back(h);
+      }
+      if (near.empty()) continue;
+      Vec3 n{0, 0, 0};
+      for (const std::size_t h : near) n = add(n, openings_.holes()[h].normal);
+      if (norm(n) < 0.5 * static_cast<double>(near.size())) continue;  // hosts facing many ways: leave as made
+      n = normalised(n, Vec3{0, 0, 1});
+      double level = -INFINITY, front = -INFINITY;
+      for (const std::size_t h : near) level = std::max(level, dot(openings_.holes()[h].centroid, n));
+      for (const Vec3& p : e.positions) front = std::max(front, dot(p, n));
+      if (front >= level + kFrontGap) continue;
+      const Vec3 shift = scale(n, level + kFrontGap - front);
+      for (Vec3& p : e.positions) p = add(p, shift);
+    }
+  }
+
+  const mesh::Model& input_;
+  const AbstractOptions& options_;
+  FrontOf front_;
+  OpeningIndex openings_;
+  std::vector<mesh::Element> current_;
+  std::vector<bool> removed_, host_;
+  std::vector<std::vector<Inserted>> inserted_;
+  std::vector<OperationRecord> records_;
+};
+
+}  // namespace
+
+bool parse_operator(const std::string& s, Operator& op) {
+  static const std::map<std::string, Operator> names = {
+      {"embrace", Operator::embrace}, {"box", Operator::box},         {"aabb", Operator::aabb},
+      {"obb", Operator::obb},         {"hull", Operator::hull},       {"wrap", Operator::wrap},
+      {"summary", Operator::summary}, {"summarize", Operator::summary}, {"relief", Operator::relief},
+      {"base", Operator::relief}};
+  const auto it = names.find(s);
+  if (it == names.end()) return false;
+  op = it->second;
+  return true;
+}
+
+const char* operator_name(Operator op) {
+  switch (op) {
+    case Operator::embrace: return "embrace";
+    case Operator::box: return "box";
+    case Operator::aabb: return "aabb";
+    case Operator::obb: return "obb";
+    case Operator::hull: return "hull";
+    case Operator::wrap: return "wrap";
+    case Operator::summary: return "summary";
+    case Operator::relief: return "relief";
+  }
+  return "embrace";
+}
+
+AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options) {
+  Abstracter a(model, options);
+  // Rising dominance, ties by id: hidden groups first (3.2, 3.6.3).
+  auto by_dominance = [&](std::uint32_t x, std::uint32_t y) {
+    return groups[x].dominance < groups[y].dominance || (groups[x].dominance == groups[y].dominance && groups[x].id < groups[y].id);
+  };
+  if (options.requests.empty()) {
+    if (options.strength <= 0) return a.finish();
+    std::vector<std::uint32_t> order(groups.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), by_dominance);
+    for (const std::uint32_t g : order) a.run(groups[g], nullptr);
+  } else {
+    std::vector<std::size_t> order(options.requests.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    for (const auto& q : options.requests)
+      if (q.group >= groups.size()) throw InputError("", "there is no group " + std::to_string(q.group));
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return by_dominance(options.requests[x].group, options.requests[y].group);
+    });
+    for (const std::size_t i : order) a.run(groups[options.requests[i].group], &options.requests[i]);
+  }
+  return a.finish();
+}
+
+}  // namespace gf::abstraction

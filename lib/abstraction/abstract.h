@@ -1,0 +1,100 @@
+// The abstraction of a grouped model (thesis 3.5, 3.7): operators applied
+// to the groups of a groups file, automatically or as asked, giving a new
+// model and a record of every operation.
+//
+// Operators: embracing (embrace.h: box, aabb, obb, hull, wrap, or the
+// automatic choice), visual summarization (summarize.h) and base shape
+// substitution (relief.h). Every operation removes the group's members and
+// adds what replaces them at the place of the group's first member; the
+// holes the members sat in (openings.h) are filled in their hosts, and a
+// result that would lie behind such a host's surface is moved to 5 mm in
+// front of it, so the abstraction neither turns the wall see-through nor
+// hides behind it.
+//
+// Automatic rules (no requests; 3.5.1-3.5.2, 3.6.3, 3.7.3), per final group:
+// - regularity groups of thin members (width along the lattice direction
+//   < 0.25 x spacing) lying on a plane (sigma3 <= 0.1 sigma2): base shape;
+// - regularity groups of more than 20: summarization with
+//   k = summary_count(n, strength, tau-bar); a scale above 3 becomes base
+//   shape (on a plane) or embracing;
+// - every other group: embracing, shape by choose_embrace_shape; never more
+//   triangles than the members (wrap -> hull -> box; a group no shape makes
+//   smaller is left as it is, with the reason).
+// Groups go by rising dominance (ties by id): the hidden ones first and
+// harder (fewer exemplars); a fully hidden group is embraced, never deleted.
+// strength 0 changes nothing.
+//
+// Requests name a group and an operator; a summary of a group that is not a
+// regularity group, or a relief of a group off a plane, throws InputError.
+// Deterministic.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "abstraction/summarize.h"
+#include "mesh/model.h"
+
+namespace gf::abstraction {
+
+struct Group {
+  std::uint32_t id = 0;
+  std::string type;                     // "proximity", "similarity", "regularity"
+  std::vector<std::uint32_t> elements;  // sorted ids
+  Lattice lattice;                      // regularity only
+  double spacing = 0;                   // metres, regularity only
+  double dominance = 0;                 // tau-bar in [0, 1]
+};
+
+enum class Operator { embrace, box, aabb, obb, hull, wrap, summary, relief };
+
+// "embrace", "box", "aabb", "obb", "hull", "wrap", "summary" (also
+// "summarize"), "relief" (also "base"); false for anything else.
+bool parse_operator(const std::string& s, Operator& op);
+const char* operator_name(Operator op);
+
+struct OperationRequest {
+  std::uint32_t group = 0;  // index into the groups given
+  Operator op = Operator::embrace;
+  int k = 0;                // summary: exemplars per line (0 = summary_count)
+  SummaryDirection direction = SummaryDirection::automatic;
+  double depth = 0;         // relief: d, metres (0 = half the plate's thickness)
+};
+
+struct AbstractOptions {
+  double strength = 0.5;                   // 0..1
+  std::vector<OperationRequest> requests;  // empty = every group, automatically
+  double min_thickness = 0;                // metres: the plate of a relief is at least this thick
+};
+
+struct OperationRecord {
+  std::uint32_t group = 0;
+  std::string group_type;
+  std::string op;               // "box", ..., "summary", "relief", or "none" (left as it is)
+  nlohmann::json parameters;    // the operator's parameters and measures
+  std::string reason;
+  std::vector<std::uint32_t> sources;  // element ids replaced
+  std::vector<std::string> results;    // names of the new elements
+  std::vector<std::uint32_t> hosts;    // elements whose holes were filled
+  std::size_t holes_filled = 0;
+  std::size_t triangles_before = 0, triangles_after = 0;  // members and hosts / results and hosts
+  std::vector<std::string> warnings;
+};
+
+struct AbstractResult {
+  mesh::Model model;  // untouched elements as given; new ones get ids from the input's count up
+  std::vector<OperationRecord> operations;
+  // Per element of `model`: -1 untouched, -2 a host that was filled, else the
+  // index into `operations` that made it.
+  std::vector<std::int32_t> made_by;
+  // Per element of `model`: glTF node extras of new elements ({group,
+  // operation, sources, label}); null for the others.
+  std::vector<nlohmann::json> extras;
+};
+
+AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options);
+
+}  // namespace gf::abstraction

@@ -1,0 +1,192 @@
+// abstract end to end: gestalt-group's groups of a synthetic facade and of
+// real models (bundled and ../shared, skipped without it) turned into
+// abstracted models; broken inputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_util.h"
+#include "mesh/read.h"
+
+namespace {
+
+using cli::Json;
+namespace fs = std::filesystem;
+
+constexpr int box_quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+
+void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
+             double sy, double sz) {
+  out << "g " << name << "\n";
+  for (int k = 0; k < 8; ++k)
+    out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
+  for (const auto& q : box_quads)
+    out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
+  base += 8;
+}
+
+// A 12 x 10 m wall with a 5 x 4 grid of 1 x 1.2 m windows standing 5 cm
+// proud of it, and a chimney of three stacked boxes on top.
+std::string facade_obj() {
+  std::ostringstream out;
+  int base = 1;
+  obj_box(out, base, "wall", 0, 0, 0, 12, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c)
+      obj_box(out, base, "window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r,
+              1.0, 0.1, 1.2);
+  return out.str();
+}
+
+// The OBJ's element blocks: "g name" line -> the block's text up to the next g.
+std::map<std::string, std::string> obj_blocks(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::string name, block;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("g ", 0) == 0) {
+      if (!name.empty()) out[name] = block;
+      name = line.substr(2), block.clear();
+    }
+    if (!name.empty()) block += line + "\n";
+  }
+  if (!name.empty()) out[name] = block;
+  return out;
+}
+
+struct Grouped {
+  std::string model, groups;
+};
+
+Grouped group(const cli::TempDir& tmp, const std::string& model, std::vector<std::string> extra = {}) {
+  Grouped g{model, tmp.file("groups.json")};
+  std::vector<std::string> args{"-i", model, "-o", g.groups, "--views", "16", "--rays", "64"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = cli::run_tool("gestalt-group", args, tmp);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return g;
+}
+
+std::size_t triangle_count(const std::string& model) {
+  std::size_t n = 0;
+  for (const auto& e : gf::mesh::read_model(model).elements) n += e.triangle_count();
+  return n;
+}
+
+}  // namespace
+
+TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const Json groups = cli::read_json(g.groups);
+  int grid = -1;
+  for (const auto& gr : groups["groups"])
+    if (gr["type"] == "regularity" && gr["elements"].size() == 20u) grid = gr["id"];
+  ASSERT_GE(grid, 0) << cli::read_text(g.groups);
+  ASSERT_TRUE(groups["groups"][grid].contains("cells"));
+
+  // The unmodified model as the writer gives it (strength 0), and the grid's columns summarized to 3.
+  const auto r0 = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("same.obj"), "--strength", "0"}, tmp);
+  ASSERT_EQ(r0.code, 0) << r0.err;
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report",
+                                            tmp.file("r.json"), "--preview", tmp.file("p.png"), "--op",
+                                            std::to_string(grid) + ":summary:k=3,dir=columns"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(tmp.file("p.png")));
+  const auto before = obj_blocks(cli::read_text(tmp.file("same.obj")));
+  const auto after = obj_blocks(cli::read_text(tmp.file("out.obj")));
+  EXPECT_EQ(before.size(), 21u);
+  EXPECT_EQ(after.size(), 1u + 12u);  // the wall and 4 rows x 3
+  ASSERT_TRUE(after.count("wall"));
+  EXPECT_EQ(after.at("wall"), before.at("wall"));
+  for (int i = 0; i < 12; ++i) EXPECT_TRUE(after.count("group-" + std::to_string(grid) + ".summary." + std::to_string(i))) << i;
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  ASSERT_EQ(rep["operations"].size(), 1u);
+  const Json& op = rep["operations"][0];
+  EXPECT_EQ(op["operator"], "summary");
+  EXPECT_EQ(op["parameters"]["k"], 3);
+  EXPECT_EQ(op["parameters"]["n"], 5);
+  EXPECT_EQ(op["sources"].size(), 20u);
+  EXPECT_EQ(op["triangles_before"], 20 * 12);
+  EXPECT_EQ(op["triangles_after"], 12 * 12);
+  // The summary keeps the grid's extent along its rows: 1 .. 10.8 m.
+  const auto m = gf::mesh::read_model(tmp.file("out.obj"));
+  double lo = 1e9, hi = -1e9;
+  for (const auto& e : m.elements)
+    if (e.name.rfind("group-", 0) == 0)
+      for (const auto& p : e.positions) lo = std::min(lo, p[0]), hi = std::max(hi, p[0]);
+  EXPECT_NEAR(lo, 1.0, 1e-5);
+  EXPECT_NEAR(hi, 10.8, 1e-5);
+}
+
+TEST(Abstract, AutomaticRunIsByteStableAndWritesGlbWithExtras) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  for (const char* name : {"a", "b"}) {
+    const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file(std::string(name) + ".glb"),
+                                              "--report", tmp.file(std::string(name) + ".json")}, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_EQ(cli::read_text(tmp.file("a.glb")), cli::read_text(tmp.file("b.glb")));
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("a.json"))),
+            cli::without_generator_line(cli::read_text(tmp.file("b.json"))));
+  const auto m = gf::mesh::read_model(tmp.file("a.glb"));
+  EXPECT_LT(m.elements.size(), 21u);
+  EXPECT_LE(triangle_count(tmp.file("a.glb")), 21u * 12u);
+}
+
+TEST(Abstract, BadInputExitsWithoutWritingAnything) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const Json groups = cli::read_json(g.groups);
+  const std::string out = tmp.file("out.obj");
+  auto run = [&](std::vector<std::string> args) { return cli::run_tool("abstract", args, tmp); };
+
+  cli::write_text(tmp.file("broken.json"), "{\"elements\": [1, 2,");
+  auto r = run({"-i", g.model, "-g", tmp.file("broken.json"), "-o", out});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("byte"), std::string::npos) << r.err;
+
+  // Groups of another model: the windows moved by 1 mm.
+  std::string moved = facade_obj();
+  moved.replace(moved.find("v 1 -0.05 1"), 11, "v 1.001 -0.05 1");
+  cli::write_text(tmp.file("moved.obj"), moved);
+  r = run({"-i", tmp.file("moved.obj"), "-g", g.groups, "-o", out});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("window_0_0"), std::string::npos) << r.err;
+
+  r = run({"-i", g.model, "-g", g.groups, "-o", out, "--op", "999:box"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  r = run({"-i", g.model, "-g", g.groups, "-o", out, "--op", "0:melt"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run({"-i", g.model, "-g", g.groups, "-o", tmp.file("out.stl")});
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run({"-i", g.model, "-g", g.groups, "-o", out, "--op", "0:box", "--op", "0:hull"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  // An element in two groups.
+  Json twice = groups;
+  ASSERT_GE(twice["groups"].size(), 1u);
+  Json extra = twice["groups"][0];
+  extra["id"] = twice["groups"].size();
+  twice["groups"].push_back(extra);
+  cli::write_text(tmp.file("twice.json"), twice.dump());
+  r = run({"-i", g.model, "-g", tmp.file("twice.json"), "-o", out});
+  EXPECT_EQ(r.code, 1) << r.err;
+  // Summarizing a group that is not regular.
+  for (const auto& gr : groups["groups"])
+    if (gr["type"] != "regularity") {
+      r = run({"-i", g.model, "-g", g.groups, "-o", out, "--op", std::to_string(gr["id"].get<int>()) + ":summary"});
+      EXPECT_EQ(r.code, 1) << r.err;
+      EXPECT_NE(r.err.find("regularity"), std::string::npos) << r.err;
+    }
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : tmp.entries()) EXPECT_EQ(e.find("out."), std::string::npos) << e;
+}

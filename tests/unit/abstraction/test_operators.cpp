@@ -1,0 +1,362 @@
+// The abstraction operators against known answers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "../gestalt/boxes.h"
+#include "abstraction/abstract.h"
+#include "abstraction/embrace.h"
+#include "abstraction/geometry.h"
+#include "abstraction/members.h"
+#include "abstraction/openings.h"
+#include "abstraction/outside.h"
+#include "abstraction/relief.h"
+#include "abstraction/summarize.h"
+#include "core/error.h"
+#include "mesh/vec3.h"
+
+namespace {
+
+namespace ab = gf::abstraction;
+using gf::mesh::Element;
+using gf::mesh::Model;
+using gf::mesh::Vec3;
+
+Model model_of(std::vector<Element> elements) {
+  Model m;
+  for (std::uint32_t i = 0; i < elements.size(); ++i) {
+    elements[i].id = i;
+    elements[i].name = "e" + std::to_string(i);
+    m.elements.push_back(std::move(elements[i]));
+  }
+  return m;
+}
+
+
+// A row of n unit boxes, centres `spacing` apart along x.
+ab::Lattice row_lattice(int n, double spacing) {
+  ab::Lattice l;
+  for (int i = 0; i < n; ++i) l.order.push_back(static_cast<std::uint32_t>(i)), l.cells.push_back({0, i});
+  l.step_u = {spacing, 0, 0};
+  l.rows = 1, l.columns = n;
+  return l;
+}
+
+std::pair<double, double> extent_x(const std::vector<ab::Exemplar>& ex) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& e : ex)
+    for (const auto& p : e.element.positions) lo = std::min(lo, p[0]), hi = std::max(hi, p[0]);
+  return {lo, hi};
+}
+
+TEST(AbstractionSummary, RowOf24AtSixKeepsTheExtent) {
+  std::vector<Element> boxes;
+  for (int i = 0; i < 24; ++i) boxes.push_back(gestalt_test::box({2.0 * i, 0, 0}, {1, 1, 1}));
+  const Model m = model_of(boxes);
+  const ab::SummaryResult r = ab::summarize(m, row_lattice(24, 2.0), ab::SummaryDirection::columns, 6);
+  ASSERT_EQ(r.exemplars.size(), 6u);
+  EXPECT_NEAR(r.extent, 47.0, 1e-9);
+  EXPECT_NEAR(r.new_spacing, 47.0 / 5.5, 1e-9);  // 8.545...
+  EXPECT_NEAR(r.new_spacing, 8.545, 5e-4);
+  const auto [lo, hi] = extent_x(r.exemplars);
+  EXPECT_NEAR(lo, 0.0, 1e-6);
+  EXPECT_NEAR(hi, 47.0, 1e-6);
+  for (std::size_t j = 1; j < r.exemplars.size(); ++j) {
+    const double a = ab::surface_centroid(r.exemplars[j - 1].element)[0], b = ab::surface_centroid(r.exemplars[j].element)[0];
+    EXPECT_NEAR(b - a, 8.545454545, 1e-6) << j;
+  }
+  // Scaled along x only: 1 m -> s'/s = 4.27 m long, 1 m wide and high.
+  for (const auto& e : r.exemplars) {
+    double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
+    for (const auto& p : e.element.positions) xl = std::min(xl, p[0]), xh = std::max(xh, p[0]), yl = std::min(yl, p[1]), yh = std::max(yh, p[1]);
+    EXPECT_NEAR(xh - xl, 47.0 / 5.5 / 2.0, 1e-6);
+    EXPECT_NEAR(yh - yl, 1.0, 1e-9);
+  }
+  EXPECT_NEAR(r.max_axis_angle_deg, 0.0, 1e-6);
+}
+
+TEST(AbstractionSummary, GridColumnsKeepRowsAndAlign) {
+  // 4 rows x 5 columns of windows (1.2 x 0.05 x 1.5 m) on a facade in the x-z plane.
+  std::vector<Element> w;
+  ab::Lattice l;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c) {
+      l.order.push_back(static_cast<std::uint32_t>(w.size()));
+      l.cells.push_back({r, c});
+      w.push_back(gestalt_test::box({3.0 * c, 0, 3.2 * r}, {1.2, 0.05, 1.5}));
+    }
+  l.step_u = {3.0, 0, 0}, l.step_v = {0, 0, 3.2};
+  l.rows = 4, l.columns = 5;
+  const Model m = model_of(w);
+  const ab::SummaryResult r = ab::summarize(m, l, ab::SummaryDirection::columns, 3);
+  ASSERT_EQ(r.exemplars.size(), 12u);
+  std::map<int, int> per_row;
+  std::map<long, int> columns;  // exemplar x centre (mm) -> count
+  for (const auto& e : r.exemplars) {
+    ++per_row[e.line];
+    ++columns[std::lround(ab::surface_centroid(e.element)[0] * 1000)];
+  }
+  EXPECT_EQ(per_row.size(), 4u);
+  for (const auto& [row, n] : per_row) EXPECT_EQ(n, 3) << row;
+  EXPECT_EQ(columns.size(), 3u);  // the exemplars of every row stand in three columns
+  const auto [lo, hi] = extent_x(r.exemplars);
+  EXPECT_NEAR(lo, 0.0, 1e-6);
+  EXPECT_NEAR(hi, 13.2, 1e-6);
+  // Rows along v keep the columns instead.
+  const ab::SummaryResult rr = ab::summarize(m, l, ab::SummaryDirection::rows, 2);
+  EXPECT_EQ(rr.exemplars.size(), 10u);
+  EXPECT_THROW(ab::summarize(m, l, ab::SummaryDirection::columns, 5), gf::InputError);  // k must be below n
+}
+
+TEST(AbstractionSummary, CountFollowsOcclusion) {
+  EXPECT_EQ(ab::summary_count(10, 0.5, 0.0), 5);   // hidden: a = 0.5
+  EXPECT_EQ(ab::summary_count(10, 0.5, 1.0), 8);   // fully seen: a = 0.25 -> 7.5 -> 8
+  EXPECT_EQ(ab::summary_count(10, 1.0, 0.0), 2);   // never fewer than two
+  EXPECT_GT(ab::summary_count(40, 0.5, 0.9), ab::summary_count(40, 0.5, 0.1));
+}
+
+TEST(AbstractionEmbrace, BoxesAreClosedAndHoldTheMembers) {
+  const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({2, 0.5, 0}, {1, 1, 2})});
+  const ab::Members g = ab::gather_members(m, {0, 1});
+  for (const ab::EmbraceShape s : {ab::EmbraceShape::box, ab::EmbraceShape::aabb, ab::EmbraceShape::obb, ab::EmbraceShape::hull}) {
+    const ab::Embraced e = ab::embrace(m, g, s, ab::away_from({1.5, 0.75, -5}));
+    const ab::MeshCheck c = ab::check_mesh(e.mesh);
+    EXPECT_TRUE(c.closed && c.outward && !c.self_intersecting) << ab::embrace_shape_name(s);
+    for (const Vec3& p : g.soup.positions) {  // every member vertex inside or on the shape
+      for (std::size_t t = 0; t + 2 < e.mesh.triangles.size(); t += 3) {
+        const Vec3 &a = e.mesh.positions[e.mesh.triangles[t]], &b = e.mesh.positions[e.mesh.triangles[t + 1]],
+                   &cc = e.mesh.positions[e.mesh.triangles[t + 2]];
+        const Vec3 n = gf::mesh::cross(gf::mesh::sub(b, a), gf::mesh::sub(cc, a));
+        EXPECT_LE(gf::mesh::dot(n, gf::mesh::sub(p, a)) / gf::mesh::norm(n), 1e-6) << ab::embrace_shape_name(s);
+      }
+    }
+  }
+  EXPECT_NEAR(ab::check_mesh(ab::embrace(m, g, ab::EmbraceShape::aabb, ab::away_from({0, 0, 0})).mesh).volume, 3 * 1.5 * 2, 1e-9);
+}
+
+TEST(AbstractionEmbrace, UprightBoxFollowsTheMainHorizontalDirection) {
+  // Points of a 4 x 1 x 2 box turned 30 degrees about z.
+  const double a = M_PI / 6;
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 8; ++k) {
+    const double x = 4.0 * (k & 1), y = 1.0 * (k >> 1 & 1), z = 2.0 * (k >> 2 & 1);
+    pts.push_back({std::cos(a) * x - std::sin(a) * y + 10, std::sin(a) * x + std::cos(a) * y + 5, z});
+  }
+  const ab::OrientedBox b = ab::upright_box(pts);
+  EXPECT_NEAR(std::abs(b.axes[0][0] * std::cos(a) + b.axes[0][1] * std::sin(a)), 1.0, 1e-9);
+  EXPECT_NEAR(b.half[0], 2.0, 1e-9);
+  EXPECT_NEAR(b.half[1], 0.5, 1e-9);
+  EXPECT_NEAR(b.half[2], 1.0, 1e-9);
+  EXPECT_NEAR(ab::check_mesh(ab::box_mesh(b)).volume, 8.0, 1e-9);
+}
+
+TEST(AbstractionEmbrace, FlatGroupsGetFlatShapesFacingOut) {
+  // Three window quads in the plane y = 0 of a building whose centre is at y = 5.
+  std::vector<Element> w;
+  for (int i = 0; i < 3; ++i) {
+    Element e;
+    e.positions = {{2.0 * i, 0, 1}, {2.0 * i + 1, 0, 1}, {2.0 * i + 1, 0, 2.5}, {2.0 * i, 0, 2.5}};
+    e.triangles = {0, 1, 2, 0, 2, 3};
+    w.push_back(e);
+  }
+  const Model m = model_of(w);
+  const ab::Members g = ab::gather_members(m, {0, 1, 2});
+  ASSERT_TRUE(ab::is_flat(g));
+  for (const ab::EmbraceShape s : {ab::EmbraceShape::box, ab::EmbraceShape::hull, ab::EmbraceShape::obb}) {
+    const ab::Embraced e = ab::embrace(m, g, s, ab::away_from({2.5, 5, 1.5}));
+    EXPECT_TRUE(e.flat);
+    EXPECT_EQ(e.mesh.triangle_count(), 2u) << ab::embrace_shape_name(s);  // the 5 x 1.5 m rectangle
+    EXPECT_NEAR(ab::surface_area(e.mesh), 5 * 1.5, 1e-9);
+    for (std::size_t t = 0; t + 2 < e.mesh.triangles.size(); t += 3) {
+      const Vec3 &a = e.mesh.positions[e.mesh.triangles[t]], &b = e.mesh.positions[e.mesh.triangles[t + 1]],
+                 &c = e.mesh.positions[e.mesh.triangles[t + 2]];
+      EXPECT_LT(gf::mesh::cross(gf::mesh::sub(b, a), gf::mesh::sub(c, a))[1], 0) << "faces -y, away from the centre";
+    }
+  }
+}
+
+TEST(AbstractionEmbrace, AutomaticShapeByDominanceAndFill) {
+  const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({1.2, 0, 0}, {1, 1, 1})});
+  const ab::Members g = ab::gather_members(m, {0, 1});
+  EXPECT_EQ(ab::choose_embrace_shape(m, g, 0.1).shape, ab::EmbraceShape::box);
+  EXPECT_NEAR(ab::hull_fill(m, g), 2.0 / 2.2, 1e-9);
+  EXPECT_EQ(ab::choose_embrace_shape(m, g, 0.8).shape, ab::EmbraceShape::hull);
+  // Two cubes at the ends of a long gap fill little of their hull: wrap.
+  const Model far = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({5, 5, 0}, {1, 1, 1})});
+  EXPECT_EQ(ab::choose_embrace_shape(far, ab::gather_members(far, {0, 1}), 0.8).shape, ab::EmbraceShape::wrap);
+  // The wrap's alpha is the gap on the spanning tree (vertex to vertex: (4, 4, 0) -> sqrt 32).
+  EXPECT_NEAR(ab::wrap_alpha(far, ab::gather_members(far, {0, 1})), std::sqrt(32.0), 1e-9);
+}
+
+TEST(AbstractionRelief, OffsetsStayWithinDepthAndTheResultIsClosed) {
+  // 3 x 3 balusters on the plane y = 0, some standing out in front (-y), one set back.
+  std::vector<Element> parts;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double out = (r * 3 + c) % 4 == 0 ? 0.08 : ((r * 3 + c) % 4 == 1 ? -0.05 : 0.0);
+      parts.push_back(gestalt_test::box({1.0 * c, -0.02 - out, 1.0 * r}, {0.2, 0.04, 0.6}));
+    }
+  const Model m = model_of(parts);
+  std::vector<std::uint32_t> ids(9);
+  for (std::uint32_t i = 0; i < 9; ++i) ids[i] = i;
+  const ab::Members g = ab::gather_members(m, ids);
+  const ab::Relief rel = ab::base_shape(m, g, ab::away_from({1, 10, 1}));  // model centre behind: front is -y
+  EXPECT_NEAR(rel.thickness, 0.02 * rel.diameter, 1e-12);
+  EXPECT_NEAR(rel.depth, rel.thickness / 2, 1e-12);
+  // Along the plate's normal (the members' plane, facing away from the centre),
+  // every vertex lies within [-t, d] of the mean plane.
+  const Vec3 n = ab::outward_normal(g, ab::away_from({1, 10, 1}));
+  EXPECT_LT(n[1], -0.9);
+  for (const Vec3& p : rel.mesh.positions) {
+    const double h = gf::mesh::dot(gf::mesh::sub(p, g.pca.mean), n);
+    EXPECT_LE(h, rel.depth + 1e-9);
+    EXPECT_GE(h, -rel.thickness - 1e-9);
+  }
+  EXPECT_GT(rel.raised, 0u);
+  const ab::MeshCheck c = ab::check_mesh(rel.mesh);
+  EXPECT_TRUE(c.closed);
+  EXPECT_TRUE(c.outward);
+  EXPECT_GT(c.volume, 0);
+  // A group off its plane is refused.
+  const Model cube = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({0, 0, 3}, {1, 1, 1}),
+                               gestalt_test::box({3, 3, 0}, {1, 1, 1})});
+  EXPECT_THROW(ab::base_shape(cube, ab::gather_members(cube, {0, 1, 2}), ab::away_from({0, 0, 0})), gf::InputError);
+}
+
+// A 6 x 4 m wall in the plane y = 0 with a 1 x 1.5 m window hole, and the
+// window quad 5 cm behind it in the hole.
+Model wall_with_window() {
+  Element wall;
+  const std::vector<ab::Vec2> outer{{0, 0}, {6, 0}, {6, 4}, {0, 4}}, hole{{2, 1}, {3, 1}, {3, 2.5}, {2, 2.5}};
+  for (const auto& p : outer) wall.positions.push_back({p[0], 0, p[1]});
+  for (const auto& p : hole) wall.positions.push_back({p[0], 0, p[1]});
+  wall.triangles = ab::triangulate_polygon(outer, {hole});
+  // triangulate_polygon winds counter-clockwise in (x, z): normal -y, the outside.
+  Element win;
+  win.positions = {{2, 0.05, 1}, {3, 0.05, 1}, {3, 0.05, 2.5}, {2, 0.05, 2.5}};
+  win.triangles = {0, 2, 1, 0, 3, 2};
+  Element win2 = win;
+  for (auto& p : win2.positions) p[2] += 10;  // a second window, on no wall
+  // A back wall so the model's centre lies behind the facade (+y).
+  Element back;
+  back.positions = {{0, 8, 0}, {6, 8, 0}, {6, 8, 4}, {0, 8, 4}};
+  back.triangles = {0, 1, 2, 0, 2, 3};
+  return model_of({wall, win, win2, back});
+}
+
+std::size_t boundary_edges(const Element& e) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
+  for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = e.triangles[t + k], b = e.triangles[t + (k + 1) % 3];
+      ++count[{std::min(a, b), std::max(a, b)}];
+    }
+  std::size_t n = 0;
+  for (const auto& [edge, c] : count) n += c == 1;
+  return n;
+}
+
+TEST(AbstractionOpenings, RemovingAWindowClosesItsHole) {
+  const Model m = wall_with_window();
+  ASSERT_EQ(boundary_edges(m.elements[0]), 8u);  // outline and hole
+  ab::OpeningIndex index(m, ab::sky_side(m));
+  ASSERT_EQ(index.holes().size(), 1u);
+  EXPECT_EQ(index.holes_of(m.elements[1], {1, 2}).size(), 1u);
+  EXPECT_TRUE(index.holes_of(m.elements[2], {1, 2}).empty());  // 10 m above: no hole
+
+  ab::Group g;
+  g.id = 0;
+  g.type = "similarity";
+  g.elements = {1, 2};
+  ab::AbstractOptions o;
+  o.requests = {{0, ab::Operator::hull, 0, ab::SummaryDirection::automatic, 0}};
+  const ab::AbstractResult r = ab::abstract_model(m, {g}, o);
+  ASSERT_EQ(r.operations.size(), 1u);
+  EXPECT_EQ(r.operations[0].holes_filled, 1u);
+  EXPECT_EQ(r.operations[0].hosts, std::vector<std::uint32_t>{0});
+  ASSERT_EQ(r.model.elements.size(), 3u);  // wall, hull, back
+  const Element& wall = r.model.elements[0];
+  EXPECT_EQ(r.made_by[0], -2);
+  EXPECT_EQ(boundary_edges(wall), 4u);  // only the outline is left
+  EXPECT_NEAR(ab::surface_area({wall.positions, wall.triangles}), 24.0, 1e-9);
+  // The fill is wound as the wall: the wall's edges all pair up in opposite directions.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  for (std::size_t t = 0; t + 2 < wall.triangles.size(); t += 3)
+    for (int k = 0; k < 3; ++k) ++directed[{wall.triangles[t + k], wall.triangles[t + (k + 1) % 3]}];
+  for (const auto& [edge, c] : directed) EXPECT_EQ(c, 1);
+  // The window's replacement now stands in front of the closed wall (y < 0).
+  const Element& hull = r.model.elements[1];
+  EXPECT_EQ(hull.name, "group-0.hull");
+  EXPECT_EQ(r.made_by[1], 0);
+  double front = INFINITY;
+  for (const Vec3& p : hull.positions) front = std::min(front, p[1]);
+  EXPECT_LT(front, 0.0);
+  EXPECT_EQ(r.extras[1]["operation"], "hull");
+  EXPECT_EQ(r.extras[1]["sources"].size(), 2u);
+  EXPECT_TRUE(r.extras[0].is_null());
+}
+
+TEST(AbstractionAutomatic, RowsOfMoreThanTwentyAreSummarizedAndHiddenOnesHarder) {
+  std::vector<Element> boxes;
+  for (int i = 0; i < 24; ++i) boxes.push_back(gestalt_test::box({2.0 * i, 0, 0}, {1, 1, 1}));
+  for (int i = 0; i < 24; ++i) boxes.push_back(gestalt_test::box({2.0 * i, 10, 0}, {1, 1, 1}));
+  const Model m = model_of(boxes);
+  ab::Group seen, hidden;
+  seen.id = 0, hidden.id = 1;
+  seen.type = hidden.type = "regularity";
+  seen.lattice = row_lattice(24, 2.0);
+  hidden.lattice = row_lattice(24, 2.0);
+  for (auto& id : hidden.lattice.order) id += 24;
+  seen.elements = seen.lattice.order, hidden.elements = hidden.lattice.order;
+  seen.dominance = 1.0, hidden.dominance = 0.0;
+  ab::AbstractOptions o;
+  o.strength = 0.5;
+  const ab::AbstractResult r = ab::abstract_model(m, {seen, hidden}, o);
+  ASSERT_EQ(r.operations.size(), 2u);
+  EXPECT_EQ(r.operations[0].group, 1u);  // the hidden group goes first
+  EXPECT_EQ(r.operations[0].op, "summary");
+  EXPECT_EQ(r.operations[1].op, "summary");
+  EXPECT_EQ(r.operations[0].results.size(), 12u);  // a = 0.5
+  EXPECT_EQ(r.operations[1].results.size(), 18u);  // a = 0.25
+  EXPECT_EQ(r.model.elements.size(), 30u);
+  // strength 0 changes nothing.
+  o.strength = 0;
+  EXPECT_EQ(ab::abstract_model(m, {seen, hidden}, o).model.elements.size(), 48u);
+}
+
+TEST(AbstractionAutomatic, UnfitRequestsAreRefused) {
+  const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({0, 0, 3}, {1, 1, 1}),
+                            gestalt_test::box({3, 3, 0}, {1, 1, 1})});
+  ab::Group g;
+  g.type = "proximity";
+  g.elements = {0, 1, 2};
+  ab::AbstractOptions o;
+  o.requests = {{0, ab::Operator::summary, 0, ab::SummaryDirection::automatic, 0}};
+  EXPECT_THROW(ab::abstract_model(m, {g}, o), gf::InputError);
+  o.requests = {{0, ab::Operator::relief, 0, ab::SummaryDirection::automatic, 0}};
+  try {
+    ab::abstract_model(m, {g}, o);
+    FAIL() << "a relief off the plane must be refused";
+  } catch (const gf::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sigma3/sigma2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(AbstractionOutside, TheSkySideOfAnLShapedBuildingsInnerWall) {
+  // An L of two blocks: the box centre (5, 5) lies in the courtyard, outside
+  // the building, so "away from the centre" turns the inner wall y = 2 inwards.
+  const Model m = model_of({gestalt_test::box({0, 0, 0}, {10, 2, 3}), gestalt_test::box({0, 2, 0}, {2, 8, 3})});
+  const Vec3 on_wall{6, 2, 1.5}, normal{0, -1, 0};
+  EXPECT_LT(ab::away_from({5, 5, 1.5})(on_wall, normal)[1], 0);
+  EXPECT_GT(ab::sky_side(m)(on_wall, normal)[1], 0.99);
+  EXPECT_GT(ab::sky_side(m)(Vec3{6, 0, 1.5}, Vec3{0, 1, 0})[1], -1.01);
+  EXPECT_LT(ab::sky_side(m)(Vec3{6, 0, 1.5}, Vec3{0, 1, 0})[1], -0.99);  // the street side faces -y
+}
+
+}  // namespace

@@ -1,0 +1,268 @@
+// abstract: simplifies a grouped model the way an artist would (thesis 3.5,
+// 3.7): the groups of gestalt-group replaced by embracing shapes, fewer
+// exemplars or a bas-relief plate (lib/abstraction/abstract.h). Reads the
+// model as the groups file says it was read, checks that the file belongs to
+// it, and writes the new model (GLB or OBJ), a JSON report of every
+// operation and optionally a before/after picture.
+#include <algorithm>
+#include <chrono>
+#include <cctype>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "abstraction/abstract.h"
+#include "abstraction/preview.h"
+#include "core/error.h"
+#include "core/output.h"
+#include "core/tool.h"
+#include "gestalt/groups_json.h"
+#include "mesh/labels.h"
+#include "mesh/read.h"
+#include "mesh/write.h"
+
+namespace {
+
+namespace ab = gf::abstraction;
+using Json = nlohmann::json;
+
+struct Flags {
+  std::string input, groups, output, report, preview, labels;
+  std::vector<std::string> ops;
+  double strength = 0.5;
+};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return lower(path.substr(dot + 1));
+}
+
+// GROUP:OP[:k=N][,dir=rows|columns][,depth=D] (':' or ',' between the options).
+ab::OperationRequest parse_op(const std::string& text) {
+  const std::string where = "--op " + text;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0) throw gf::UsageError(where, "give GROUP:OP, e.g. 3:summary:k=4");
+  ab::OperationRequest q;
+  try {
+    std::size_t used = 0;
+    const long id = std::stol(text.substr(0, colon), &used);
+    if (used != colon || id < 0) throw std::invalid_argument("group");
+    q.group = static_cast<std::uint32_t>(id);
+  } catch (const std::exception&) {
+    throw gf::UsageError(where, "'" + text.substr(0, colon) + "' is not a group id");
+  }
+  std::string rest = text.substr(colon + 1);
+  std::replace(rest.begin(), rest.end(), ',', ':');
+  std::vector<std::string> parts;
+  for (std::size_t b = 0; b <= rest.size();) {
+    const std::size_t e = std::min(rest.find(':', b), rest.size());
+    parts.push_back(rest.substr(b, e - b));
+    b = e + 1;
+  }
+  if (!ab::parse_operator(parts[0], q.op))
+    throw gf::UsageError(where, "unknown operator '" + parts[0] + "' (embrace, box, aabb, obb, hull, wrap, summary, relief)");
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const auto eq = parts[i].find('=');
+    const std::string key = parts[i].substr(0, eq), value = eq == std::string::npos ? "" : parts[i].substr(eq + 1);
+    try {
+      if (key == "k" && q.op == ab::Operator::summary) {
+        std::size_t used = 0;
+        q.k = std::stoi(value, &used);
+        if (used != value.size() || q.k < 1) throw std::invalid_argument("k");
+      } else if (key == "dir" && q.op == ab::Operator::summary) {
+        if (value == "rows") q.direction = ab::SummaryDirection::rows;
+        else if (value == "columns") q.direction = ab::SummaryDirection::columns;
+        else if (value == "auto") q.direction = ab::SummaryDirection::automatic;
+        else throw std::invalid_argument("dir");
+      } else if (key == "depth" && q.op == ab::Operator::relief) {
+        std::size_t used = 0;
+        q.depth = std::stod(value, &used);
+        if (used != value.size() || !(q.depth > 0)) throw std::invalid_argument("depth");
+      } else {
+        throw gf::UsageError(where, "'" + key + "' is not an option of " + parts[0] +
+                                        " (summary: k=N, dir=rows|columns; relief: depth=METRES)");
+      }
+    } catch (const gf::UsageError&) {
+      throw;
+    } catch (const std::exception&) {
+      throw gf::UsageError(where, "bad value '" + value + "' for " + key);
+    }
+  }
+  return q;
+}
+
+ab::Group to_group(const gf::gestalt::GroupsEntry& g) {
+  ab::Group out;
+  out.id = g.id;
+  out.type = gf::gestalt::group_type_name(g.type);
+  out.elements = g.elements;
+  out.spacing = g.spacing;
+  out.dominance = g.dominance;
+  if (g.has_lattice) {
+    out.lattice.order = g.order;
+    out.lattice.cells = g.cells;
+    out.lattice.step_u = g.step_u;
+    out.lattice.step_v = g.step_v;
+    out.lattice.rows = g.rows;
+    out.lattice.columns = g.columns;
+  }
+  return out;
+}
+
+// Indented, sorted keys, with the generator object (which holds the command
+// line) alone on one line, so golden comparisons can drop it.
+std::string dump_report(Json doc) {
+  const Json generator = doc["generator"];
+  doc.erase("generator");
+  std::string body = doc.dump(1);
+  return "{\n \"generator\": " + generator.dump() + (doc.empty() ? "" : ",") + body.substr(1) + "\n";
+}
+
+std::size_t triangles(const gf::mesh::Model& m) {
+  std::size_t t = 0;
+  for (const auto& e : m.elements) t += e.triangle_count();
+  return t;
+}
+
+Json names_of(const gf::mesh::Model& m, const std::vector<std::uint32_t>& ids) {
+  Json out = Json::array();
+  for (const std::uint32_t id : ids) out.push_back(m.elements.at(id).name);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags f;
+  return gf::run_tool(
+      "abstract",
+      "Simplifies a model grouped by gestalt-group the way an artist would (thesis 3.5): each group replaced\n"
+      "by an embracing shape (box, hull, alpha wrap), fewer exemplars of a regular group, or a bas-relief plate.\n"
+      "Without --op every final group is abstracted automatically, the hidden ones first and harder.",
+      argc, argv,
+      [&](CLI::App& app, gf::CommonOptions&) {
+        const std::string io = "Input and output";
+        app.add_option("-i,--input", f.input, "The model gestalt-group grouped (.obj, .gltf, .glb, .ply, .off)")->group(io);
+        app.add_option("-g,--groups", f.groups, "Its groups file (gestalt-group -o); says how the model is read")->group(io);
+        app.add_option("-o,--output", f.output, "The abstracted model: .glb or .obj")->group(io);
+        app.add_option("--report", f.report, "Also write a JSON report: every operation, why, and triangles before and after")
+            ->group(io);
+        app.add_option("--preview", f.preview, "Also write a PNG: the model before (groups coloured) and after, side by side")
+            ->group(io);
+        app.add_option("--labels", f.labels,
+                       "CSV with a class label per element (columns group and label, or ifc_class); glTF extras.label "
+                       "is read anyway. New parts take their members' most common label")
+            ->group(io);
+        const std::string m = "Intent";
+        app.add_option("--strength", f.strength,
+                       "How far the automatic abstraction goes, 0 (nothing) to 1: summaries keep "
+                       "k = max(2, round(n (1 - strength (1 - dominance / 2)))) exemplars")
+            ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(m);
+        app.add_option("--op", f.ops,
+                       "GROUP:OP[:k=N,dir=rows|columns,depth=D], repeatable: abstract only these final groups. OP is "
+                       "embrace (automatic shape), box (upright), aabb, obb, hull, wrap, summary (regularity groups) "
+                       "or relief (groups on a plane)")
+            ->group(m);
+      },
+      [&](gf::CommonOptions& common) {
+        using clock = std::chrono::steady_clock;
+        const auto t0 = clock::now();
+        if (f.input.empty() || f.groups.empty() || f.output.empty())
+          throw gf::UsageError("", "give -i MODEL -g GROUPS.json -o OUT.glb|OUT.obj");
+        const std::string ext = extension(f.output);
+        if (ext != "glb" && ext != "obj")
+          throw gf::UsageError(f.output, "unknown output extension '." + ext + "': write .glb or .obj");
+        std::vector<ab::OperationRequest> requests;
+        for (const std::string& op : f.ops) requests.push_back(parse_op(op));
+        for (std::size_t i = 0; i < requests.size(); ++i)
+          for (std::size_t j = 0; j < i; ++j)
+            if (requests[i].group == requests[j].group)
+              throw gf::UsageError("--op", "group " + std::to_string(requests[i].group) + " is named twice");
+
+        const gf::gestalt::GroupsFile groups = gf::gestalt::read_groups(f.groups);
+        const auto mode =
+            gf::mesh::parse_element_mode(groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
+        gf::mesh::Model model = gf::mesh::read_model(f.input, mode, gf::mesh::parse_up(groups.parameters.up));
+        gf::gestalt::check_groups_match_model(groups, model, f.groups);
+        if (!f.labels.empty()) gf::mesh::apply_labels_csv(model, f.labels);
+        for (const auto& e : model.elements)
+          if (e.triangles.empty()) common.warn(f.input, "element '" + e.name + "' has no area");
+        for (const auto& q : requests)
+          if (q.group >= groups.groups.size())
+            throw gf::InputError(f.groups, "--op names group " + std::to_string(q.group) + ", but the file has " +
+                                               std::to_string(groups.groups.size()) + " final groups");
+        const auto t_read = clock::now();
+
+        std::vector<ab::Group> list;
+        for (const auto& g : groups.groups) list.push_back(to_group(g));
+        ab::AbstractOptions options;
+        options.strength = f.strength;
+        options.requests = requests;
+        ab::AbstractResult result;
+        try {
+          result = ab::abstract_model(model, list, options);
+        } catch (const gf::InputError& e) {
+          if (!e.where().empty()) throw;
+          throw gf::InputError(f.groups, e.what());
+        }
+        const auto t_abstract = clock::now();
+        for (const auto& op : result.operations)
+          for (const auto& w : op.warnings) common.warn(f.groups, "group " + std::to_string(op.group) + ": " + w);
+
+        gf::OutputSet outputs;
+        const std::string generator = "gestalt-forest abstract " + std::string(gf::version_string());
+        if (ext == "glb")
+          outputs.add(f.output, gf::mesh::write_glb(result.model, generator, result.extras));
+        else
+          outputs.add(f.output, gf::mesh::write_obj(result.model, {model.up, "", ""}));
+        if (!f.report.empty()) {
+          Json ops = Json::array();
+          for (const auto& op : result.operations) {
+            Json hosts = names_of(model, op.hosts);
+            ops.push_back({{"group", op.group},
+                           {"group_type", op.group_type},
+                           {"operator", op.op},
+                           {"parameters", op.parameters},
+                           {"reason", op.reason},
+                           {"sources", names_of(model, op.sources)},
+                           {"results", op.results},
+                           {"hosts", hosts},
+                           {"holes_filled", op.holes_filled},
+                           {"triangles_before", op.triangles_before},
+                           {"triangles_after", op.triangles_after},
+                           {"warnings", op.warnings}});
+          }
+          Json op_flags = Json::array();
+          for (const auto& s : f.ops) op_flags.push_back(s);
+          const Json report = {
+              {"input", {{"model", f.input}, {"groups", f.groups}, {"elements", model.elements.size()}, {"triangles", triangles(model)}}},
+              {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
+              {"operations", ops},
+              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}}},
+              {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
+          outputs.add(f.report, dump_report(report));
+        }
+        if (!f.preview.empty()) {
+          std::vector<std::int32_t> group_of;
+          for (const auto& e : groups.elements) group_of.push_back(e.group);
+          outputs.add(f.preview, ab::abstraction_preview_png(model, group_of, result));
+        }
+        outputs.commit();
+        const auto t_end = clock::now();
+        auto ms = [](auto a, auto b) { return std::to_string(std::chrono::duration<double, std::milli>(b - a).count()) + " ms"; };
+        common.info(std::to_string(result.operations.size()) + " operations: " + std::to_string(model.elements.size()) + " -> " +
+                    std::to_string(result.model.elements.size()) + " elements, " + std::to_string(triangles(model)) + " -> " +
+                    std::to_string(triangles(result.model)) + " triangles");
+        common.info("read " + ms(t0, t_read) + ", abstract " + ms(t_read, t_abstract) + ", write " + ms(t_abstract, t_end));
+      },
+      /*presets=*/false);
+}
