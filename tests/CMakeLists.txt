@@ -19,6 +19,7 @@ target_compile_definitions(cli_tests PRIVATE
   GF_BIN_DIR="$<TARGET_FILE_DIR:ppm-place>"
   GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GF_SHARED_DATA="${GF_SHARED_DATA}"
+  GF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GF_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

@@ -201,25 +201,24 @@ class Abstracter {
     nlohmann::json extras;
   };
 
-  // Flat members on several planes (windows of two facades): the clusters of
-  // members whose planes agree (normals within 20 degrees, offsets within
-  // 0.5 m), or one cluster when any member is not flat or all share a plane.
+  // Thin members on planes facing different ways (windows of two facades):
+  // the clusters of members whose plane normals agree within 20 degrees
+  // (unsigned: parallel frames of a bridge, or a front and a back facade,
+  // stay together), or one cluster when any member is not thin (depth above
+  // 0.35 x its second extent: a column, a box) or all agree. LoD3 windows
+  // are flat quads or frames 10-20 cm deep; either way their thinnest axis is
+  // their facade's normal.
   std::vector<std::vector<std::uint32_t>> facets(const mesh::Model& now, const Members& m) const {
-    struct Plane {
-      Vec3 point, normal;
-    };
-    std::vector<Plane> planes;
+    std::vector<Vec3> normals;
     std::vector<std::vector<std::uint32_t>> out;
     const double cos_limit = std::cos(20.0 * M_PI / 180.0);
     for (const std::uint32_t id : m.ids) {
       const Members one = gather_members(now, {id});
-      if (one.soup.positions.size() < 3 || !is_flat(one, 0.01, 0.05)) return {m.ids};
-      const Vec3 n = outward_normal(one, front_);
+      if (one.soup.positions.size() < 3 || one.extents[2] > 0.35 * one.extents[1]) return {m.ids};
+      const Vec3& n = one.pca.axes[2];
       std::size_t c = 0;
-      for (; c < planes.size(); ++c)
-        if (dot(planes[c].normal, n) >= cos_limit && std::abs(dot(sub(one.pca.mean, planes[c].point), planes[c].normal)) <= 0.5)
-          break;
-      if (c == planes.size()) planes.push_back({one.pca.mean, n}), out.emplace_back();
+      while (c < normals.size() && std::abs(dot(normals[c], n)) < cos_limit) ++c;
+      if (c == normals.size()) normals.push_back(n), out.emplace_back();
       out[c].push_back(id);
     }
     return out;
@@ -233,12 +232,12 @@ class Abstracter {
       return embraced(now, m, c.shape, why + c.reason, true);
     }
     Made made;
-    made.reason = why + "its flat members lie on " + std::to_string(parts.size()) +
-                  " planes (normals over 20 degrees or offsets over 0.5 m apart): one shape per plane";
+    made.reason = why + "its thin members lie on " + std::to_string(parts.size()) +
+                  " planes facing different ways (normals over 20 degrees apart): one shape per plane";
     std::set<std::string> ops;
     for (const auto& ids : parts) {
       if (ids.size() < 2) {  // one part on its own plane: no group to embrace there
-        made.reason += "; " + now.elements[ids[0]].name + " kept (alone on its plane)";
+        made.reason += "; " + now.elements[ids[0]].name + " kept (alone facing its way)";
         made.kept.push_back(ids[0]);
         continue;
       }
@@ -255,7 +254,6 @@ class Abstracter {
     }
     std::sort(made.kept.begin(), made.kept.end());
     made.op = made.elements.empty() ? "none" : (ops.size() == 1 ? *ops.begin() : "embrace");
-    made.parameters["flat"] = true;
     made.parameters["planes"] = parts.size();
     return made;
   }
@@ -294,7 +292,7 @@ class Abstracter {
         note += std::string(embrace_shape_name(s)) + " failed (" + err.what() + "); ";
         continue;
       }
-      const std::vector<std::string> buried = e.flat ? std::vector<std::string>{} : swallowed(e.mesh, m);
+      const std::vector<std::string> buried = swallowed(e.mesh, e.flat, m);
       if (!buried.empty()) {
         const std::string what = std::string(embrace_shape_name(s)) + " would bury " + std::to_string(buried.size()) +
                                  " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] + (buried.size() > 1 ? ", ..." : "") + ")";
@@ -321,21 +319,35 @@ class Abstracter {
     return made;
   }
 
-  // Elements that are not members (nor replaced) whose centroid lies deeper
-  // inside `shape` than max(0.25 m, 2 % of its diagonal): an embracing shape
-  // must not swallow parts it does not stand for.
-  std::vector<std::string> swallowed(const TriangleMesh& shape, const Members& m) const {
-    Vec3 lo = shape.positions.empty() ? Vec3{0, 0, 0} : shape.positions[0], hi = lo;
-    for (const Vec3& p : shape.positions)
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-    const double tol = std::max(0.25, 0.02 * norm(sub(hi, lo)));
+  // Elements that are not members (nor replaced) that `shape` would hide: an
+  // embracing shape must not swallow parts it does not stand for, nor cover
+  // the windows of a wall it wraps. Solid shapes: the element's centroid lies
+  // inside (deeper than 1 mm). Flat plates: it lies up to 0.5 m behind the
+  // plate within its outline, and is smaller than the plate (the wall the
+  // plate lies on is not hidden by it).
+  std::vector<std::string> swallowed(const TriangleMesh& shape, bool flat, const Members& m) const {
+    constexpr double tol = 0.001, behind = 0.5;
+    const double plate_size = [&] {
+      Vec3 lo = shape.positions.empty() ? Vec3{0, 0, 0} : shape.positions[0], hi = lo;
+      for (const Vec3& p : shape.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      return norm(sub(hi, lo));
+    }();
+    auto hides = [&](const mesh::Element& e) {
+      if (e.positions.empty()) return false;
+      const Vec3 c = surface_centroid(e);
+      if (!flat) return depth_inside(shape, c) > tol;
+      Vec3 lo = e.positions[0], hi = lo;
+      for (const Vec3& p : e.positions)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      return norm(sub(hi, lo)) < plate_size && behind_plate(shape, c, behind);
+    };
     std::vector<std::string> out;
     for (std::uint32_t i = 0; i < current_.size(); ++i) {
-      if (!removed_[i] && !std::binary_search(m.ids.begin(), m.ids.end(), i) && !current_[i].positions.empty() &&
-          depth_inside(shape, surface_centroid(current_[i])) > tol)
+      if (!removed_[i] && !std::binary_search(m.ids.begin(), m.ids.end(), i) && hides(current_[i]))
         out.push_back(current_[i].name);
       for (const Inserted& ins : inserted_[i])  // what earlier operations made
-        if (depth_inside(shape, surface_centroid(ins.element)) > tol) out.push_back(ins.element.name);
+        if (hides(ins.element)) out.push_back(ins.element.name);
     }
     return out;
   }
@@ -418,10 +430,14 @@ class Abstracter {
       const double width = spacing > 0 ? mean_width(now, g.elements, normalised(axis.step, Vec3{1, 0, 0})) : 0.0;
       const double p = planarity(m);
       const bool planar = p <= kPlanar;
-      if (planar && spacing > 0 && width < kThin * spacing)
-        return relief(now, m, 0, "regular group of thin members (width " + fixed(width) + " m < " + fixed(kThin, 2) +
-                                     " x spacing " + fixed(spacing) + " m) on a plane (sigma3/sigma2 " + fixed(p) +
-                                     "): base shape (3.5.2)");
+      if (planar && spacing > 0 && width < kThin * spacing) {
+        const std::string why = "regular group of thin members (width " + fixed(width) + " m < " + fixed(kThin, 2) +
+                                " x spacing " + fixed(spacing) + " m) on a plane (sigma3/sigma2 " + fixed(p) + "): base shape (3.5.2)";
+        Made r = relief(now, m, 0, why);
+        if (r.elements.front().triangle_count() <= m.triangles) return r;
+        return embraced_by_facet(now, g, m, why + ", but the relief has " + std::to_string(r.elements.front().triangle_count()) +
+                                                " triangles, more than the members' " + std::to_string(m.triangles) + ": ");
+      }
       if (static_cast<int>(g.elements.size()) >= kSummaryMinimum && spacing > 0) {
         const int n = axis.cells;
         const int k = summary_count(n, options_.strength, g.dominance);

@@ -79,4 +79,22 @@ double depth_inside(const TriangleMesh& m, const Vec3& p) {
   return std::isfinite(best) ? best : 0.0;
 }
 
+bool behind_plate(const TriangleMesh& m, const Vec3& p, double max_depth) {
+  for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
+    const Vec3 &a = m.positions[m.triangles[t]], &b = m.positions[m.triangles[t + 1]], &c = m.positions[m.triangles[t + 2]];
+    const Vec3 n = cross(sub(b, a), sub(c, a));
+    const double len = norm(n);
+    if (!(len > 0)) continue;
+    const Vec3 u = scale(n, 1.0 / len);
+    const double depth = -dot(sub(p, a), u);  // > 0 behind
+    if (depth < 0 || depth > max_depth) continue;
+    const Vec3 q = add(p, scale(u, depth));  // p on the plane
+    // Inside the triangle: the same side of every edge.
+    if (dot(cross(sub(b, a), sub(q, a)), u) >= 0 && dot(cross(sub(c, b), sub(q, b)), u) >= 0 &&
+        dot(cross(sub(a, c), sub(q, c)), u) >= 0)
+      return true;
+  }
+  return false;
+}
+
 }  // namespace gf::abstraction

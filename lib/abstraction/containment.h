@@ -14,4 +14,9 @@ namespace gf::abstraction {
 // closed; an open mesh gives an answer by parity all the same.
 double depth_inside(const TriangleMesh& mesh, const Vec3& p);
 
+// For a one-sided plate (a flat embracing shape): whether p lies behind it,
+// i.e. projects along the triangles' normals into one of them and lies 0 to
+// `max_depth` metres behind its plane (hidden by it from the front).
+bool behind_plate(const TriangleMesh& plate, const Vec3& p, double max_depth);
+
 }  // namespace gf::abstraction

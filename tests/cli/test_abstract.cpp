@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "abstraction/openings.h"
+#include "abstraction/outside.h"
 #include "cli_util.h"
 #include "mesh/read.h"
 
@@ -189,4 +191,140 @@ TEST(Abstract, BadInputExitsWithoutWritingAnything) {
     }
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : tmp.entries()) EXPECT_EQ(e.find("out."), std::string::npos) << e;
+}
+
+// ---- real models --------------------------------------------------------------
+
+namespace {
+
+struct RealCase {
+  std::string name, model;
+  std::vector<std::string> group_args;  // extra gestalt-group flags (--up, --elements)
+};
+
+// The element blocks of an OBJ written by abstract, for the untouched check.
+std::map<std::string, std::string> blocks_of_run(const cli::TempDir& tmp, const Grouped& g, const std::string& out,
+                                                 std::vector<std::string> extra) {
+  std::vector<std::string> args{"-i", g.model, "-g", g.groups, "-o", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = cli::run_tool("abstract", args, tmp);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return obj_blocks(cli::read_text(out));
+}
+
+// Runs gestalt-group and abstract (automatic) on a real model and checks what
+// any abstraction must keep: fewer elements and no more triangles, untouched
+// elements byte for byte as the writer gives them, and no hole left open
+// where a removed part sat.
+void check_real_model(const RealCase& c) {
+  SCOPED_TRACE(c.name);
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, c.model, c.group_args);
+  const auto same = blocks_of_run(tmp, g, tmp.file("same.obj"), {"--strength", "0"});
+  const auto after = blocks_of_run(tmp, g, tmp.file("out.obj"), {"--report", tmp.file("r.json")});
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  EXPECT_LT(rep["output"]["elements"].get<int>(), rep["input"]["elements"].get<int>());
+  EXPECT_LE(rep["output"]["triangles"].get<int>(), rep["input"]["triangles"].get<int>());
+  std::set<std::string> touched;
+  int operations = 0;
+  for (const auto& op : rep["operations"]) {
+    if (op["operator"] == "none") continue;
+    ++operations;
+    for (const auto& s : op["sources"]) touched.insert(s.get<std::string>());
+    for (const auto& h : op["hosts"]) touched.insert(h.get<std::string>());
+    const std::string o = op["operator"];
+    if (o != "summary" && o != "relief" && op["hosts"].empty()) {  // embracing: never more triangles than the members
+      EXPECT_LE(op["triangles_after"].get<int>(), op["triangles_before"].get<int>()) << op.dump();
+    }
+  }
+  EXPECT_GE(operations, 1);
+  int untouched = 0;
+  for (const auto& [name, block] : same) {
+    if (touched.count(name)) continue;
+    ASSERT_TRUE(after.count(name)) << name << " vanished without an operation";
+    EXPECT_EQ(after.at(name), block) << name;
+    ++untouched;
+  }
+  // Holes: every removed part that sat in a hole of the input has none in the output.
+  const std::vector<std::string> up = [&] {
+    std::vector<std::string> v;
+    for (std::size_t i = 0; i + 1 < c.group_args.size(); ++i)
+      if (c.group_args[i] == "--up") v.push_back(c.group_args[i + 1]);
+    return v;
+  }();
+  const auto mode = std::find(c.group_args.begin(), c.group_args.end(), "components") != c.group_args.end()
+                        ? gf::mesh::ElementMode::components
+                        : gf::mesh::ElementMode::automatic;
+  const auto in = gf::mesh::read_model(c.model, mode, up.empty() ? gf::mesh::Up::z : gf::mesh::parse_up(up[0]));
+  const auto out = gf::mesh::read_model(tmp.file("out.obj"), gf::mesh::ElementMode::automatic,
+                                        up.empty() ? gf::mesh::Up::z : gf::mesh::parse_up(up[0]));
+  const gf::abstraction::OpeningIndex before(in, gf::abstraction::sky_side(in)), now(out, gf::abstraction::sky_side(out));
+  int sat_in_holes = 0;
+  for (const auto& e : in.elements) {
+    if (!touched.count(e.name) || after.count(e.name)) continue;  // kept, or a host
+    if (before.holes_of(e, {}).empty()) continue;
+    ++sat_in_holes;
+    EXPECT_TRUE(now.holes_of(e, {}).empty()) << "the hole of " << e.name << " is still open";
+  }
+  std::printf("%s: %d -> %d elements, %d -> %d triangles, %d operations, %d untouched, %d holes closed\n",
+              c.name.c_str(), rep["input"]["elements"].get<int>(), rep["output"]["elements"].get<int>(),
+              rep["input"]["triangles"].get<int>(), rep["output"]["triangles"].get<int>(), operations, untouched,
+              sat_in_holes);
+}
+
+std::string shared_model(const std::string& rel) {
+  const std::string p = cli::shared_data(rel);
+  return fs::exists(p) ? p : "";
+}
+
+}  // namespace
+
+TEST(AbstractReal, BundledIngolstadt4018257) {
+  const std::string model = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+  check_real_model({"4018257", model, {}});
+}
+
+TEST(AbstractReal, SharedModels) {
+  const std::vector<RealCase> cases = {
+      {"4018115", shared_model("meshes/ingolstadt-lod3/4018115.obj"), {}},
+      {"4018128", shared_model("meshes/ingolstadt-lod3/4018128.obj"), {}},
+      {"duplex", shared_model("meshes/ifc-duplex/duplex.obj"), {"--up", "y"}},
+      {"steel frame", shared_model("meshes/ifc-steel-frame/example.obj"), {"--up", "y"}},
+      {"thousand islands north span", shared_model("meshes/bridge-thousand-islands/1000i-north-span.obj"),
+       {"--up", "y", "--elements", "components"}},
+      {"rotterdam", shared_model("meshes/cityjson-cjio/rotterdam_subset.obj"), {}},
+  };
+  int ran = 0;
+  for (const auto& c : cases)
+    if (!c.model.empty()) check_real_model(c), ++ran;
+  if (ran == 0) GTEST_SKIP() << "no shared data (../shared/data/meshes)";
+}
+
+TEST(AbstractReal, IngolstadtGridSummarizedToKColumnsPerRow) {
+  const std::string model = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, model);
+  const Json groups = cli::read_json(g.groups);
+  int grid = -1, rows = 0;
+  for (const auto& gr : groups["groups"])
+    if (gr["type"] == "regularity" && gr["rows"].get<int>() >= 2 && gr["columns"].get<int>() >= 6) {
+      grid = gr["id"], rows = 0;
+      std::set<int> r;
+      for (const auto& c : gr["cells"]) r.insert(c[0].get<int>());
+      rows = static_cast<int>(r.size());
+      break;
+    }
+  ASSERT_GE(grid, 0) << "no window grid";
+  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("out.glb"), "--report",
+                                            tmp.file("r.json"), "--op", std::to_string(grid) + ":summary:k=3,dir=columns"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  ASSERT_EQ(rep["operations"].size(), 1u);
+  EXPECT_EQ(rep["operations"][0]["results"].size(), static_cast<std::size_t>(3 * rows));
+  // The exemplars keep their source's label and say where they came from.
+  const auto m = gf::mesh::read_model(tmp.file("out.glb"));
+  int exemplars = 0;
+  for (const auto& e : m.elements)
+    if (e.name.rfind("group-" + std::to_string(grid) + ".summary.", 0) == 0) ++exemplars;
+  EXPECT_EQ(exemplars, 3 * rows);
 }
