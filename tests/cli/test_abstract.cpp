@@ -126,13 +126,14 @@ TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
   EXPECT_NEAR(hi, 10.8, 1e-5);
 }
 
-TEST(Abstract, AutomaticRunIsByteStableAndWritesGlbWithExtras) {
+TEST(Abstract, AutomaticRunIsByteStableOnOneOrTwoThreadsAndWritesGlbWithExtras) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("facade.obj"), facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
   for (const char* name : {"a", "b"}) {
     const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file(std::string(name) + ".glb"),
-                                              "--report", tmp.file(std::string(name) + ".json")}, tmp);
+                                              "--report", tmp.file(std::string(name) + ".json"), "--threads",
+                                              std::string(name) == "a" ? "1" : "2"}, tmp);
     ASSERT_EQ(r.code, 0) << r.err;
   }
   EXPECT_EQ(cli::read_text(tmp.file("a.glb")), cli::read_text(tmp.file("b.glb")));
@@ -141,6 +142,10 @@ TEST(Abstract, AutomaticRunIsByteStableAndWritesGlbWithExtras) {
   const auto m = gf::mesh::read_model(tmp.file("a.glb"));
   EXPECT_LT(m.elements.size(), 21u);
   EXPECT_LE(triangle_count(tmp.file("a.glb")), 21u * 12u);
+  // New nodes say what they stand for: the glTF JSON chunk holds their extras.
+  const std::string glb = cli::read_text(tmp.file("a.glb"));
+  EXPECT_NE(glb.find("\"operation\""), std::string::npos);
+  EXPECT_NE(glb.find("\"sources\":[\"window_"), std::string::npos);
 }
 
 TEST(Abstract, BadInputExitsWithoutWritingAnything) {

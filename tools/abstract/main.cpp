@@ -8,10 +8,12 @@
 #include <chrono>
 #include <cctype>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
 
 #include "abstraction/abstract.h"
 #include "abstraction/preview.h"
@@ -32,6 +34,7 @@ struct Flags {
   std::string input, groups, output, report, preview, labels;
   std::vector<std::string> ops;
   double strength = 0.5;
+  int threads = 0;
 };
 
 std::string lower(std::string s) {
@@ -172,8 +175,13 @@ int main(int argc, char** argv) {
                        "embrace (automatic shape), box (upright), aabb, obb, hull, wrap, summary (regularity groups) "
                        "or relief (groups on a plane)")
             ->group(m);
+        app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
+            ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
       },
       [&](gf::CommonOptions& common) {
+        std::unique_ptr<tbb::global_control> threads;
+        if (f.threads > 0)
+          threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
         using clock = std::chrono::steady_clock;
         const auto t0 = clock::now();
         if (f.input.empty() || f.groups.empty() || f.output.empty())
