@@ -83,6 +83,28 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
   return r;
 }
 
+void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
+             double sy, double sz) {
+  // Outward quads, vertex k at (x, y, z) + size * (k&1, k>>1&1, k>>2&1).
+  constexpr int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  out << "g " << name << "\n";
+  for (int k = 0; k < 8; ++k)
+    out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
+  for (const auto& q : quads) out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
+  base += 8;
+}
+
+std::string facade_obj() {
+  std::ostringstream out;
+  int base = 1;
+  obj_box(out, base, "wall", 0, 0, 0, 12, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c)
+      obj_box(out, base, "window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r,
+              1.0, 0.1, 1.2);
+  return out.str();
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream ss;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,14 @@ class TempDir {
 RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scratch);
 // The same for any tool of the project (GF_BIN_DIR/TOOL).
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch);
+
+// OBJ text of a box [x, x+sx] x [y, y+sy] x [z, z+sz] as group `name`, six
+// outward quads; `base` is the next 1-based vertex index (advanced by 8).
+void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
+             double sy, double sz);
+// A 12 x 10 m wall ("wall") with a 5 x 4 grid of 1 x 1.2 m windows
+// ("window_R_C") standing 5 cm proud of it, as OBJ text.
+std::string facade_obj();
 
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);

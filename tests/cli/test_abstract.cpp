@@ -19,31 +19,6 @@ namespace {
 using cli::Json;
 namespace fs = std::filesystem;
 
-constexpr int box_quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-
-void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
-             double sy, double sz) {
-  out << "g " << name << "\n";
-  for (int k = 0; k < 8; ++k)
-    out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
-  for (const auto& q : box_quads)
-    out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
-  base += 8;
-}
-
-// A 12 x 10 m wall with a 5 x 4 grid of 1 x 1.2 m windows standing 5 cm
-// proud of it, and a chimney of three stacked boxes on top.
-std::string facade_obj() {
-  std::ostringstream out;
-  int base = 1;
-  obj_box(out, base, "wall", 0, 0, 0, 12, 0.3, 10);
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 5; ++c)
-      obj_box(out, base, "window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r,
-              1.0, 0.1, 1.2);
-  return out.str();
-}
-
 // The OBJ's element blocks: "g name" line -> the block's text up to the next g.
 std::map<std::string, std::string> obj_blocks(const std::string& text) {
   std::map<std::string, std::string> out;
@@ -83,7 +58,7 @@ std::size_t triangle_count(const std::string& model) {
 
 TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
   cli::TempDir tmp;
-  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
   const Json groups = cli::read_json(g.groups);
   int grid = -1;
@@ -128,7 +103,7 @@ TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
 
 TEST(Abstract, AutomaticRunIsByteStableOnOneOrTwoThreadsAndWritesGlbWithExtras) {
   cli::TempDir tmp;
-  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
   for (const char* name : {"a", "b"}) {
     const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file(std::string(name) + ".glb"),
@@ -150,7 +125,7 @@ TEST(Abstract, AutomaticRunIsByteStableOnOneOrTwoThreadsAndWritesGlbWithExtras) 
 
 TEST(Abstract, BadInputExitsWithoutWritingAnything) {
   cli::TempDir tmp;
-  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
   const Json groups = cli::read_json(g.groups);
   const std::string out = tmp.file("out.obj");
@@ -163,7 +138,7 @@ TEST(Abstract, BadInputExitsWithoutWritingAnything) {
   EXPECT_NE(r.err.find("byte"), std::string::npos) << r.err;
 
   // Groups of another model: the windows moved by 1 mm.
-  std::string moved = facade_obj();
+  std::string moved = cli::facade_obj();
   moved.replace(moved.find("v 1 -0.05 1"), 11, "v 1.001 -0.05 1");
   cli::write_text(tmp.file("moved.obj"), moved);
   r = run({"-i", tmp.file("moved.obj"), "-g", g.groups, "-o", out});

@@ -15,41 +15,16 @@ namespace {
 
 using cli::Json;
 
-// Outward quads of a box, vertex k at lo + size * (k&1, k>>1&1, k>>2&1).
-constexpr int box_quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-
-void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,
-             double sy, double sz) {
-  out << "g " << name << "\n";
-  for (int k = 0; k < 8; ++k)
-    out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
-  for (const auto& q : box_quads)
-    out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
-  base += 8;
-}
-
-// A 12 x 10 m wall with a 5 x 4 grid of 1 x 1.2 m windows standing 5 cm proud of it.
-std::string facade_obj() {
-  std::ostringstream out;
-  int base = 1;
-  obj_box(out, base, "wall", 0, 0, 0, 12, 0.3, 10);
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 5; ++c)
-      obj_box(out, base, "window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r,
-              1.0, 0.1, 1.2);
-  return out.str();
-}
-
-// A street of `count` such facades 3 m apart (61 elements each).
+// A street of `count` facades like cli::facade_obj, 3 m apart (21 elements each).
 std::string street_obj(int count) {
   std::ostringstream out;
   int base = 1;
   for (int f = 0; f < count; ++f) {
     const double x0 = 15.0 * f;
-    obj_box(out, base, "wall_" + std::to_string(f), x0, 0, 0, 12, 0.3, 10);
+    cli::obj_box(out, base, "wall_" + std::to_string(f), x0, 0, 0, 12, 0.3, 10);
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 5; ++c)
-        obj_box(out, base, "window_" + std::to_string(f) + "_" + std::to_string(r) + "_" + std::to_string(c),
+        cli::obj_box(out, base, "window_" + std::to_string(f) + "_" + std::to_string(r) + "_" + std::to_string(c),
                 x0 + 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
   }
   return out.str();
@@ -84,7 +59,7 @@ void check_schema(const Json& out) {
 
 TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
   cli::TempDir tmp;
-  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--preview",
                                                  tmp.file("g.png"), "--views", "16", "--rays", "64"}, tmp);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -269,7 +244,7 @@ TEST(GestaltGroup, SteelFrameColumnsGroupBySectionAndUnlikePartsStayApart) {
 // hidden from behind the wall.
 TEST(GestaltGroup, ConfigAndCameraFiles) {
   cli::TempDir tmp;
-  cli::write_text(tmp.file("facade.obj"), facade_obj());
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   cli::write_text(tmp.file("config.json"),
                   R"({"proximity": {"k": 8}, "energy": {"group_cost": 0.7}, "visibility": {"rays_per_element": 32}})");
   const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--config",
@@ -316,7 +291,7 @@ TEST(GestaltGroup, BadInputsExitOneWithoutOutput) {
   cli::TempDir tmp;
   std::ostringstream one;
   int base = 1;
-  obj_box(one, base, "only", 0, 0, 0, 1, 1, 1);
+  cli::obj_box(one, base, "only", 0, 0, 0, 1, 1, 1);
   cli::write_text(tmp.file("single.obj"), one.str());
   cli::write_text(tmp.file("empty.obj"), "# nothing\n");
   cli::write_text(tmp.file("nan.obj"), "g a\nv 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\ng b\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n");
