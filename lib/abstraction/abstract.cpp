@@ -110,6 +110,8 @@ class Abstracter {
 
     OperationRecord rec;
     rec.group = g.id;
+    rec.group_name = g.display_name();
+    rec.transferred_from = g.transferred_from;
     rec.group_type = g.type;
     rec.op = made.op;
     rec.parameters = made.parameters;
@@ -152,7 +154,7 @@ class Abstracter {
     if (!holes.empty()) keep_in_front(made.elements, holes);
 
     const std::size_t index = records_.size();
-    const std::string base = "group-" + std::to_string(g.id) + "." + made.op;
+    const std::string base = g.display_name() + "." + made.op;
     std::vector<std::string> labels, materials;
     for (const std::uint32_t id : sources) labels.push_back(current_[id].label), materials.push_back(current_[id].material);
     for (std::size_t i = 0; i < made.elements.size(); ++i) {
@@ -165,6 +167,7 @@ class Abstracter {
       nlohmann::json names = nlohmann::json::array();
       for (const std::uint32_t id : sources) names.push_back(input_.elements[id].name);
       nlohmann::json extras = {{"group", g.id}, {"operation", made.op}, {"sources", names}};
+      if (g.transferred_from >= 0) extras["transferred_from"] = g.transferred_from;
       if (!e.label.empty()) extras["label"] = e.label;
       inserted_[sources.front()].push_back({std::move(e), index, std::move(extras)});
     }

@@ -42,11 +42,15 @@ namespace gf::abstraction {
 
 struct Group {
   std::uint32_t id = 0;
+  std::string name;                     // what new elements are named after; empty = "group-<id>"
+  std::int64_t transferred_from = -1;   // the group this one was found like (transfer.h), or -1
   std::string type;                     // "proximity", "similarity", "regularity"
   std::vector<std::uint32_t> elements;  // sorted ids
   Lattice lattice;                      // regularity only
   double spacing = 0;                   // metres, regularity only
   double dominance = 0;                 // tau-bar in [0, 1]
+
+  std::string display_name() const { return name.empty() ? "group-" + std::to_string(id) : name; }
 };
 
 enum class Operator { embrace, box, aabb, obb, hull, wrap, summary, relief };
@@ -57,7 +61,7 @@ bool parse_operator(const std::string& s, Operator& op);
 const char* operator_name(Operator op);
 
 struct OperationRequest {
-  std::uint32_t group = 0;  // index into the groups given
+  std::uint32_t group = 0;  // index into the groups given (not the group's id)
   Operator op = Operator::embrace;
   int k = 0;                // summary: exemplars per line (0 = summary_count)
   SummaryDirection direction = SummaryDirection::automatic;
@@ -72,6 +76,8 @@ struct AbstractOptions {
 
 struct OperationRecord {
   std::uint32_t group = 0;
+  std::string group_name;               // Group::display_name()
+  std::int64_t transferred_from = -1;
   std::string group_type;
   std::string op;               // "box", ..., "summary", "relief", or "none" (left as it is)
   nlohmann::json parameters;    // the operator's parameters and measures

@@ -308,3 +308,44 @@ TEST(AbstractReal, IngolstadtGridSummarizedToKColumnsPerRow) {
     if (e.name.rfind("group-" + std::to_string(grid) + ".summary.", 0) == 0) ++exemplars;
   EXPECT_EQ(exemplars, 3 * rows);
 }
+
+TEST(Abstract, TransferSummarizesEveryLikeGrid) {
+  // Three facades of cli::facade_obj, 15 m apart, and a fourth whose
+  // windows are twice as wide (other shape: not like the first).
+  std::ostringstream out;
+  int base = 1;
+  for (int f = 0; f < 4; ++f) {
+    const double x0 = 15.0 * f, w = f == 3 ? 2.0 : 1.0;
+    cli::obj_box(out, base, "wall_" + std::to_string(f), x0, 0, 0, 12, 0.3, 10);
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 5; ++c)
+        cli::obj_box(out, base, "window_" + std::to_string(f) + "_" + std::to_string(r) + "_" + std::to_string(c),
+                     x0 + 0.6 + 2.2 * c, -0.05, 1.0 + 2.3 * r, w, 0.1, 1.2);
+  }
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("street.obj"), out.str());
+  const Grouped g = group(tmp, tmp.file("street.obj"));
+  const Json groups = cli::read_json(g.groups);
+  int first = -1;
+  for (const auto& gr : groups["groups"]) {
+    const std::string name = groups["elements"][gr["elements"][0].get<int>()]["name"];
+    if (gr["type"] == "regularity" && gr["elements"].size() == 20u && name.rfind("window_0_", 0) == 0) first = gr["id"];
+  }
+  ASSERT_GE(first, 0) << cli::read_text(g.groups);
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report",
+                                            tmp.file("r.json"), "--op", std::to_string(first) + ":summary:k=3", "--transfer"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  ASSERT_EQ(rep["operations"].size(), 3u) << rep.dump(1);
+  std::set<std::string> facades;
+  for (const auto& op : rep["operations"]) {
+    EXPECT_EQ(op["operator"], "summary");
+    EXPECT_EQ(op["results"].size(), 12u);
+    const std::string s = op["sources"][0];
+    facades.insert(s.substr(7, 1));  // window_F_...
+  }
+  EXPECT_EQ(facades, (std::set<std::string>{"0", "1", "2"}));  // not the wide-window facade 3
+  EXPECT_EQ(rep["operations"][1]["transferred_from"], first);
+  // --transfer needs an operation to transfer.
+  EXPECT_EQ(cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("x.obj"), "--transfer"}, tmp).code, 2);
+}

@@ -17,10 +17,14 @@
 
 #include "abstraction/abstract.h"
 #include "abstraction/preview.h"
+#include "abstraction/transfer.h"
+#include "core/rng.h"
 #include "core/error.h"
 #include "core/output.h"
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
+#include "gestalt/proximity.h"
+#include "mesh/descriptors.h"
 #include "mesh/labels.h"
 #include "mesh/read.h"
 #include "mesh/write.h"
@@ -35,6 +39,7 @@ struct Flags {
   std::vector<std::string> ops;
   double strength = 0.5;
   int threads = 0;
+  bool transfer = false;
 };
 
 std::string lower(std::string s) {
@@ -142,6 +147,38 @@ Json names_of(const gf::mesh::Model& m, const std::vector<std::uint32_t>& ids) {
   return out;
 }
 
+// --transfer: for each request, the configurations like its group (outside
+// every group asked for and every match taken before) become groups of
+// their own with the same request. The proximity graph is rebuilt as
+// gestalt-group built it (the file's k, samples and seed).
+void transfer_requests(const gf::mesh::Model& model, const gf::gestalt::GroupsFile& file, std::vector<ab::Group>& list,
+                       std::vector<ab::OperationRequest>& requests, const gf::CommonOptions& common) {
+  const Json& p = file.raw["parameters"];
+  gf::gestalt::ProximityOptions po;
+  po.k = p.value("k", po.k);
+  po.samples = p.value("proximity_samples", po.samples);
+  gf::Rng rng(file.raw["generator"].value("seed", std::uint64_t{1}));
+  const auto descriptors = gf::mesh::describe_all(model, rng);
+  const auto edges = gf::gestalt::proximity_graph(model, descriptors, po, rng);
+  ab::TransferOptions to;
+  to.t_s = file.parameters.t_s > 0 ? file.parameters.t_s : to.t_s;
+  std::vector<std::uint32_t> exclude;
+  for (const auto& q : requests) exclude.insert(exclude.end(), list[q.group].elements.begin(), list[q.group].elements.end());
+  const std::size_t asked = requests.size();
+  for (std::size_t r = 0; r < asked; ++r) {
+    const ab::Group g = list[requests[r].group];
+    const auto matches = ab::like_configurations(descriptors, edges, g.elements, exclude, to);
+    common.info(g.display_name() + ": " + std::to_string(matches.size()) + " like configurations");
+    for (std::size_t j = 0; j < matches.size(); ++j) {
+      exclude.insert(exclude.end(), matches[j].elements.begin(), matches[j].elements.end());
+      ab::OperationRequest q = requests[r];
+      q.group = static_cast<std::uint32_t>(list.size());
+      list.push_back(ab::transferred_group(g, g.elements, matches[j], j + 1));
+      requests.push_back(q);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -175,6 +212,10 @@ int main(int argc, char** argv) {
                        "embrace (automatic shape), box (upright), aabb, obb, hull, wrap, summary (regularity groups) "
                        "or relief (groups on a plane)")
             ->group(m);
+        app.add_flag("--transfer", f.transfer,
+                     "Also give each --op's operation to every configuration like its group elsewhere in the model "
+                     "(subgraph matching on the proximity graph, confirmed by a rigid fit; thesis 3.5.2)")
+            ->group(m);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
       },
@@ -196,6 +237,7 @@ int main(int argc, char** argv) {
             if (requests[i].group == requests[j].group)
               throw gf::UsageError("--op", "group " + std::to_string(requests[i].group) + " is named twice");
 
+        if (f.transfer && requests.empty()) throw gf::UsageError("--transfer", "give the operation to transfer with --op");
         const gf::gestalt::GroupsFile groups = gf::gestalt::read_groups(f.groups);
         const auto mode =
             gf::mesh::parse_element_mode(groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
@@ -212,6 +254,7 @@ int main(int argc, char** argv) {
 
         std::vector<ab::Group> list;
         for (const auto& g : groups.groups) list.push_back(to_group(g));
+        if (f.transfer) transfer_requests(model, groups, list, requests, common);
         ab::AbstractOptions options;
         options.strength = f.strength;
         options.requests = requests;
@@ -236,7 +279,8 @@ int main(int argc, char** argv) {
           Json ops = Json::array();
           for (const auto& op : result.operations) {
             Json hosts = names_of(model, op.hosts);
-            ops.push_back({{"group", op.group},
+            Json entry = {{"group", op.group},
+                           {"group_name", op.group_name},
                            {"group_type", op.group_type},
                            {"operator", op.op},
                            {"parameters", op.parameters},
@@ -247,7 +291,9 @@ int main(int argc, char** argv) {
                            {"holes_filled", op.holes_filled},
                            {"triangles_before", op.triangles_before},
                            {"triangles_after", op.triangles_after},
-                           {"warnings", op.warnings}});
+                           {"warnings", op.warnings}};
+            if (op.transferred_from >= 0) entry["transferred_from"] = op.transferred_from;
+            ops.push_back(std::move(entry));
           }
           Json op_flags = Json::array();
           for (const auto& s : f.ops) op_flags.push_back(s);
@@ -255,7 +301,7 @@ int main(int argc, char** argv) {
               {"input", {{"model", f.input}, {"groups", f.groups}, {"elements", model.elements.size()}, {"triangles", triangles(model)}}},
               {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
               {"operations", ops},
-              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}}},
+              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer}}},
               {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
           outputs.add(f.report, dump_report(report));
         }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "../gestalt/boxes.h"
 #include "abstraction/abstract.h"
@@ -357,6 +359,70 @@ TEST(AbstractionOutside, TheSkySideOfAnLShapedBuildingsInnerWall) {
   EXPECT_GT(ab::sky_side(m)(on_wall, normal)[1], 0.99);
   EXPECT_GT(ab::sky_side(m)(Vec3{6, 0, 1.5}, Vec3{0, 1, 0})[1], -1.01);
   EXPECT_LT(ab::sky_side(m)(Vec3{6, 0, 1.5}, Vec3{0, 1, 0})[1], -0.99);  // the street side faces -y
+}
+
+}  // namespace
+
+#include "abstraction/transfer.h"
+#include "core/rng.h"
+#include "gestalt/proximity.h"
+#include "mesh/descriptors.h"
+
+namespace {
+
+// A portal: two 0.3 m columns 3 m high and a beam across, turned by `turn`
+// about z and moved to `at`; `column` sets the columns' section.
+std::vector<Element> portal(Vec3 at, double turn, double column = 0.3) {
+  std::vector<Element> parts = {gestalt_test::box({0, 0, 0}, {column, column, 3}),
+                                gestalt_test::box({4 - column, 0, 0}, {column, column, 3}),
+                                gestalt_test::box({0, 0, 3}, {4, column, 0.3})};
+  const double c = std::cos(turn), s = std::sin(turn);
+  for (auto& e : parts)
+    for (auto& p : e.positions) p = {c * p[0] - s * p[1] + at[0], s * p[0] + c * p[1] + at[1], p[2] + at[2]};
+  return parts;
+}
+
+TEST(AbstractionTransfer, FindsEveryCopyOfAConfigurationButNotADistractor) {
+  std::vector<Element> all;
+  for (const auto& [at, turn, column] : std::vector<std::tuple<Vec3, double, double>>{
+           {{0, 0, 0}, 0.0, 0.3},            // the pattern: elements 0, 1, 2
+           {{12, 0, 0}, 0.0, 0.3},           // a copy beside it
+           {{0, 12, 0}, M_PI / 2, 0.3},      // a copy turned a quarter
+           {{24, 10, 0}, M_PI / 6, 0.3},     // a copy turned 30 degrees
+           {{12, 12, 0}, 0.0, 0.9}})         // a distractor: the same layout, columns three times as thick
+    for (auto& e : portal(at, turn, column)) all.push_back(std::move(e));
+  const Model m = model_of(all);
+  gf::Rng rng(1);
+  const auto d = gf::mesh::describe_all(m, rng);
+  const auto edges = gf::gestalt::proximity_graph(m, d, {}, rng);
+  const auto matches = ab::like_configurations(d, edges, {0, 1, 2}, {});
+  ASSERT_EQ(matches.size(), 3u);
+  std::set<std::uint32_t> found;
+  for (const auto& mt : matches) found.insert(mt.elements.begin(), mt.elements.end());
+  for (std::uint32_t e = 3; e < 12; ++e) EXPECT_TRUE(found.count(e)) << e;
+  for (std::uint32_t e = 12; e < 15; ++e) EXPECT_FALSE(found.count(e)) << "the distractor's part " << e;
+  // The quarter-turned copy is found with its turn, column for column.
+  for (const auto& mt : matches)
+    if (mt.elements[0] >= 6 && mt.elements[0] < 9) {
+      EXPECT_NEAR(std::remainder(mt.turn - M_PI / 2, 2 * M_PI), 0.0, 1e-6);
+      EXPECT_EQ(mt.elements[2], 8u);  // beam to beam
+    }
+  // A group carried to a match keeps its lattice, turned.
+  ab::Group g;
+  g.id = 4;
+  g.type = "regularity";
+  g.elements = {0, 1, 2};
+  g.lattice.order = {0, 1, 2};
+  g.lattice.cells = {{0, 0}, {0, 1}, {0, 2}};
+  g.lattice.step_u = {1, 0, 0};
+  for (const auto& mt : matches)
+    if (mt.elements[0] >= 6 && mt.elements[0] < 9) {
+      const ab::Group t = ab::transferred_group(g, g.elements, mt, 1);
+      EXPECT_EQ(t.display_name(), "group-4.t1");
+      EXPECT_EQ(t.transferred_from, 4);
+      EXPECT_NEAR(t.lattice.step_u[1], 1.0, 1e-6);
+      EXPECT_EQ(t.lattice.order, (std::vector<std::uint32_t>{6, 7, 8}));
+    }
 }
 
 }  // namespace
