@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "abstraction/geometry.h"
 #include "abstraction/openings.h"
 #include "abstraction/outside.h"
 #include "cli_util.h"
@@ -348,4 +349,44 @@ TEST(Abstract, TransferSummarizesEveryLikeGrid) {
   EXPECT_EQ(rep["operations"][1]["transferred_from"], first);
   // --transfer needs an operation to transfer.
   EXPECT_EQ(cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("x.obj"), "--transfer"}, tmp).code, 2);
+}
+
+namespace {
+
+void check_watertight(const std::string& model, std::vector<std::string> group_args) {
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, model, group_args);
+  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("print.glb"), "--report",
+                                            tmp.file("r.json"), "--print-scale", "200", "--min-feature", "0.8", "--watertight"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json w = cli::read_json(tmp.file("r.json"))["print"]["watertight"];
+  EXPECT_TRUE(w["passed"].get<bool>()) << w.dump();
+  EXPECT_GE(w["thickness"].get<double>(), 0.9 * 0.16) << w.dump();
+  const auto m = gf::mesh::read_model(tmp.file("print.glb"));
+  ASSERT_EQ(m.elements.size(), 1u);
+  gf::abstraction::TriangleMesh solid{m.elements[0].positions, m.elements[0].triangles};
+  const auto check = gf::abstraction::check_mesh(solid);
+  EXPECT_TRUE(check.closed && check.manifold && check.outward);
+  EXPECT_GT(check.volume, 0);
+}
+
+}  // namespace
+
+TEST(AbstractPrint, BundledIngolstadtWrapsIntoAPrintableSolid) {
+  check_watertight(std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj", {});
+}
+
+TEST(AbstractPrint, SteelFrameWrapsIntoAPrintableSolid) {
+  const std::string model = cli::shared_data("meshes/ifc-steel-frame/example.obj");
+  if (!fs::exists(model)) GTEST_SKIP() << "no shared data";
+  check_watertight(model, {"--up", "y"});
+}
+
+TEST(AbstractPrint, MinimumFeatureNeedsAPrintScale) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--min-feature", "0.8"}, tmp);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
 }

@@ -17,6 +17,7 @@
 
 #include "abstraction/abstract.h"
 #include "abstraction/preview.h"
+#include "abstraction/printing.h"
 #include "abstraction/transfer.h"
 #include "core/rng.h"
 #include "core/error.h"
@@ -24,6 +25,7 @@
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/proximity.h"
+#include "io/geojson.h"
 #include "mesh/descriptors.h"
 #include "mesh/labels.h"
 #include "mesh/read.h"
@@ -40,6 +42,9 @@ struct Flags {
   double strength = 0.5;
   int threads = 0;
   bool transfer = false;
+  double print_scale = 0, min_feature_mm = 0;
+  bool watertight = false;
+  CLI::Option* min_feature_opt = nullptr;
 };
 
 std::string lower(std::string s) {
@@ -216,6 +221,18 @@ int main(int argc, char** argv) {
                      "Also give each --op's operation to every configuration like its group elsewhere in the model "
                      "(subgraph matching on the proximity graph, confirmed by a rigid fit; thesis 3.5.2)")
             ->group(m);
+        const std::string pr = "3D printing";
+        app.add_option("--print-scale", f.print_scale,
+                       "Print at 1:N: report every part thinner than the minimum feature (p5 of inward ray lengths)")
+            ->check(CLI::Range(1e-6, 1e9))->group(pr);
+        f.min_feature_opt = app.add_option("--min-feature", f.min_feature_mm,
+                                           "Smallest feature the printer makes, millimetres on the print (0.8 with --print-scale)")
+                                ->check(CLI::Range(1e-6, 1e6))->group(pr);
+        app.add_flag("--watertight", f.watertight,
+                     "Write the result as one closed solid: CGAL's alpha wrap at alpha = the minimum feature (else 1/200 "
+                     "of the diagonal), offset alpha/2; written only if closed, 2-manifold, outward, free of "
+                     "self-intersections, with volume and at least 0.9 x the minimum feature thick")
+            ->group(pr);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
       },
@@ -238,6 +255,10 @@ int main(int argc, char** argv) {
               throw gf::UsageError("--op", "group " + std::to_string(requests[i].group) + " is named twice");
 
         if (f.transfer && requests.empty()) throw gf::UsageError("--transfer", "give the operation to transfer with --op");
+        if (f.min_feature_opt->count() && !(f.print_scale > 0))
+          throw gf::UsageError("--min-feature", "give the print scale with --print-scale N (1:N)");
+        const double min_feature =
+            f.print_scale > 0 ? ab::model_length(f.min_feature_opt->count() ? f.min_feature_mm : 0.8, f.print_scale) : 0.0;
         const gf::gestalt::GroupsFile groups = gf::gestalt::read_groups(f.groups);
         const auto mode =
             gf::mesh::parse_element_mode(groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
@@ -268,6 +289,43 @@ int main(int argc, char** argv) {
         const auto t_abstract = clock::now();
         for (const auto& op : result.operations)
           for (const auto& w : op.warnings) common.warn(f.groups, "group " + std::to_string(op.group) + ": " + w);
+
+        // Printing: thin parts, and the watertight solid.
+        Json print = nullptr;
+        if (f.print_scale > 0 || f.watertight) {
+          print = Json::object();
+          if (f.print_scale > 0) {
+            Json thin = Json::array();
+            for (const auto& e : result.model.elements)
+              if (ab::part_thickness(e) < min_feature) thin.push_back(e.name);
+            print["scale"] = f.print_scale;
+            print["min_feature_mm"] = f.min_feature_opt->count() ? f.min_feature_mm : 0.8;
+            print["min_feature_m"] = gf::io::round_to(min_feature, 6);
+            print["thinner_parts"] = thin;
+          }
+          if (f.watertight) {
+            const ab::Watertight w = ab::watertight(result.model, min_feature);
+            const ab::PrintCheck c = ab::check_print(w.mesh, min_feature);
+            print["watertight"] = {{"alpha", gf::io::round_to(w.alpha, 6)},
+                                   {"offset", gf::io::round_to(w.offset, 6)},
+                                   {"triangles", w.mesh.triangle_count()},
+                                   {"closed", c.mesh.closed},
+                                   {"manifold", c.mesh.manifold},
+                                   {"outward", c.mesh.outward},
+                                   {"self_intersecting", c.mesh.self_intersecting},
+                                   {"volume", gf::io::round_to(c.mesh.volume, 6)},
+                                   {"thickness", gf::io::round_to(c.thickness, 6)},
+                                   {"passed", c.passed}};
+            if (!c.passed) throw gf::InputError(f.output, "the watertight result cannot be printed: " + c.failure);
+            gf::mesh::Element solid;
+            solid.name = "watertight";
+            solid.positions = w.mesh.positions;
+            solid.triangles = w.mesh.triangles;
+            result.model.elements.assign(1, solid);
+            result.made_by.assign(1, -1);
+            result.extras.assign(1, Json{{"operation", "watertight"}});
+          }
+        }
 
         gf::OutputSet outputs;
         const std::string generator = "gestalt-forest abstract " + std::string(gf::version_string());
@@ -301,7 +359,9 @@ int main(int argc, char** argv) {
               {"input", {{"model", f.input}, {"groups", f.groups}, {"elements", model.elements.size()}, {"triangles", triangles(model)}}},
               {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
               {"operations", ops},
-              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer}}},
+              {"print", print},
+              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer},
+                              {"print_scale", f.print_scale}, {"watertight", f.watertight}}},
               {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
           outputs.add(f.report, dump_report(report));
         }

@@ -426,3 +426,39 @@ TEST(AbstractionTransfer, FindsEveryCopyOfAConfigurationButNotADistractor) {
 }
 
 }  // namespace
+
+#include "abstraction/printing.h"
+
+namespace {
+
+TEST(AbstractionPrinting, ThicknessIsTheThinnestFewPercentOfInwardRays) {
+  const Element slab = gestalt_test::box({0, 0, 0}, {2, 1, 0.2});
+  EXPECT_NEAR(ab::part_thickness(slab), 0.2, 1e-6);
+  Element inward = slab;  // wound inwards: measured the other way
+  for (std::size_t t = 0; t + 2 < inward.triangles.size(); t += 3) std::swap(inward.triangles[t + 1], inward.triangles[t + 2]);
+  EXPECT_NEAR(ab::part_thickness(inward), 0.2, 1e-6);
+  Element sheet;  // a one-sided LoD3 polygon has no thickness
+  sheet.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}};
+  sheet.triangles = {0, 1, 2, 0, 2, 3};
+  EXPECT_EQ(ab::part_thickness(sheet), 0.0);
+  EXPECT_NEAR(ab::model_length(0.8, 200), 0.16, 1e-12);
+}
+
+TEST(AbstractionPrinting, WatertightTurnsSheetsIntoASolidThickEnough) {
+  Element sheet;
+  sheet.positions = {{0, 0, 0}, {4, 0, 0}, {4, 0, 3}, {0, 0, 3}};
+  sheet.triangles = {0, 1, 2, 0, 2, 3};
+  const Model m = model_of({sheet, gestalt_test::box({0, 1, 0}, {1, 1, 1})});
+  const ab::Watertight w = ab::watertight(m, 0.2);
+  EXPECT_NEAR(w.alpha, 0.2, 1e-12);
+  EXPECT_NEAR(w.offset, 0.1, 1e-12);
+  const ab::PrintCheck c = ab::check_print(w.mesh, 0.2);
+  EXPECT_TRUE(c.passed) << c.failure;
+  EXPECT_GE(c.thickness, 0.9 * 0.2);
+  // The same demand on the bare sheet fails, and says why.
+  const ab::PrintCheck bare = ab::check_print({sheet.positions, sheet.triangles}, 0.2);
+  EXPECT_FALSE(bare.passed);
+  EXPECT_EQ(bare.failure, "not closed");
+}
+
+}  // namespace
