@@ -390,3 +390,34 @@ TEST(AbstractPrint, MinimumFeatureNeedsAPrintScale) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
 }
+
+TEST(AbstractCategory, ShopsKeepTheirWindowAreaRatioOn4018115) {
+  const std::string model = cli::shared_data("meshes/ingolstadt-lod3/4018115.obj");
+  const std::string labels = cli::shared_data("meshes/ingolstadt-lod3/4018115.labels.csv");
+  if (!fs::exists(model) || !fs::exists(labels)) GTEST_SKIP() << "no shared data";
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, model);
+  double ratio[2] = {0, 0}, before = 0;
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args{"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--labels", labels, "--report", tmp.file("r.json")};
+    if (i == 1) args.insert(args.end(), {"--category", "BWS"});
+    const auto r = cli::run_tool("abstract", args, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json f = cli::read_json(tmp.file("r.json"))["features"];
+    before = f["before"]["ground_upper_window_ratio"];
+    ratio[i] = f["after"]["ground_upper_window_ratio"];
+  }
+  ASSERT_GT(before, 0);
+  std::printf("4018115 ground/upper window-area ratio: before %.3f, free %.3f, BWS %.3f\n", before, ratio[0], ratio[1]);
+  EXPECT_LE(std::abs(ratio[1] / before - 1), 0.2);
+}
+
+TEST(AbstractCategory, NeedsWindowLabels) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--category", "BWS"}, tmp);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("labels"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
+}

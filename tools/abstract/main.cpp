@@ -16,12 +16,14 @@
 #include <tbb/global_control.h>
 
 #include "abstraction/abstract.h"
+#include "abstraction/categories.h"
 #include "abstraction/preview.h"
 #include "abstraction/printing.h"
 #include "abstraction/transfer.h"
 #include "core/rng.h"
 #include "core/error.h"
 #include "core/output.h"
+#include "core/paths.h"
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/proximity.h"
@@ -45,6 +47,7 @@ struct Flags {
   double print_scale = 0, min_feature_mm = 0;
   bool watertight = false;
   CLI::Option* min_feature_opt = nullptr;
+  std::string category;
 };
 
 std::string lower(std::string s) {
@@ -221,6 +224,11 @@ int main(int argc, char** argv) {
                      "Also give each --op's operation to every configuration like its group elsewhere in the model "
                      "(subgraph matching on the proximity graph, confirmed by a rigid fit; thesis 3.5.2)")
             ->group(m);
+        app.add_option("--category", f.category,
+                       "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
+                       "OFB, MFB, RT, BWS, OFF or IF. Needs window labels (--labels or glTF extras.label)")
+            ->check(CLI::IsMember({"OFB", "MFB", "RT", "BWS", "OFF", "IF"}))
+            ->group(m);
         const std::string pr = "3D printing";
         app.add_option("--print-scale", f.print_scale,
                        "Print at 1:N: report every part thinner than the minimum feature (p5 of inward ray lengths)")
@@ -276,16 +284,47 @@ int main(int argc, char** argv) {
         std::vector<ab::Group> list;
         for (const auto& g : groups.groups) list.push_back(to_group(g));
         if (f.transfer) transfer_requests(model, groups, list, requests, common);
+        const std::string rules_path = gf::config_file("building-categories.json");
+        const ab::CategoryRules rules = ab::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
+        const bool labelled = std::any_of(model.elements.begin(), model.elements.end(),
+                                          [&](const auto& e) { return ab::part_class(rules, e.label) == "window"; });
+        if (!f.category.empty() && !labelled)
+          throw gf::InputError(f.input, "--category " + f.category +
+                                            " needs window labels: give --labels CSV (columns group, label) or glTF extras.label");
         ab::AbstractOptions options;
         options.strength = f.strength;
-        options.requests = requests;
         ab::AbstractResult result;
+        std::vector<std::string> category_notes;
         try {
-          result = ab::abstract_model(model, list, options);
+          if (f.category.empty()) {
+            options.requests = requests;
+            result = ab::abstract_model(model, list, options);
+          } else {
+            const ab::CategoryRule& rule = rules.categories.at(f.category);
+            const std::vector<ab::Group> allowed = ab::constrain_groups(model, list, rules, rule, category_notes);
+            // Requests follow their group into its constrained parts.
+            for (const auto& q : requests)
+              for (std::uint32_t i = 0; i < allowed.size(); ++i)
+                if (allowed[i].id == list[q.group].id && allowed[i].transferred_from == list[q.group].transferred_from &&
+                    allowed[i].display_name().rfind(list[q.group].display_name(), 0) == 0) {
+                  ab::OperationRequest part = q;
+                  part.group = i;
+                  options.requests.push_back(part);
+                }
+            if (!requests.empty() && options.requests.empty()) {
+              category_notes.push_back("every asked group is kept whole by the category");
+              options.strength = 0;  // nothing asked is left: the model as it is
+            }
+            result = ab::abstract_in_category(model, allowed, options, rules, rule, category_notes);
+          }
         } catch (const gf::InputError& e) {
           if (!e.where().empty()) throw;
           throw gf::InputError(f.groups, e.what());
         }
+        for (const auto& n : category_notes) common.info("category " + f.category + ": " + n);
+        const Json features_doc = labelled ? Json{{"before", ab::features(model, rules).to_json()},
+                                                  {"after", ab::features(result.model, rules).to_json()}}
+                                           : Json(nullptr);
         const auto t_abstract = clock::now();
         for (const auto& op : result.operations)
           for (const auto& w : op.warnings) common.warn(f.groups, "group " + std::to_string(op.group) + ": " + w);
@@ -360,6 +399,8 @@ int main(int argc, char** argv) {
               {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
               {"operations", ops},
               {"print", print},
+              {"category", f.category.empty() ? Json(nullptr) : Json{{"code", f.category}, {"name", rules.categories.at(f.category).name}, {"notes", category_notes}}},
+              {"features", features_doc},
               {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer},
                               {"print_scale", f.print_scale}, {"watertight", f.watertight}}},
               {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};

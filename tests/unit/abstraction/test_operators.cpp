@@ -462,3 +462,86 @@ TEST(AbstractionPrinting, WatertightTurnsSheetsIntoASolidThickEnough) {
 }
 
 }  // namespace
+
+#include "abstraction/categories.h"
+#include "core/paths.h"
+#include "io/geojson.h"
+
+namespace {
+
+ab::CategoryRules shipped_rules() {
+  const std::string path = gf::config_file("building-categories.json");
+  return ab::parse_category_rules(gf::io::read_json_file(path), path);
+}
+
+// A facade: a wall and three floors of windows, the ground floor's twice as wide.
+Model shop_facade() {
+  std::vector<Element> parts;
+  Element wall;
+  wall.positions = {{0, 0, 0}, {20, 0, 0}, {20, 0, 10}, {0, 0, 10}};
+  wall.triangles = {0, 1, 2, 0, 2, 3};
+  wall.label = "WallSurface";
+  parts.push_back(wall);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const double w = r == 0 ? 2.4 : 1.2;
+      Element win = gestalt_test::box({1 + 4.5 * c, -0.1, 1 + 3.0 * r}, {w, 0.1, 1.5});
+      win.label = "Window";
+      parts.push_back(win);
+    }
+  return model_of(parts);
+}
+
+TEST(AbstractionCategories, FloorsFromWindowBandsAndTheFeatures) {
+  const ab::CategoryRules rules = shipped_rules();
+  EXPECT_EQ(ab::part_class(rules, "WallSurface"), "wall");
+  EXPECT_EQ(ab::part_class(rules, "IfcWindow"), "window");
+  EXPECT_EQ(ab::part_class(rules, "BuildingInstallation"), "balcony");
+  const Model m = shop_facade();
+  const ab::Floors f = ab::floors_of(m, rules);
+  ASSERT_EQ(f.bands.size(), 3u);
+  EXPECT_TRUE(f.has_ground);
+  EXPECT_GT(f.ground_line, 2.5);
+  EXPECT_LT(f.ground_line, 4.0);
+  const ab::Features x = ab::features(m, rules);
+  EXPECT_EQ(x.windows, 12);
+  EXPECT_EQ(x.floors, 3);
+  EXPECT_NEAR(x.floor_height, 3.0, 1e-9);
+  EXPECT_NEAR(x.ground_upper_ratio, 2.0, 1e-9);  // 2.4 x 1.5 against 1.2 x 1.5
+  EXPECT_TRUE(x.ground_floor_different);
+  EXPECT_EQ(x.windows_per_facade, std::vector<int>{12});
+  const double windows = 4 * 2.4 * 1.5 + 8 * 1.2 * 1.5;
+  EXPECT_NEAR(x.window_to_wall, windows / (windows + 200.0), 1e-9);
+}
+
+TEST(AbstractionCategories, ShopsKeepTheirGroundFloorApart) {
+  const ab::CategoryRules rules = shipped_rules();
+  const Model m = shop_facade();
+  // One group of all twelve windows, as a grouping might give.
+  ab::Group g;
+  g.id = 0;
+  g.type = "similarity";
+  for (std::uint32_t i = 1; i <= 12; ++i) g.elements.push_back(i);
+  std::vector<std::string> notes;
+  const auto parts = ab::constrain_groups(m, {g}, rules, rules.categories.at("BWS"), notes);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].display_name(), "group-0.ground");
+  EXPECT_EQ(parts[0].elements, (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  EXPECT_EQ(parts[1].elements.size(), 8u);
+  // Free, one plate of all windows would break the ground/upper ratio; in the
+  // category the ratio stays within 20 %.
+  ab::AbstractOptions o;
+  const ab::Features before = ab::features(m, rules);
+  const auto free_run = ab::abstract_model(m, {g}, o);
+  const auto kept = ab::abstract_in_category(m, {g}, o, rules, rules.categories.at("BWS"), notes);
+  const double r_free = ab::features(free_run.model, rules).ground_upper_ratio;
+  const double r_kept = ab::features(kept.model, rules).ground_upper_ratio;
+  EXPECT_TRUE(r_free == 0 || std::abs(r_free / before.ground_upper_ratio - 1) > 0.2) << r_free;
+  EXPECT_LE(std::abs(r_kept / before.ground_upper_ratio - 1), 0.2) << r_kept;
+  // A kept class never enters a group: MFB keeps the ground floor.
+  const auto mfb = ab::constrain_groups(m, {g}, rules, rules.categories.at("MFB"), notes);
+  ASSERT_EQ(mfb.size(), 1u);
+  EXPECT_EQ(mfb[0].elements.size(), 8u);
+}
+
+}  // namespace
