@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -13,6 +15,7 @@
 #include "abstraction/openings.h"
 #include "abstraction/outside.h"
 #include "cli_util.h"
+#include "io/camera.h"
 #include "mesh/read.h"
 
 namespace {
@@ -420,4 +423,101 @@ TEST(AbstractCategory, NeedsWindowLabels) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("labels"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
+}
+
+// ---- strokes ----------------------------------------------------------------
+
+namespace {
+
+const Json kFacadeCamera = {{"position", {6.0, -30.0, 5.5}}, {"target", {6.0, 0.0, 5.5}}, {"fov", 40}, {"size", {800, 600}}};
+
+std::array<double, 2> pixel_of(double x, double y, double z) {
+  const gf::io::Camera cam = gf::io::parse_camera(kFacadeCamera, "camera");
+  double px = 0, py = 0, depth = 0;
+  EXPECT_TRUE(gf::io::project(cam, {x, y, z}, px, py, depth));
+  return {px, py};
+}
+
+Json stroke(const std::vector<std::array<double, 2>>& points, double t0) {
+  Json p = Json::array(), t = Json::array();
+  for (std::size_t i = 0; i < points.size(); ++i) p.push_back({points[i][0], points[i][1]}), t.push_back(t0 + 0.05 * i);
+  return {{"points", p}, {"t", t}};
+}
+
+int grid_group(const Json& groups) {
+  for (const auto& gr : groups["groups"])
+    if (gr["type"] == "regularity" && gr["elements"].size() == 20u) return gr["id"];
+  return -1;
+}
+
+}  // namespace
+
+TEST(AbstractStrokes, ALoopAroundTheWindowsEmbracesTheirGrid) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const int grid = grid_group(cli::read_json(g.groups));
+  ASSERT_GE(grid, 0);
+  // A loop just around the window grid (x 1..10.8, z 1..9.1), as a hand would draw it.
+  std::vector<std::array<double, 2>> loop;
+  for (int i = 0; i <= 40; ++i) {
+    const double a = 2 * M_PI * i / 40;
+    loop.push_back(pixel_of(5.9 + 5.4 * std::cos(a), -0.05, 5.05 + 4.6 * std::sin(a)));
+  }
+  cli::write_text(tmp.file("s.json"), Json{{"camera", kFacadeCamera}, {"strokes", {stroke(loop, 0)}}}.dump());
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report",
+                                            tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  EXPECT_EQ(rep["sketch"]["group"], "group-" + std::to_string(grid)) << rep["sketch"].dump(1);
+  EXPECT_EQ(rep["sketch"]["operator"], "embrace");
+  EXPECT_EQ(rep["sketch"]["sets"][0]["kind"], "closed");
+  ASSERT_EQ(rep["operations"].size(), 1u);
+  EXPECT_EQ(rep["operations"][0]["sources"].size(), 20u);
+  EXPECT_GT(rep["sketch"]["ranking"][0]["f1"].get<double>(), 0.5);
+}
+
+TEST(AbstractStrokes, ThreeLinesOverTheGridGiveThreeColumns) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  ASSERT_GE(grid_group(cli::read_json(g.groups)), 0);
+  // Three vertical lines down the grid, two seconds apart: three sets.
+  Json strokes = Json::array();
+  for (int k = 0; k < 3; ++k) {
+    const double x = 1.5 + 4.4 * k;
+    strokes.push_back(stroke({pixel_of(x, -0.05, 9.0), pixel_of(x, -0.05, 5.0), pixel_of(x, -0.05, 1.1)}, 2.0 * k));
+  }
+  cli::write_text(tmp.file("s.json"), Json{{"camera", kFacadeCamera}, {"strokes", strokes}}.dump());
+  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report",
+                                            tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json rep = cli::read_json(tmp.file("r.json"));
+  EXPECT_EQ(rep["sketch"]["sets"].size(), 3u);
+  EXPECT_EQ(rep["sketch"]["operator"], "summary") << rep["sketch"].dump(1);
+  ASSERT_EQ(rep["operations"].size(), 1u);
+  EXPECT_EQ(rep["operations"][0]["parameters"]["k"], 3);
+  EXPECT_EQ(rep["operations"][0]["parameters"]["direction"], "columns");
+  EXPECT_EQ(rep["operations"][0]["results"].size(), 12u);
+}
+
+TEST(AbstractStrokes, BadStrokesExitWithoutWriting) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const Grouped g = group(tmp, tmp.file("facade.obj"));
+  const auto line = stroke({pixel_of(2, -0.05, 2), pixel_of(8, -0.05, 6)}, 0);
+  const std::vector<std::pair<std::string, Json>> cases = {
+      {"no camera", Json{{"strokes", {line}}}},
+      {"one point", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({pixel_of(2, -0.05, 2)}, 0)}}}},
+      {"off the image", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{10, 10}, {900, 10}}, 0)}}}},
+      {"times going back", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{10, 10}, {20, 10}}, 5), stroke({{10, 30}, {20, 30}}, 1)}}}},
+      {"meeting no group", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{5, 5}, {60, 5}, {60, 40}, {5, 40}, {5, 6}}, 0)}}}},
+  };
+  for (const auto& [what, doc] : cases) {
+    cli::write_text(tmp.file("s.json"), doc.dump());
+    const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--strokes", tmp.file("s.json")}, tmp);
+    EXPECT_EQ(r.code, 1) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("s.json"), std::string::npos) << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(tmp.file("o.obj"))) << what;
+  }
 }

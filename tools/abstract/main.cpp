@@ -19,6 +19,7 @@
 #include "abstraction/categories.h"
 #include "abstraction/preview.h"
 #include "abstraction/printing.h"
+#include "abstraction/sketch.h"
 #include "abstraction/transfer.h"
 #include "core/rng.h"
 #include "core/error.h"
@@ -26,6 +27,7 @@
 #include "core/paths.h"
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
+#include "gestalt/intent.h"
 #include "gestalt/proximity.h"
 #include "io/geojson.h"
 #include "mesh/descriptors.h"
@@ -47,7 +49,8 @@ struct Flags {
   double print_scale = 0, min_feature_mm = 0;
   bool watertight = false;
   CLI::Option* min_feature_opt = nullptr;
-  std::string category;
+  std::string category, strokes;
+  int alternatives = 5;
 };
 
 std::string lower(std::string s) {
@@ -187,6 +190,88 @@ void transfer_requests(const gf::mesh::Model& model, const gf::gestalt::GroupsFi
   }
 }
 
+// --strokes: the group the sketch means and its operation become a request.
+// A candidate that is not a final group is made to win the cut (eq. 3.9) on
+// the grouping rebuilt in memory; the final groups are then the second
+// cut's. Returns the report's "sketch" object.
+Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile& file, const Flags& f,
+                    std::vector<ab::Group>& list, std::vector<ab::OperationRequest>& requests, gf::Progress& progress) {
+  const ab::Sketch sketch = ab::parse_sketch(gf::io::read_json_file(f.strokes), f.strokes);
+  std::vector<ab::Group> choices = list;
+  std::vector<std::int32_t> candidate_of(list.size(), -1);
+  for (const auto& c : file.candidates) {
+    if (std::any_of(list.begin(), list.end(), [&](const ab::Group& g) { return g.elements == c.elements; })) continue;
+    ab::Group g = to_group(c);
+    g.name = "candidate-" + std::to_string(c.id);
+    choices.push_back(g);
+    candidate_of.push_back(static_cast<std::int32_t>(c.id));
+  }
+  ab::SketchIntent intent;
+  try {
+    intent = ab::interpret_sketch(model, choices, sketch);
+  } catch (const gf::InputError& e) {
+    if (!e.where().empty()) throw;
+    throw gf::InputError(f.strokes, e.what());
+  }
+  Json doc = {{"reason", intent.reason}, {"group", choices[intent.group].display_name()}, {"operator", ab::operator_name(intent.request.op)}};
+  Json sets = Json::array(), ranking = Json::array();
+  for (const auto& s : intent.sets) sets.push_back({{"strokes", s.strokes}, {"kind", ab::stroke_kind_name(s.kind)}});
+  for (std::size_t i = 0; i < intent.ranking.size() && i <= static_cast<std::size_t>(f.alternatives); ++i) {
+    const auto& m = intent.ranking[i];
+    ranking.push_back({{"group", choices[m.group].display_name()},
+                       {"precision", gf::io::round_to(m.precision, 6)},
+                       {"recall", gf::io::round_to(m.recall, 6)},
+                       {"f1", gf::io::round_to(m.f1, 6)}});
+  }
+  doc["sets"] = sets;
+  doc["ranking"] = ranking;
+  ab::OperationRequest q = intent.request;
+  if (candidate_of[intent.group] < 0) {
+    for (const auto& r : requests)
+      if (r.group == intent.group)
+        throw gf::UsageError("--op", "the strokes and --op name the same group (" + choices[intent.group].display_name() + ")");
+    requests.push_back(q);
+    return doc;
+  }
+  // A candidate: make it win the cut again (eq. 3.9).
+  if (!requests.empty())
+    throw gf::UsageError("--op", "the strokes pick a candidate that is not a final group, which changes the final groups: "
+                                 "give --op in a second run");
+  const auto c = static_cast<std::uint32_t>(candidate_of[intent.group]);
+  const gf::gestalt::Grouping grouping = gf::gestalt::group_model(model, gf::gestalt::grouping_options_of(file), progress);
+  if (grouping.candidates.size() != file.candidates.size() || grouping.candidates[c].elements != file.candidates[c].elements)
+    throw gf::InputError(f.groups, "the grouping cannot be rebuilt as the file was made (other descriptor weights?): "
+                                   "group the model again with gestalt-group");
+  const gf::gestalt::Favoured won = gf::gestalt::favour_candidate(grouping.energy, grouping.labeling, c);
+  doc["recut"] = {{"candidate", c}, {"members", won.members}, {"members_won", won.members_won}, {"won", won.won}};
+  if (!won.won)
+    throw gf::InputError(f.strokes, "the sketched candidate-" + std::to_string(c) + " still loses the cut: " +
+                                        std::to_string(won.members_won) + " of its " + std::to_string(won.members) + " members take it");
+  list.clear();
+  for (std::size_t i = 0; i < won.groups.size(); ++i) {
+    const auto& fg = won.groups[i];
+    const gf::gestalt::CandidateGroup cg = gf::gestalt::restrict_group(grouping.candidates[fg.candidate], fg.elements);
+    ab::Group g;
+    g.id = static_cast<std::uint32_t>(i);
+    g.type = gf::gestalt::group_type_name(cg.type);
+    g.elements = cg.elements;
+    g.spacing = cg.spacing;
+    g.dominance = grouping.candidate_dominance.empty() ? 0.0 : grouping.candidate_dominance[fg.candidate];
+    if (cg.type == gf::gestalt::GroupType::regularity) {
+      g.lattice.order = cg.order;
+      g.lattice.cells = cg.cells;
+      g.lattice.step_u = cg.step_u;
+      g.lattice.step_v = cg.step_v;
+      g.lattice.rows = cg.rows;
+      g.lattice.columns = cg.columns;
+    }
+    if (fg.candidate == c) q.group = static_cast<std::uint32_t>(i);
+    list.push_back(std::move(g));
+  }
+  requests.push_back(q);
+  return doc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,6 +309,13 @@ int main(int argc, char** argv) {
                      "Also give each --op's operation to every configuration like its group elsewhere in the model "
                      "(subgraph matching on the proximity graph, confirmed by a rigid fit; thesis 3.5.2)")
             ->group(m);
+        app.add_option("--strokes", f.strokes,
+                       "JSON sketch: a camera and 2D strokes over its image ({\"camera\": {...}, \"strokes\": [{\"points\": "
+                       "[[x,y],...], \"t\": [s,...]}]}): the group they mean (best F1 of projected areas) and the operation "
+                       "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
+            ->group(m);
+        app.add_option("--alternatives", f.alternatives, "With --strokes: how many runners-up the report lists")
+            ->check(CLI::Range(0, 1000))->capture_default_str()->group(m);
         app.add_option("--category", f.category,
                        "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
                        "OFB, MFB, RT, BWS, OFF or IF. Needs window labels (--labels or glTF extras.label)")
@@ -283,6 +375,11 @@ int main(int argc, char** argv) {
 
         std::vector<ab::Group> list;
         for (const auto& g : groups.groups) list.push_back(to_group(g));
+        Json sketch_doc = nullptr;
+        if (!f.strokes.empty()) {
+          gf::Progress progress(common.progress_mode());
+          sketch_doc = sketch_request(model, groups, f, list, requests, progress);
+        }
         if (f.transfer) transfer_requests(model, groups, list, requests, common);
         const std::string rules_path = gf::config_file("building-categories.json");
         const ab::CategoryRules rules = ab::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
@@ -399,9 +496,11 @@ int main(int argc, char** argv) {
               {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
               {"operations", ops},
               {"print", print},
+              {"sketch", sketch_doc},
               {"category", f.category.empty() ? Json(nullptr) : Json{{"code", f.category}, {"name", rules.categories.at(f.category).name}, {"notes", category_notes}}},
               {"features", features_doc},
               {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer},
+                              {"strokes", f.strokes},
                               {"print_scale", f.print_scale}, {"watertight", f.watertight}}},
               {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
           outputs.add(f.report, dump_report(report));
