@@ -223,7 +223,8 @@ std::vector<StrokeSet> stroke_sets(const Sketch& s) {
   return sets;
 }
 
-SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>& groups, const Sketch& sketch) {
+SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>& groups, const Sketch& sketch,
+                              std::size_t alternatives) {
   SketchIntent out;
   out.sets = stroke_sets(sketch);
   const double scale = std::min(1.0, static_cast<double>(kMaskSide) / std::max(sketch.camera.width, sketch.camera.height));
@@ -301,54 +302,62 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
   }
   std::stable_sort(out.ranking.begin(), out.ranking.end(), [](const GroupMatch& x, const GroupMatch& y) { return x.f1 > y.f1; });
   if (out.ranking.empty()) throw InputError("", "the strokes meet no group");
-  const GroupMatch& best = out.ranking.front();
-  const Group& g = groups[best.group];
-  out.group = best.group;
-  out.request.group = static_cast<std::uint32_t>(best.group);
-  const std::string which = g.display_name() + " (F1 " + fixed(best.f1) + ", P " + fixed(best.precision) + ", R " + fixed(best.recall) + ")";
-
-  int zigzags = 0, lines = 0, elementish = 0;
-  const double element_px = member_area_px[best.group] / (scale * scale);  // back in the image's pixels
-  for (const StrokeSet& s : out.sets) {
-    zigzags += s.kind == StrokeKind::zigzag;
-    lines += s.kind == StrokeKind::line;
-    elementish += s.kind == StrokeKind::closed && element_px > 0 && s.area < 2 * element_px;
-  }
-  // A summary's direction: the lattice step whose image lies along the sets' spread.
-  auto summary = [&](int k, const std::string& why) {
-    const Lattice& l = g.lattice;
-    SummaryDirection dir = SummaryDirection::automatic;
-    if (norm(l.step_v) > 0 && out.sets.size() >= 2) {
-      Pixel2 c0 = out.sets.front().centre, c1 = out.sets.back().centre;
-      const double sx = c1[0] - c0[0], sy = c1[1] - c0[1];
-      const Vec3 c = surface_centroid(model.elements.at(g.elements.front()));
-      auto image_of = [&](const Vec3& step) {
-        double x0, y0, x1, y1, d;
-        io::project(sketch.camera, {c[0], c[1], c[2]}, x0, y0, d);
-        io::project(sketch.camera, {c[0] + step[0], c[1] + step[1], c[2] + step[2]}, x1, y1, d);
-        const double l2 = std::hypot(x1 - x0, y1 - y0), ls = std::hypot(sx, sy);
-        return l2 > 0 && ls > 0 ? std::abs((x1 - x0) * sx + (y1 - y0) * sy) / (l2 * ls) : 0.0;
-      };
-      dir = image_of(l.step_u) >= image_of(l.step_v) ? SummaryDirection::columns : SummaryDirection::rows;
+  // The operation the sets ask of one group.
+  auto choose = [&](const GroupMatch& best) {
+    SketchChoice choice;
+    const Group& g = groups[best.group];
+    choice.group = best.group;
+    choice.request.group = static_cast<std::uint32_t>(best.group);
+    const std::string which = g.display_name() + " (F1 " + fixed(best.f1) + ", P " + fixed(best.precision) + ", R " + fixed(best.recall) + ")";
+    int zigzags = 0, lines = 0, elementish = 0;
+    const double element_px = member_area_px[best.group] / (scale * scale);  // back in the image's pixels
+    for (const StrokeSet& s : out.sets) {
+      zigzags += s.kind == StrokeKind::zigzag;
+      lines += s.kind == StrokeKind::line;
+      elementish += s.kind == StrokeKind::closed && element_px > 0 && s.area < 2 * element_px;
     }
-    const LatticeAxis axis = lattice_axis(l, dir);
-    if (k >= axis.cells) return false;
-    out.request.op = Operator::summary;
-    out.request.k = k;
-    out.request.direction = axis.direction;
-    out.reason = which + ": " + why + ": summary, k = " + std::to_string(k) + " along its " + summary_direction_name(axis.direction);
-    return true;
+    // A summary's direction: the lattice step whose image lies along the sets' spread.
+    auto summary = [&](int k, const std::string& why) {
+      const Lattice& l = g.lattice;
+      SummaryDirection dir = SummaryDirection::automatic;
+      if (norm(l.step_v) > 0 && out.sets.size() >= 2) {
+        const Pixel2 c0 = out.sets.front().centre, c1 = out.sets.back().centre;
+        const double sx = c1[0] - c0[0], sy = c1[1] - c0[1];
+        const Vec3 c = surface_centroid(model.elements.at(g.elements.front()));
+        auto image_of = [&](const Vec3& step) {
+          double x0, y0, x1, y1, d;
+          io::project(sketch.camera, {c[0], c[1], c[2]}, x0, y0, d);
+          io::project(sketch.camera, {c[0] + step[0], c[1] + step[1], c[2] + step[2]}, x1, y1, d);
+          const double l2 = std::hypot(x1 - x0, y1 - y0), ls = std::hypot(sx, sy);
+          return l2 > 0 && ls > 0 ? std::abs((x1 - x0) * sx + (y1 - y0) * sy) / (l2 * ls) : 0.0;
+        };
+        dir = image_of(l.step_u) >= image_of(l.step_v) ? SummaryDirection::columns : SummaryDirection::rows;
+      }
+      const LatticeAxis axis = lattice_axis(l, dir);
+      if (k >= axis.cells) return false;
+      choice.request.op = Operator::summary;
+      choice.request.k = k;
+      choice.request.direction = axis.direction;
+      choice.reason = which + ": " + why + ": summary, k = " + std::to_string(k) + " along its " + summary_direction_name(axis.direction);
+      return true;
+    };
+    const bool regular = g.type == "regularity" && !g.lattice.cells.empty();
+    if (zigzags > 0 && lines > 0) {
+      choice.request.op = Operator::relief;
+      choice.reason = which + ": zig-zag and line sets together: base shape";
+    } else if (regular && elementish >= 2 && summary(elementish, std::to_string(elementish) + " element-shaped sets")) {
+    } else if (regular && lines >= 2 && best.recall >= 0.9 && summary(lines, std::to_string(lines) + " line sets over the group")) {
+    } else {
+      choice.request.op = Operator::embrace;
+      choice.reason = which + ": " + (zigzags ? "zig-zag" : "closed or line") + " strokes: embracing";
+    }
+    return choice;
   };
-  const bool regular = g.type == "regularity" && !g.lattice.cells.empty();
-  if (zigzags > 0 && lines > 0) {
-    out.request.op = Operator::relief;
-    out.reason = which + ": zig-zag and line sets together: base shape";
-  } else if (regular && elementish >= 2 && summary(elementish, std::to_string(elementish) + " element-shaped sets")) {
-  } else if (regular && lines >= 2 && best.recall >= 0.9 && summary(lines, std::to_string(lines) + " line sets over the group")) {
-  } else {
-    out.request.op = Operator::embrace;
-    out.reason = which + ": " + (zigzags ? "zig-zag" : "closed or line") + " strokes: embracing";
-  }
+  const SketchChoice first = choose(out.ranking.front());
+  out.group = first.group;
+  out.request = first.request;
+  out.reason = first.reason;
+  for (std::size_t i = 1; i < out.ranking.size() && i <= alternatives; ++i) out.alternatives.push_back(choose(out.ranking[i]));
   return out;
 }
 

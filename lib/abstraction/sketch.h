@@ -81,16 +81,24 @@ struct GroupMatch {
   double precision = 0, recall = 0, f1 = 0;
 };
 
+struct SketchChoice {
+  std::size_t group = 0;     // index into the groups given
+  OperationRequest request;  // its operation (request.group = group)
+  std::string reason;
+};
+
 struct SketchIntent {
   std::size_t group = 0;         // the winner, index into the groups given
   OperationRequest request;      // its operation (request.group = group)
   std::string reason;
   std::vector<StrokeSet> sets;
-  std::vector<GroupMatch> ranking;  // every group with R > 0, best first
+  std::vector<GroupMatch> ranking;         // every group with R > 0, best first
+  std::vector<SketchChoice> alternatives;  // the runners-up (ranking[1..]) with the operation each would get
 };
 
 // The group and operation the strokes mean, among `groups` (final groups
-// and candidates).
-SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>& groups, const Sketch& sketch);
+// and candidates), and up to `alternatives` runners-up (Fig. 3.9's gallery).
+SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>& groups, const Sketch& sketch,
+                              std::size_t alternatives = 0);
 
 }  // namespace gf::abstraction

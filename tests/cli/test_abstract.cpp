@@ -521,3 +521,68 @@ TEST(AbstractStrokes, BadStrokesExitWithoutWriting) {
     EXPECT_FALSE(fs::exists(tmp.file("o.obj"))) << what;
   }
 }
+
+TEST(AbstractStrokes, ALoopAroundEachIngolstadtGridSelectsIt) {
+  const std::string model = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, model);
+  const Json groups = cli::read_json(g.groups);
+  const auto m = gf::mesh::read_model(model);
+  const auto front = gf::abstraction::sky_side(m);
+  int tried = 0;
+  for (const auto& gr : groups["groups"]) {
+    if (gr["type"] != "regularity" || gr["elements"].size() < 10) continue;
+    ++tried;
+    // A camera 40 m in front of the grid, a loop around its projection.
+    const auto members = gf::abstraction::gather_members(m, gr["elements"].get<std::vector<std::uint32_t>>());
+    const auto n = gf::abstraction::outward_normal(members, front);
+    const auto& c = members.pca.mean;
+    const Json camera = {{"position", {c[0] + 40 * n[0], c[1] + 40 * n[1], c[2] + 40 * n[2] + 2}},
+                         {"target", {c[0], c[1], c[2]}}, {"fov", 40}, {"size", {800, 600}}};
+    const gf::io::Camera cam = gf::io::parse_camera(camera, "camera");
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& p : members.soup.positions) {
+      double x, y, d;
+      ASSERT_TRUE(gf::io::project(cam, {p[0], p[1], p[2]}, x, y, d));
+      x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+    }
+    std::vector<std::array<double, 2>> loop;
+    for (int i = 0; i <= 40; ++i) {
+      const double a = 2 * M_PI * i / 40;
+      loop.push_back({std::clamp((x0 + x1) / 2 + 0.6 * (x1 - x0) * std::cos(a), 0.0, 800.0),
+                      std::clamp((y0 + y1) / 2 + 0.6 * (y1 - y0) * std::sin(a), 0.0, 600.0)});
+    }
+    cli::write_text(tmp.file("s.json"), Json{{"camera", camera}, {"strokes", {stroke(loop, 0)}}}.dump());
+    const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report",
+                                              tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json sk = cli::read_json(tmp.file("r.json"))["sketch"];
+    EXPECT_EQ(sk["group"], "group-" + std::to_string(gr["id"].get<int>())) << sk.dump(1);
+  }
+  EXPECT_GE(tried, 2);
+}
+
+TEST(AbstractStrokes, AlternativesAreWrittenBesideTheOutput) {
+  const std::string model = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+  cli::TempDir tmp;
+  const Grouped g = group(tmp, model);
+  // A loop over the whole front: several groups meet it.
+  const Json camera = {{"position", {14.0, -30.0, 12.0}}, {"target", {16.0, 18.0, 8.0}}, {"fov", 50}, {"size", {800, 600}}};
+  std::vector<std::array<double, 2>> loop;
+  for (int i = 0; i <= 40; ++i) loop.push_back({400 + 330 * std::cos(2 * M_PI * i / 40), 300 + 230 * std::sin(2 * M_PI * i / 40)});
+  cli::write_text(tmp.file("s.json"), Json{{"camera", camera}, {"strokes", {stroke(loop, 0)}}}.dump());
+  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report", tmp.file("r.json"),
+                                            "--strokes", tmp.file("s.json"), "--alternatives", "2"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json sk = cli::read_json(tmp.file("r.json"))["sketch"];
+  ASSERT_GE(sk["ranking"].size(), 2u) << sk.dump(1);
+  ASSERT_GE(sk["alternatives"].size(), 1u);
+  int written = 0;
+  for (const auto& a : sk["alternatives"]) {
+    if (a["model"].is_null()) continue;
+    ++written;
+    EXPECT_TRUE(fs::exists(a["model"].get<std::string>())) << a.dump();
+  }
+  EXPECT_GE(written, 1) << sk.dump(1);
+  EXPECT_FALSE(fs::exists(tmp.file("o.alt3.glb")));
+}

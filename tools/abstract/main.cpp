@@ -50,7 +50,7 @@ struct Flags {
   bool watertight = false;
   CLI::Option* min_feature_opt = nullptr;
   std::string category, strokes;
-  int alternatives = 5;
+  int alternatives = 0;
 };
 
 std::string lower(std::string s) {
@@ -190,12 +190,19 @@ void transfer_requests(const gf::mesh::Model& model, const gf::gestalt::GroupsFi
   }
 }
 
+// OUT.glb -> OUT.alt<k>.glb
+std::string alternative_path(const std::string& output, std::size_t k) {
+  const auto dot = output.find_last_of('.');
+  return output.substr(0, dot) + ".alt" + std::to_string(k) + output.substr(dot);
+}
+
 // --strokes: the group the sketch means and its operation become a request.
 // A candidate that is not a final group is made to win the cut (eq. 3.9) on
 // the grouping rebuilt in memory; the final groups are then the second
 // cut's. Returns the report's "sketch" object.
 Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile& file, const Flags& f,
-                    std::vector<ab::Group>& list, std::vector<ab::OperationRequest>& requests, gf::Progress& progress) {
+                    std::vector<ab::Group>& list, std::vector<ab::OperationRequest>& requests, gf::Progress& progress,
+                    std::vector<ab::OperationRequest>& gallery) {
   const ab::Sketch sketch = ab::parse_sketch(gf::io::read_json_file(f.strokes), f.strokes);
   std::vector<ab::Group> choices = list;
   std::vector<std::int32_t> candidate_of(list.size(), -1);
@@ -208,7 +215,7 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   }
   ab::SketchIntent intent;
   try {
-    intent = ab::interpret_sketch(model, choices, sketch);
+    intent = ab::interpret_sketch(model, choices, sketch, static_cast<std::size_t>(f.alternatives));
   } catch (const gf::InputError& e) {
     if (!e.where().empty()) throw;
     throw gf::InputError(f.strokes, e.what());
@@ -216,7 +223,7 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   Json doc = {{"reason", intent.reason}, {"group", choices[intent.group].display_name()}, {"operator", ab::operator_name(intent.request.op)}};
   Json sets = Json::array(), ranking = Json::array();
   for (const auto& s : intent.sets) sets.push_back({{"strokes", s.strokes}, {"kind", ab::stroke_kind_name(s.kind)}});
-  for (std::size_t i = 0; i < intent.ranking.size() && i <= static_cast<std::size_t>(f.alternatives); ++i) {
+  for (std::size_t i = 0; i < intent.ranking.size() && i <= std::max<std::size_t>(5, f.alternatives); ++i) {
     const auto& m = intent.ranking[i];
     ranking.push_back({{"group", choices[m.group].display_name()},
                        {"precision", gf::io::round_to(m.precision, 6)},
@@ -225,6 +232,19 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   }
   doc["sets"] = sets;
   doc["ranking"] = ranking;
+  // The runners-up that are final groups get a model of their own (Fig. 3.9's gallery).
+  Json alternatives = Json::array();
+  for (const auto& alt : intent.alternatives) {
+    Json a = {{"group", choices[alt.group].display_name()}, {"operator", ab::operator_name(alt.request.op)}, {"reason", alt.reason}};
+    if (candidate_of[alt.group] < 0) {
+      a["model"] = alternative_path(f.output, gallery.size() + 1);
+      gallery.push_back(alt.request);
+    } else {
+      a["model"] = nullptr;  // a candidate would change the final groups: draw around it alone to see it
+    }
+    alternatives.push_back(a);
+  }
+  doc["alternatives"] = alternatives;
   ab::OperationRequest q = intent.request;
   if (candidate_of[intent.group] < 0) {
     for (const auto& r : requests)
@@ -314,7 +334,9 @@ int main(int argc, char** argv) {
                        "[[x,y],...], \"t\": [s,...]}]}): the group they mean (best F1 of projected areas) and the operation "
                        "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
             ->group(m);
-        app.add_option("--alternatives", f.alternatives, "With --strokes: how many runners-up the report lists")
+        app.add_option("--alternatives", f.alternatives,
+                       "With --strokes: also abstract the N runners-up (Fig. 3.9's gallery) as the strokes would ask, "
+                       "each written as OUT.alt<k>.<ext>; the report ranks at least 5")
             ->check(CLI::Range(0, 1000))->capture_default_str()->group(m);
         app.add_option("--category", f.category,
                        "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
@@ -376,9 +398,10 @@ int main(int argc, char** argv) {
         std::vector<ab::Group> list;
         for (const auto& g : groups.groups) list.push_back(to_group(g));
         Json sketch_doc = nullptr;
+        std::vector<ab::OperationRequest> gallery;  // the sketch's runners-up, one model each
         if (!f.strokes.empty()) {
           gf::Progress progress(common.progress_mode());
-          sketch_doc = sketch_request(model, groups, f, list, requests, progress);
+          sketch_doc = sketch_request(model, groups, f, list, requests, progress, gallery);
         }
         if (f.transfer) transfer_requests(model, groups, list, requests, common);
         const std::string rules_path = gf::config_file("building-categories.json");
@@ -465,6 +488,15 @@ int main(int argc, char** argv) {
 
         gf::OutputSet outputs;
         const std::string generator = "gestalt-forest abstract " + std::string(gf::version_string());
+        for (std::size_t k = 0; k < gallery.size(); ++k) {
+          if (gallery[k].group >= list.size()) continue;
+          ab::AbstractOptions alt;
+          alt.strength = f.strength;
+          alt.requests = {gallery[k]};
+          const ab::AbstractResult r = ab::abstract_model(model, list, alt);
+          outputs.add(alternative_path(f.output, k + 1), ext == "glb" ? gf::mesh::write_glb(r.model, generator, r.extras)
+                                                                     : gf::mesh::write_obj(r.model, {model.up, "", ""}));
+        }
         if (ext == "glb")
           outputs.add(f.output, gf::mesh::write_glb(result.model, generator, result.extras));
         else
