@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -117,6 +118,64 @@ PrintCheck check_print(const TriangleMesh& m, double min_feature) {
   }
   c.passed = c.failure.empty();
   return c;
+}
+
+std::string thicken(mesh::Element& e, double min_feature, const FrontOf& front) {
+  if (e.triangles.empty() || !(min_feature > 0)) return "";
+  const double t = part_thickness(e);
+  if (t >= (1 - 1e-6) * min_feature) return "";
+  mesh::Model one;
+  one.elements.push_back(e);
+  one.elements[0].id = 0;
+  const Members m = gather_members(one, {0});
+  if (is_flat(m)) {
+    // A slab behind the sheet: the sheet, its copy moved back, walls on the boundary.
+    const Vec3 back = scale(outward_normal(m, front), -min_feature);
+    const auto n = static_cast<std::uint32_t>(e.positions.size());
+    std::vector<Vec3> pos = e.positions;
+    for (std::uint32_t i = 0; i < n; ++i) pos.push_back(add(e.positions[i], back));
+    // Keep the sheet's winding facing the outside; the copy faces the other way.
+    const Vec3 out = outward_normal(m, front);
+    bool flip = false;
+    for (std::size_t k = 0; k + 2 < e.triangles.size(); k += 3) {
+      const Vec3 &a = e.positions[e.triangles[k]], &b = e.positions[e.triangles[k + 1]], &c = e.positions[e.triangles[k + 2]];
+      const Vec3 nn = cross(sub(b, a), sub(c, a));
+      if (norm(nn) > 0) {
+        flip = mesh::dot(nn, out) < 0;
+        break;
+      }
+    }
+    std::vector<std::uint32_t> tris;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    for (std::size_t k = 0; k + 2 < e.triangles.size(); k += 3) {
+      std::uint32_t a = e.triangles[k], b = e.triangles[k + 1], c = e.triangles[k + 2];
+      if (flip) std::swap(b, c);
+      tris.insert(tris.end(), {a, b, c, a + n, c + n, b + n});
+      ++directed[{a, b}], ++directed[{b, c}], ++directed[{c, a}];
+    }
+    for (const auto& [edge, count] : directed)
+      if (!directed.count({edge.second, edge.first})) {  // a boundary edge a -> b of the front
+        const std::uint32_t a = edge.first, b = edge.second;
+        tris.insert(tris.end(), {b, a, a + n, b, a + n, b + n});
+      }
+    e.positions = std::move(pos);
+    e.triangles = std::move(tris);
+    return "extruded";
+  }
+  if (t > 0 && min_feature / t <= 3.0) {
+    const Vec3 c = m.pca.mean, axis = m.pca.axes[2];
+    const double f = min_feature / t;
+    for (Vec3& p : e.positions) {
+      const double d = mesh::dot(sub(p, c), axis);
+      p = add(p, scale(axis, (f - 1.0) * d));
+    }
+    return "scaled";
+  }
+  const double alpha = std::max(min_feature, m.diagonal / 20.0);
+  const TriangleMesh w = alpha_wrap(m.soup, alpha, min_feature);
+  e.positions = w.positions;
+  e.triangles = w.triangles;
+  return "wrapped";
 }
 
 }  // namespace gf::abstraction

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "abstraction/geometry.h"
+#include "abstraction/members.h"
 #include "mesh/model.h"
 
 namespace gf::abstraction {
@@ -50,5 +51,18 @@ struct PrintCheck {
 };
 
 PrintCheck check_print(const TriangleMesh& mesh, double min_feature);
+
+// Makes one part at least `min_feature` thick (thesis 3.7.1), and says how:
+// - "extruded": a sheet (its vertices on one plane within 1 cm) becomes a
+//   slab: the sheet, a copy `min_feature` behind it (away from `front`'s
+//   outside) and walls along its boundary edges; closed where the sheet was
+//   a manifold with boundary;
+// - "scaled": a thin solid is stretched along its thinnest principal axis
+//   about its centroid, by at most 3;
+// - "wrapped": anything else (or a solid that would need more than 3) is
+//   replaced by its alpha wrap, alpha = max(min_feature, 1/20 of its
+//   diagonal), offset min_feature (its rounded rim is thick enough too);
+// - "": it was thick enough already.
+std::string thicken(mesh::Element& part, double min_feature, const FrontOf& front);
 
 }  // namespace gf::abstraction

@@ -17,6 +17,7 @@
 
 #include "abstraction/abstract.h"
 #include "abstraction/categories.h"
+#include "abstraction/outside.h"
 #include "abstraction/preview.h"
 #include "abstraction/printing.h"
 #include "abstraction/sketch.h"
@@ -345,7 +346,9 @@ int main(int argc, char** argv) {
             ->group(m);
         const std::string pr = "3D printing";
         app.add_option("--print-scale", f.print_scale,
-                       "Print at 1:N: report every part thinner than the minimum feature (p5 of inward ray lengths)")
+                       "Print at 1:N: parts thinner than the minimum feature (p5 of inward ray lengths) that an operation "
+                       "made or that are in no group are thickened (sheets extruded, thin solids stretched up to 3 x, "
+                       "the rest wrapped); the report lists them and every part still too thin")
             ->check(CLI::Range(1e-6, 1e9))->group(pr);
         f.min_feature_opt = app.add_option("--min-feature", f.min_feature_mm,
                                            "Smallest feature the printer makes, millimetres on the print (0.8 with --print-scale)")
@@ -454,9 +457,22 @@ int main(int argc, char** argv) {
         if (f.print_scale > 0 || f.watertight) {
           print = Json::object();
           if (f.print_scale > 0) {
+            // Thin parts made printable (3.7.1): what an operation made, and parts in no group.
+            Json thickened = Json::array();
+            if (!f.watertight) {
+              const ab::FrontOf front = ab::sky_side(result.model);
+              for (std::size_t i = 0; i < result.model.elements.size(); ++i) {
+                gf::mesh::Element& e = result.model.elements[i];
+                const bool alone = result.made_by[i] == -1 && e.id < groups.elements.size() && groups.elements[e.id].group < 0;
+                if (result.made_by[i] < 0 && !alone) continue;
+                const std::string how = ab::thicken(e, min_feature, front);
+                if (!how.empty()) thickened.push_back({{"part", e.name}, {"how", how}});
+              }
+            }
+            print["thickened"] = thickened;
             Json thin = Json::array();
             for (const auto& e : result.model.elements)
-              if (ab::part_thickness(e) < min_feature) thin.push_back(e.name);
+              if (ab::part_thickness(e) < (1 - 1e-6) * min_feature) thin.push_back(e.name);  // extruded: exactly the minimum
             print["scale"] = f.print_scale;
             print["min_feature_mm"] = f.min_feature_opt->count() ? f.min_feature_mm : 0.8;
             print["min_feature_m"] = gf::io::round_to(min_feature, 6);

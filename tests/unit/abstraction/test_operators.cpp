@@ -545,3 +545,34 @@ TEST(AbstractionCategories, ShopsKeepTheirGroundFloorApart) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(AbstractionPrinting, ThinPartsAreThickened) {
+  const double min = 0.16;
+  // A sheet becomes a closed slab behind its outside.
+  Element sheet;
+  sheet.positions = {{0, 0, 0}, {2, 0, 0}, {2, 0, 3}, {0, 0, 3}};
+  sheet.triangles = {0, 1, 2, 0, 2, 3};
+  EXPECT_EQ(ab::thicken(sheet, min, ab::away_from({1, 5, 1.5})), "extruded");
+  const ab::MeshCheck c = ab::check_mesh({sheet.positions, sheet.triangles});
+  EXPECT_TRUE(c.closed && c.outward) << c.closed << c.outward;
+  EXPECT_NEAR(c.volume, 2 * 3 * min, 1e-9);
+  for (const auto& p : sheet.positions) EXPECT_GE(p[1], -1e-12);  // behind: towards the centre at y = 5
+  EXPECT_NEAR(ab::part_thickness(sheet), min, 1e-6);
+  // A 10 cm slab is stretched to 16 cm; a 2 cm one would need 8 x and is wrapped.
+  Element slab = gestalt_test::box({0, 0, 0}, {2, 1, 0.1});
+  EXPECT_EQ(ab::thicken(slab, min, ab::away_from({0, 0, 5})), "scaled");
+  EXPECT_NEAR(ab::part_thickness(slab), min, 1e-6);
+  Element foil = gestalt_test::box({0, 0, 0}, {2, 1, 0.02});
+  EXPECT_EQ(ab::thicken(foil, min, ab::away_from({0, 0, 5})), "wrapped");
+  EXPECT_GE(ab::part_thickness(foil), 0.9 * min);
+  EXPECT_TRUE(ab::check_mesh({foil.positions, foil.triangles}).closed);
+  // Thick enough already: untouched.
+  Element block = gestalt_test::box({0, 0, 0}, {1, 1, 1});
+  const auto before = block.positions;
+  EXPECT_EQ(ab::thicken(block, min, ab::away_from({0, 0, 5})), "");
+  EXPECT_EQ(block.positions, before);
+}
+
+}  // namespace
