@@ -102,6 +102,7 @@ class Abstracter {
       if (id >= input_.elements.size() || removed_[id])
         throw InputError("", "group " + std::to_string(g.id) + " names element " + std::to_string(id) +
                                  (id >= input_.elements.size() ? ", which the model does not have" : ", which an earlier operation replaced"));
+    group_ = g.elements;  // what swallowed() never counts as buried
     // Members as they are now (a host filled earlier keeps its fill).
     mesh::Model now;
     now.elements = current_;
@@ -133,6 +134,9 @@ class Abstracter {
     // Holes the members sat in: fill them, and keep what replaces the members
     // in front of those hosts' surfaces.
     // Hosts count on both sides: triangles before and after their fills.
+    // With keep_triangles the fills are undone when the whole would grow.
+    const OpeningIndex openings_before = options_.keep_triangles ? openings_ : OpeningIndex{};
+    std::map<std::uint32_t, mesh::Element> host_copy;
     std::vector<std::size_t> holes;
     std::map<std::uint32_t, std::size_t> host_before;
     for (const std::uint32_t id : sources)
@@ -141,6 +145,7 @@ class Abstracter {
         const std::uint32_t host = openings_.holes()[h].host;
         if (removed_[host]) continue;
         host_before.try_emplace(host, current_[host].triangle_count());
+        if (options_.keep_triangles) host_copy.try_emplace(host, current_[host]);
         openings_.fill(h, current_[host]);
         host_[host] = true;
         holes.push_back(h);
@@ -151,6 +156,20 @@ class Abstracter {
       rec.triangles_after += current_[host].triangle_count();
     }
     rec.holes_filled = holes.size();
+    if (options_.keep_triangles) {
+      std::size_t after = rec.triangles_after;
+      for (const auto& e : made.elements) after += e.triangle_count();
+      if (after > rec.triangles_before) {
+        openings_ = openings_before;
+        for (auto& [host, copy] : host_copy) current_[host] = std::move(copy);
+        rec.reason += "; left out: " + std::to_string(after) + " triangles would replace " + std::to_string(rec.triangles_before);
+        rec.op = "none";
+        rec.sources.clear(), rec.hosts.clear();
+        rec.holes_filled = 0, rec.triangles_after = 0;
+        records_.push_back(std::move(rec));
+        return;
+      }
+    }
     if (!holes.empty()) keep_in_front(made.elements, holes);
 
     const std::size_t index = records_.size();
@@ -173,6 +192,13 @@ class Abstracter {
     }
     for (const std::uint32_t id : sources) removed_[id] = true;
     records_.push_back(std::move(rec));
+  }
+
+  // Elements the model has now.
+  std::size_t element_count() const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < current_.size(); ++i) n += (removed_[i] ? 0 : 1) + inserted_[i].size();
+    return n;
   }
 
   AbstractResult finish() {
@@ -295,7 +321,7 @@ class Abstracter {
         note += std::string(embrace_shape_name(s)) + " failed (" + err.what() + "); ";
         continue;
       }
-      const std::vector<std::string> buried = swallowed(e.mesh, e.flat, m);
+      const std::vector<std::string> buried = swallowed(e.mesh, e.flat);
       if (!buried.empty()) {
         const std::string what = std::string(embrace_shape_name(s)) + " would bury " + std::to_string(buried.size()) +
                                  " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] + (buried.size() > 1 ? ", ..." : "") + ")";
@@ -328,7 +354,7 @@ class Abstracter {
   // inside (deeper than 1 mm). Flat plates: it lies up to 0.5 m behind the
   // plate within its outline, and is smaller than the plate (the wall the
   // plate lies on is not hidden by it).
-  std::vector<std::string> swallowed(const TriangleMesh& shape, bool flat, const Members& m) const {
+  std::vector<std::string> swallowed(const TriangleMesh& shape, bool flat) const {
     constexpr double tol = 0.001, behind = 0.5;
     const double plate_size = [&] {
       Vec3 lo = shape.positions.empty() ? Vec3{0, 0, 0} : shape.positions[0], hi = lo;
@@ -347,7 +373,7 @@ class Abstracter {
     };
     std::vector<std::string> out;
     for (std::uint32_t i = 0; i < current_.size(); ++i) {
-      if (!removed_[i] && !std::binary_search(m.ids.begin(), m.ids.end(), i) && hides(current_[i]))
+      if (!removed_[i] && !std::binary_search(group_.begin(), group_.end(), i) && hides(current_[i]))
         out.push_back(current_[i].name);
       for (const Inserted& ins : inserted_[i])  // what earlier operations made
         if (hides(ins.element)) out.push_back(ins.element.name);
@@ -453,8 +479,10 @@ class Abstracter {
             return probe.scale;
           }();
           if (s_new <= kMaxScale) return summarized(now, g, dir, k, why);
-          if (planar)
-            return relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
+          if (planar) {
+            Made r = relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
+            if (r.elements.front().triangle_count() <= m.triangles) return r;
+          }
           const EmbraceChoice c = choose_embrace_shape(now, m, g.dominance);
           return embraced(now, m, c.shape, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: " + c.reason, true);
         }
@@ -496,6 +524,7 @@ class Abstracter {
   const mesh::Model& input_;
   const AbstractOptions& options_;
   FrontOf front_;
+  std::vector<std::uint32_t> group_;  // the group being abstracted, sorted
   OpeningIndex openings_;
   std::vector<mesh::Element> current_;
   std::vector<bool> removed_, host_;
@@ -534,15 +563,19 @@ const char* operator_name(Operator op) {
 AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options) {
   Abstracter a(model, options);
   // Rising dominance, ties by id: hidden groups first (3.2, 3.6.3).
+  auto key = [&](std::uint32_t g) { return groups[g].cost >= 0 ? groups[g].cost : groups[g].dominance; };
   auto by_dominance = [&](std::uint32_t x, std::uint32_t y) {
-    return groups[x].dominance < groups[y].dominance || (groups[x].dominance == groups[y].dominance && groups[x].id < groups[y].id);
+    return key(x) < key(y) || (key(x) == key(y) && groups[x].id < groups[y].id);
   };
   if (options.requests.empty()) {
     if (options.strength <= 0) return a.finish();
     std::vector<std::uint32_t> order(groups.size());
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), by_dominance);
-    for (const std::uint32_t g : order) a.run(groups[g], nullptr);
+    for (const std::uint32_t g : order) {
+      if (options.stop_at_elements > 0 && a.element_count() <= options.stop_at_elements) break;
+      a.run(groups[g], nullptr);
+    }
   } else {
     std::vector<std::size_t> order(options.requests.size());
     std::iota(order.begin(), order.end(), std::size_t{0});

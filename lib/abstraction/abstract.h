@@ -20,8 +20,9 @@
 // - every other group: embracing, shape by choose_embrace_shape; never more
 //   triangles than the members (wrap -> hull -> box; a group no shape makes
 //   smaller is left as it is, with the reason).
-// Groups go by rising dominance (ties by id): the hidden ones first and
-// harder (fewer exemplars); a fully hidden group is embraced, never deleted.
+// Groups go by rising dominance (or Group::cost where set; ties by id): the
+// hidden ones first and harder (fewer exemplars); a fully hidden group is
+// embraced, never deleted.
 // strength 0 changes nothing.
 //
 // Requests name a group and an operator; a summary of a group that is not a
@@ -49,6 +50,7 @@ struct Group {
   Lattice lattice;                      // regularity only
   double spacing = 0;                   // metres, regularity only
   double dominance = 0;                 // tau-bar in [0, 1]
+  double cost = -1;                     // order key of the automatic run when >= 0 (lod-chain: cost to the eye), else dominance
 
   std::string display_name() const { return name.empty() ? "group-" + std::to_string(id) : name; }
 };
@@ -72,6 +74,11 @@ struct AbstractOptions {
   double strength = 0.5;                   // 0..1
   std::vector<OperationRequest> requests;  // empty = every group, automatically
   double min_thickness = 0;                // metres: the plate of a relief is at least this thick
+  // lod-chain: the automatic run stops once the model has at most this many
+  // elements (0 = never), and an operation that would add triangles (with
+  // its hosts' fills) is left out.
+  std::size_t stop_at_elements = 0;
+  bool keep_triangles = false;
 };
 
 struct OperationRecord {

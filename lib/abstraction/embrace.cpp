@@ -109,9 +109,12 @@ double polygon_area(const std::vector<Vec2>& p) {
 double hull_volume(const std::vector<Vec3>& points) {
   try {
     const TriangleMesh h = convex_hull(points);
+    // Relative to a vertex: georeferenced coordinates would swamp the sum.
+    const Vec3 o = h.positions.empty() ? Vec3{0, 0, 0} : h.positions[0];
     double v = 0;
     for (std::size_t t = 0; t + 2 < h.triangles.size(); t += 3)
-      v += dot(h.positions[h.triangles[t]], cross(h.positions[h.triangles[t + 1]], h.positions[h.triangles[t + 2]])) / 6.0;
+      v += dot(sub(h.positions[h.triangles[t]], o),
+               cross(sub(h.positions[h.triangles[t + 1]], o), sub(h.positions[h.triangles[t + 2]], o))) / 6.0;
     return std::abs(v);
   } catch (const InputError&) {
     return 0.0;  // flat or too few points: no volume
@@ -221,7 +224,11 @@ Embraced embrace(const mesh::Model& model, const Members& m, EmbraceShape shape,
           out.mesh = box_mesh(b);
           break;
         }
-        [[fallthrough]];  // flat along an axis: the upright rectangle is that box
+        // Flat along an axis: the rectangle along the world axes that lie in the plane.
+        const Vec3 x = std::abs(f.n[0]) > 0.9 ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
+        const double c = dot(x, f.e1), s = dot(x, f.e2), l = std::hypot(c, s);
+        out.mesh = plate(rectangle_along(hull, l > 0 ? c / l : 1.0, l > 0 ? s / l : 0.0, nullptr), f);
+        break;
       }
       default: out.mesh = plate(rectangle_along(hull, 1, 0, nullptr), f); break;
     }
@@ -271,6 +278,7 @@ double wrap_alpha(const mesh::Model& model, const Members& m) {
   std::vector<std::vector<Vec3>> pts(n);
   std::vector<Vec3> centre(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (model.elements.at(m.ids[i]).positions.empty()) throw InputError("", "member " + model.elements[m.ids[i]].name + " has no vertices");
     pts[i] = spread_vertices(model.elements.at(m.ids[i]), 64);
     centre[i] = surface_centroid(model.elements.at(m.ids[i]));
   }

@@ -143,9 +143,32 @@ OpeningIndex::OpeningIndex(const mesh::Model& model, const FrontOf& front) {
       const double actual = surface_area({e.positions, e.triangles});
       outline.polygon = expected > 0 && std::abs(actual - expected) <= 0.01 * expected;
     }
+    // A hole lies inside the outline (in its plane) and runs against it; a
+    // loop that does not is another panel of the same element.
+    auto signed_area = [&](const std::vector<std::uint32_t>& loop) {
+      double a = 0;
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Vec3 p = sub(e.positions[loop[i]], f.o), q = sub(e.positions[loop[(i + 1) % loop.size()]], f.o);
+        a += dot(p, f.e1) * dot(q, f.e2) - dot(q, f.e1) * dot(p, f.e2);
+      }
+      return 0.5 * a;
+    };
+    auto inside_outline = [&](const Vec3& point) {
+      const Vec3 d = sub(point, f.o);
+      const double x = dot(d, f.e1), y = dot(d, f.e2);
+      bool in = false;
+      for (std::size_t i = 0, j = outer_pts.size() - 1; i < outer_pts.size(); j = i++) {
+        const Vec3 a = sub(outer_pts[i], f.o), b = sub(outer_pts[j], f.o);
+        const double ax = dot(a, f.e1), ay = dot(a, f.e2), bx = dot(b, f.e1), by = dot(b, f.e2);
+        if ((ay > y) != (by > y) && x < (bx - ax) * (y - ay) / (by - ay) + ax) in = !in;
+      }
+      return in;
+    };
+    const double outer_sign = signed_area(outline.loop);
     outlines_[e.id] = std::move(outline);
     for (std::size_t i = 0; i < found.size(); ++i)
-      if (i != largest) holes_.push_back(std::move(found[i]));
+      if (i != largest && inside_outline(found[i].centroid) && signed_area(found[i].loop) * outer_sign < 0)
+        holes_.push_back(std::move(found[i]));
   }
   filled_.assign(holes_.size(), false);
 }

@@ -5,7 +5,8 @@
 //
 // A hole is a boundary loop of a host element (edges of one triangle,
 // vertices joined by position to 1e-6 m) that is not the host's largest
-// loop (its outline). A part sits in a hole when, in the loop's best-fit
+// loop (its outline), lies inside the outline in the outline's plane and
+// runs against it (a loop that does not is another panel of the element). A part sits in a hole when, in the loop's best-fit
 // plane, the 2D boxes of the loop and of the part's vertices overlap with
 // IoU >= 0.5, and the part's centroid lies within max(0.3 m, half the loop's
 // diagonal) of that plane. Filling a hole of a host that is one plane polygon
@@ -43,6 +44,7 @@ class OpeningIndex {
  public:
   // Holes of every element of `model`; `front` turns their normals outside.
   OpeningIndex(const mesh::Model& model, const FrontOf& front);
+  OpeningIndex() = default;  // no holes
 
   // The unfilled holes `part` sits in (indices into holes()), hosts other
   // than the ids in `exclude` (the part's own group).

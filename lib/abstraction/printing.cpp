@@ -92,7 +92,15 @@ Watertight watertight(const mesh::Model& model, double min_feature) {
   }
   if (soup.triangles.empty()) throw InputError("", "nothing to wrap: the model has no triangles");
   Watertight w;
-  w.alpha = min_feature > 0 ? min_feature : norm(sub(hi, lo)) / 200.0;
+  const double diagonal = norm(sub(hi, lo));
+  w.alpha = min_feature > 0 ? min_feature : diagonal / 200.0;
+  // CGAL's wrap grows with (diagonal / alpha)^2: past 2,000 it runs out of memory and time.
+  if (diagonal / w.alpha > 2000.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the minimum feature (%.4g m in the model) is under 1/2000 of the model's %.4g m diagonal: "
+                  "too fine to wrap; print at a smaller scale or a coarser feature", w.alpha, diagonal);
+    throw InputError("", buf);
+  }
   w.offset = w.alpha / 2;
   w.mesh = alpha_wrap(soup, w.alpha, w.offset);
   return w;

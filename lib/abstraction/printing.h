@@ -13,7 +13,8 @@
 // - watertight(): CGAL's alpha wrap of every triangle of the model with
 //   alpha = the minimum feature (else 1/200 of the model's box diagonal)
 //   and offset = half of it, so that any sheet becomes a solid at least as
-//   thick as the minimum. check_print() says whether a mesh may be sent to
+//   thick as the minimum; a minimum under 1/2000 of the model's diagonal
+//   throws InputError (the wrap would not fit in memory). check_print() says whether a mesh may be sent to
 //   the printer: closed, 2-manifold, outward, free of self-intersections,
 //   volume > 0 and thickness >= 0.9 x the minimum.
 // Deterministic.

@@ -60,7 +60,8 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
     for (std::size_t j = i + 1; j < hull.size(); ++j)
       r.diameter = std::max(r.diameter, std::hypot(hull[i][0] - hull[j][0], hull[i][1] - hull[j][1]));
   r.thickness = std::max(0.02 * r.diameter, options.min_thickness);
-  r.depth = options.depth > 0 ? std::min(options.depth, r.thickness) : r.thickness / 2;
+  // d at most t / 2: an engraving never reaches the plate's back.
+  r.depth = options.depth > 0 ? std::min(options.depth, r.thickness / 2) : r.thickness / 2;
   const double d = r.depth, t = r.thickness;
 
   // Outlines and heights: the front-most offset, compressed into [-d, d].

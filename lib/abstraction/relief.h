@@ -10,7 +10,8 @@
 //   from the front face to h = the member's front-most offset from that
 //   plane, compressed linearly into [-d, d] (d = t / 2, or `depth`) when
 //   the offsets exceed it: raised in front, engraved behind. A member within
-//   d / 4 of the plane is raised d / 4, so that every member shows.
+//   d / 4 of the plane is raised d / 4, so that every member shows. A
+//   `depth` above t / 2 is cut to t / 2: an engraving never reaches the back.
 //   Where outlines overlap, the one of largest |h| wins (lower index on ties).
 // - The surface is 2.5D: a constrained Delaunay triangulation of the hull
 //   with the outlines as constraints (geometry.h), each triangle at its

@@ -124,8 +124,8 @@ IdBuffer id_buffer(const mesh::Model& model, const io::Camera& cam) {
 
 io::Camera scaled(const io::Camera& c, double s) {
   io::Camera out = c;
-  out.width = std::max(1, static_cast<int>(std::lround(c.width * s)));
-  out.height = std::max(1, static_cast<int>(std::lround(c.height * s)));
+  out.width = std::max(8, static_cast<int>(std::lround(c.width * s)));
+  out.height = std::max(8, static_cast<int>(std::lround(c.height * s)));
   return out;
 }
 
@@ -234,9 +234,11 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
   // A: the strokes' alpha shape, their loops filled, the strokes drawn.
   Mask a(cam.width, cam.height);
   std::vector<Pixel2> all;
+  // The masks' own scale per axis (their sides are rounded to whole pixels).
+  const double sx = static_cast<double>(cam.width) / sketch.camera.width, sy = static_cast<double>(cam.height) / sketch.camera.height;
   for (const Stroke& st : sketch.strokes) {
     std::vector<Pixel2> p;
-    for (const Pixel2& q : st.points) p.push_back({q[0] * scale, q[1] * scale});
+    for (const Pixel2& q : st.points) p.push_back({q[0] * sx, q[1] * sy});
     a.stroke(p, 0.005 * diagonal);
     if (classify_stroke(st, std::hypot(sketch.camera.width, sketch.camera.height)) == StrokeKind::closed) fill_loop(a, p);
     const auto r = resampled(p);
@@ -310,7 +312,7 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
     choice.request.group = static_cast<std::uint32_t>(best.group);
     const std::string which = g.display_name() + " (F1 " + fixed(best.f1) + ", P " + fixed(best.precision) + ", R " + fixed(best.recall) + ")";
     int zigzags = 0, lines = 0, elementish = 0;
-    const double element_px = member_area_px[best.group] / (scale * scale);  // back in the image's pixels
+    const double element_px = member_area_px[best.group] / (sx * sy);  // back in the image's pixels
     for (const StrokeSet& s : out.sets) {
       zigzags += s.kind == StrokeKind::zigzag;
       lines += s.kind == StrokeKind::line;
@@ -325,9 +327,10 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
         const double sx = c1[0] - c0[0], sy = c1[1] - c0[1];
         const Vec3 c = surface_centroid(model.elements.at(g.elements.front()));
         auto image_of = [&](const Vec3& step) {
-          double x0, y0, x1, y1, d;
-          io::project(sketch.camera, {c[0], c[1], c[2]}, x0, y0, d);
-          io::project(sketch.camera, {c[0] + step[0], c[1] + step[1], c[2] + step[2]}, x1, y1, d);
+          double x0 = 0, y0 = 0, x1 = 0, y1 = 0, d = 0;
+          if (!io::project(sketch.camera, {c[0], c[1], c[2]}, x0, y0, d) ||
+              !io::project(sketch.camera, {c[0] + step[0], c[1] + step[1], c[2] + step[2]}, x1, y1, d))
+            return 0.0;
           const double l2 = std::hypot(x1 - x0, y1 - y0), ls = std::hypot(sx, sy);
           return l2 > 0 && ls > 0 ? std::abs((x1 - x0) * sx + (y1 - y0) * sy) / (l2 * ls) : 0.0;
         };

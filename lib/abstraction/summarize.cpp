@@ -100,6 +100,7 @@ SummaryResult summarize(const mesh::Model& model, const Lattice& l, SummaryDirec
 
   double x_min = INFINITY, x_max = -INFINITY, length_sum = 0;
   for (const std::uint32_t id : l.order) {
+    if (model.elements.at(id).positions.empty()) throw InputError("", "member " + model.elements[id].name + " has no vertices");
     double lo = INFINITY, hi = -INFINITY;
     for (const Vec3& p : model.elements.at(id).positions) {
       const double x = dot(p, dir);
@@ -110,6 +111,7 @@ SummaryResult summarize(const mesh::Model& model, const Lattice& l, SummaryDirec
   }
   r.extent = x_max - x_min;
   r.length = length_sum / static_cast<double>(l.order.size());
+  if (!(r.length > 0)) throw InputError("", "the members have no length along the lattice direction");
   r.new_spacing = r.extent / (k - 1 + r.length / r.spacing);
   r.new_length = r.new_spacing * r.length / r.spacing;
   r.scale = r.new_spacing / r.spacing;

@@ -88,6 +88,7 @@ bool self_intersecting(const std::vector<Tri>& tris, const std::vector<Point>& p
   for (std::size_t k = 0; k < tris.size(); ++k) {
     const Tri& t = tris[k];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // no triangle to intersect
+    if (CGAL::collinear(p[t[0]], p[t[1]], p[t[2]])) continue;     // no area: CGAL's predicates refuse it
     boxes.emplace_back(p[t[0]].bbox() + p[t[1]].bbox() + p[t[2]].bbox(), k);
   }
   // Stop at the first intersection: the callback throws a small marker.

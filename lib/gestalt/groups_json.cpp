@@ -118,9 +118,9 @@ GroupType parse_type(const Checker& c, const Json& v, const std::string& at) {
 
 GroupsEntry parse_entry(const Checker& c, const Json& j, const std::string& at, std::size_t index, std::size_t n) {
   GroupsEntry g;
-  g.id = static_cast<std::uint32_t>(c.integer(c.field(j, "id", at), at + ".id", 0, 1LL << 32));
+  g.id = static_cast<std::uint32_t>(c.integer(c.field(j, "id", at), at + ".id", 0, (1LL << 32) - 1));
   if (g.id != index) c.fail(at + ".id: " + std::to_string(g.id) + ", expected its index " + std::to_string(index));
-  g.candidate = static_cast<std::uint32_t>(c.integer(c.field(j, "candidate", at), at + ".candidate", 0, 1LL << 32));
+  g.candidate = static_cast<std::uint32_t>(c.integer(c.field(j, "candidate", at), at + ".candidate", 0, (1LL << 32) - 1));
   g.type = parse_type(c, c.field(j, "type", at), at + ".type");
   g.elements = c.ids(c.field(j, "elements", at), at + ".elements", n);
   if (g.elements.size() < 2)
@@ -329,7 +329,7 @@ GroupsFile parse_groups(std::string_view text, const std::string& where) {
     const Json& j = elements[i];
     const std::string at = "elements[" + std::to_string(i) + "]";
     GroupsElement e;
-    e.id = static_cast<std::uint32_t>(c.integer(c.field(j, "id", at), at + ".id", 0, 1LL << 32));
+    e.id = static_cast<std::uint32_t>(c.integer(c.field(j, "id", at), at + ".id", 0, (1LL << 32) - 1));
     if (e.id != i)
       c.fail(at + ".id: " + std::to_string(e.id) + ", expected " + std::to_string(i) + " (ids are 0..n-1 in order)");
     e.name = c.string(c.field(j, "name", at), at + ".name");

@@ -45,7 +45,7 @@ Favoured favour_candidate(const GroupingEnergy& energy, const LabelingResult& st
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < pb.labels; ++l)
       if (l != candidate && std::isfinite(pb.data[s * pb.labels + l])) best = std::min(best, pb.data[s * pb.labels + l]);
-    if (std::isfinite(best)) own = weight * best;
+    if (std::isfinite(best)) own = std::min(own, weight * best);  // never dearer than it was
   }
   // A picked group pays no label cost (SPEC 3, after Takahashi et al. 2024:
   // a lower label cost for user-picked groups).

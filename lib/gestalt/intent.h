@@ -4,6 +4,8 @@
 //
 //   D(p, g) := w_c * min_{f_c in conflict at p} D(p, f_c),   w_c = 0.2,
 //
+// (or its own cost where that is lower already),
+//
 // where the labels in conflict at p are the other labels p may take (the
 // other candidates holding p and p's singleton), D the weighted data cost
 // of the energy (gestalt/energy.h), and its label cost is 0 (SPEC 3: a

@@ -75,7 +75,7 @@ ab::OperationRequest parse_op(const std::string& text) {
   try {
     std::size_t used = 0;
     const long id = std::stol(text.substr(0, colon), &used);
-    if (used != colon || id < 0) throw std::invalid_argument("group");
+    if (used != colon || id < 0 || id > static_cast<long>(UINT32_MAX)) throw std::invalid_argument("group");
     q.group = static_cast<std::uint32_t>(id);
   } catch (const std::exception&) {
     throw gf::UsageError(where, "'" + text.substr(0, colon) + "' is not a group id");
@@ -165,15 +165,23 @@ Json names_of(const gf::mesh::Model& m, const std::vector<std::uint32_t>& ids) {
 // gestalt-group built it (the file's k, samples and seed).
 void transfer_requests(const gf::mesh::Model& model, const gf::gestalt::GroupsFile& file, std::vector<ab::Group>& list,
                        std::vector<ab::OperationRequest>& requests, const gf::CommonOptions& common) {
-  const Json& p = file.raw["parameters"];
   gf::gestalt::ProximityOptions po;
-  po.k = p.value("k", po.k);
-  po.samples = p.value("proximity_samples", po.samples);
-  gf::Rng rng(file.raw["generator"].value("seed", std::uint64_t{1}));
+  std::uint64_t seed = 1;
+  try {
+    const Json& p = file.raw.at("parameters");
+    po.k = p.value("k", po.k);
+    po.samples = p.value("proximity_samples", po.samples);
+    seed = file.raw.contains("generator") ? file.raw.at("generator").value("seed", std::uint64_t{1}) : 1;
+  } catch (const nlohmann::json::exception& e) {
+    throw gf::InputError("groups file", std::string("parameters or generator malformed: ") + e.what());
+  }
+  gf::Rng rng(seed);
   const auto descriptors = gf::mesh::describe_all(model, rng);
   const auto edges = gf::gestalt::proximity_graph(model, descriptors, po, rng);
   ab::TransferOptions to;
   to.t_s = file.parameters.t_s > 0 ? file.parameters.t_s : to.t_s;
+  to.t_l = file.parameters.t_l > 0 ? file.parameters.t_l : to.t_l;
+  to.t_angle = file.parameters.t_angle > 0 ? file.parameters.t_angle : to.t_angle;
   std::vector<std::uint32_t> exclude;
   for (const auto& q : requests) exclude.insert(exclude.end(), list[q.group].elements.begin(), list[q.group].elements.end());
   const std::size_t asked = requests.size();
@@ -254,7 +262,10 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
     requests.push_back(q);
     return doc;
   }
-  // A candidate: make it win the cut again (eq. 3.9).
+  // A candidate: make it win the cut again (eq. 3.9). The final groups
+  // change, so the runners-up get no models of their own.
+  gallery.clear();
+  for (auto& a : doc["alternatives"]) a["model"] = nullptr;
   if (!requests.empty())
     throw gf::UsageError("--op", "the strokes pick a candidate that is not a final group, which changes the final groups: "
                                  "give --op in a second run");
@@ -336,8 +347,9 @@ int main(int argc, char** argv) {
                        "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
             ->group(m);
         app.add_option("--alternatives", f.alternatives,
-                       "With --strokes: also abstract the N runners-up (Fig. 3.9's gallery) as the strokes would ask, "
-                       "each written as OUT.alt<k>.<ext>; the report ranks at least 5")
+                       "With --strokes: also abstract those of the N runners-up that are final groups (Fig. 3.9's gallery) "
+                       "as the strokes would ask, each alone, written as OUT.alt<k>.<ext> (no --category, printing or "
+                       "transfer); the report ranks at least 5")
             ->check(CLI::Range(0, 1000))->capture_default_str()->group(m);
         app.add_option("--category", f.category,
                        "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
@@ -348,7 +360,8 @@ int main(int argc, char** argv) {
         app.add_option("--print-scale", f.print_scale,
                        "Print at 1:N: parts thinner than the minimum feature (p5 of inward ray lengths) that an operation "
                        "made or that are in no group are thickened (sheets extruded, thin solids stretched up to 3 x, "
-                       "the rest wrapped); the report lists them and every part still too thin")
+                       "the rest wrapped; not with --watertight, which wraps the whole); the report lists them and every "
+                       "part still too thin")
             ->check(CLI::Range(1e-6, 1e9))->group(pr);
         f.min_feature_opt = app.add_option("--min-feature", f.min_feature_mm,
                                            "Smallest feature the printer makes, millimetres on the print (0.8 with --print-scale)")
@@ -380,6 +393,16 @@ int main(int argc, char** argv) {
               throw gf::UsageError("--op", "group " + std::to_string(requests[i].group) + " is named twice");
 
         if (f.transfer && requests.empty()) throw gf::UsageError("--transfer", "give the operation to transfer with --op");
+        if (f.alternatives > 0 && f.strokes.empty()) throw gf::UsageError("--alternatives", "the runners-up are the sketch's: give --strokes");
+        {  // Two outputs on one path would overwrite each other.
+          std::vector<std::string> paths{f.output};
+          if (!f.report.empty()) paths.push_back(f.report);
+          if (!f.preview.empty()) paths.push_back(f.preview);
+          for (int k = 1; k <= f.alternatives; ++k) paths.push_back(alternative_path(f.output, static_cast<std::size_t>(k)));
+          std::sort(paths.begin(), paths.end());
+          const auto dup = std::adjacent_find(paths.begin(), paths.end());
+          if (dup != paths.end()) throw gf::UsageError(*dup, "is named for two outputs");
+        }
         if (f.min_feature_opt->count() && !(f.print_scale > 0))
           throw gf::UsageError("--min-feature", "give the print scale with --print-scale N (1:N)");
         const double min_feature =
@@ -445,6 +468,11 @@ int main(int argc, char** argv) {
           throw gf::InputError(f.groups, e.what());
         }
         for (const auto& n : category_notes) common.info("category " + f.category + ": " + n);
+        // Each element's group as abstracted (a sketch may have cut again): for the preview and printing.
+        std::vector<std::int32_t> group_of(model.elements.size(), -1);
+        for (std::size_t g = 0; g < list.size(); ++g)
+          for (const std::uint32_t e : list[g].elements)
+            if (group_of[e] < 0) group_of[e] = static_cast<std::int32_t>(g);
         const Json features_doc = labelled ? Json{{"before", ab::features(model, rules).to_json()},
                                                   {"after", ab::features(result.model, rules).to_json()}}
                                            : Json(nullptr);
@@ -463,7 +491,7 @@ int main(int argc, char** argv) {
               const ab::FrontOf front = ab::sky_side(result.model);
               for (std::size_t i = 0; i < result.model.elements.size(); ++i) {
                 gf::mesh::Element& e = result.model.elements[i];
-                const bool alone = result.made_by[i] == -1 && e.id < groups.elements.size() && groups.elements[e.id].group < 0;
+                const bool alone = result.made_by[i] == -1 && e.id < group_of.size() && group_of[e.id] < 0;
                 if (result.made_by[i] < 0 && !alone) continue;
                 const std::string how = ab::thicken(e, min_feature, front);
                 if (!how.empty()) thickened.push_back({{"part", e.name}, {"how", how}});
@@ -479,7 +507,13 @@ int main(int argc, char** argv) {
             print["thinner_parts"] = thin;
           }
           if (f.watertight) {
-            const ab::Watertight w = ab::watertight(result.model, min_feature);
+            ab::Watertight w;
+            try {
+              w = ab::watertight(result.model, min_feature);
+            } catch (const gf::InputError& e) {
+              if (!e.where().empty()) throw;
+              throw gf::InputError(f.output, e.what());
+            }
             const ab::PrintCheck c = ab::check_print(w.mesh, min_feature);
             print["watertight"] = {{"alpha", gf::io::round_to(w.alpha, 6)},
                                    {"offset", gf::io::round_to(w.offset, 6)},
@@ -553,11 +587,7 @@ int main(int argc, char** argv) {
               {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
           outputs.add(f.report, dump_report(report));
         }
-        if (!f.preview.empty()) {
-          std::vector<std::int32_t> group_of;
-          for (const auto& e : groups.elements) group_of.push_back(e.group);
-          outputs.add(f.preview, ab::abstraction_preview_png(model, group_of, result));
-        }
+        if (!f.preview.empty()) outputs.add(f.preview, ab::abstraction_preview_png(model, group_of, result));
         outputs.commit();
         const auto t_end = clock::now();
         auto ms = [](auto a, auto b) { return std::to_string(std::chrono::duration<double, std::milli>(b - a).count()) + " ms"; };
