@@ -44,6 +44,7 @@ find_package(embree 3 REQUIRED)
 # CONFIG: CGAL puts a FindOpenMesh module on the module path that misses Debian's layout.
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(Boost REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(tools)

@@ -9,6 +9,6 @@ target_compile_definitions(gestalt_forest PRIVATE
 target_link_libraries(gestalt_forest
   PUBLIC nlohmann_json::nlohmann_json CLI11::CLI11 TBB::tbb
   PRIVATE ${GeographicLib_LIBRARIES} CGAL::CGAL opencv_core opencv_imgproc opencv_imgcodecs opencv_ml opencv_dnn
-          OpenImageIO::OpenImageIO embree OpenMeshCore)
+          OpenImageIO::OpenImageIO embree OpenMeshCore OpenMeshTools meshoptimizer::meshoptimizer)
 target_include_directories(gestalt_forest PRIVATE ${OpenCV_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION share/gestalt-forest/configs)

@@ -14,7 +14,7 @@ file(GLOB_RECURSE GF_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli
 if(GF_CLI_TESTS)
 add_executable(cli_tests ${GF_CLI_TESTS})
 target_link_libraries(cli_tests PRIVATE gestalt_forest GTest::gtest_main)
-add_dependencies(cli_tests ppm-place coverage-infer grow-trees gestalt-group abstract)
+add_dependencies(cli_tests ppm-place coverage-infer grow-trees gestalt-group abstract lod-chain)
 target_compile_definitions(cli_tests PRIVATE
   GF_BIN_DIR="$<TARGET_FILE_DIR:ppm-place>"
   GF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Level-of-detail chains (thesis 3.7.2); see chain.h.
+#include "lod/chain.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "abstraction/geometry.h"
+#include "abstraction/members.h"
+
+namespace gf::lod {
+
+namespace {
+
+double model_area(const mesh::Model& m) {
+  double a = 0;
+  for (const auto& e : m.elements) a += abstraction::surface_area({e.positions, e.triangles});
+  return a;
+}
+
+// Costs to the eye: tau-bar x the group's share of the surface area.
+void set_costs(const mesh::Model& m, std::vector<abstraction::Group>& groups) {
+  const double total = std::max(model_area(m), 1e-12);
+  for (auto& g : groups) {
+    double a = 0;
+    for (const std::uint32_t id : g.elements) a += abstraction::surface_area({m.elements.at(id).positions, m.elements.at(id).triangles});
+    g.cost = g.dominance * a / total;
+  }
+}
+
+mesh::Model renumbered(mesh::Model m) {
+  for (std::uint32_t i = 0; i < m.elements.size(); ++i) m.elements[i].id = i;
+  return m;
+}
+
+}  // namespace
+
+std::size_t triangle_count(const mesh::Model& model) {
+  std::size_t t = 0;
+  for (const auto& e : model.elements) t += e.triangle_count();
+  return t;
+}
+
+std::vector<abstraction::Group> groups_of(const gestalt::Grouping& grouping) {
+  std::vector<abstraction::Group> out;
+  for (std::size_t i = 0; i < grouping.groups.size(); ++i) {
+    const auto& fg = grouping.groups[i];
+    const gestalt::CandidateGroup cg = gestalt::restrict_group(grouping.candidates.at(fg.candidate), fg.elements);
+    abstraction::Group g;
+    g.id = static_cast<std::uint32_t>(i);
+    g.type = gestalt::group_type_name(cg.type);
+    g.elements = cg.elements;
+    g.spacing = cg.spacing;
+    g.dominance = i < grouping.group_dominance.size() ? grouping.group_dominance[i] : 0.0;
+    if (cg.type == gestalt::GroupType::regularity) {
+      g.lattice.order = cg.order;
+      g.lattice.cells = cg.cells;
+      g.lattice.step_u = cg.step_u;
+      g.lattice.step_v = cg.step_v;
+      g.lattice.rows = cg.rows;
+      g.lattice.columns = cg.columns;
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Group>& first_groups, bool first_grouped,
+                  const ChainOptions& o, Progress& progress) {
+  Chain chain;
+  Level zero;
+  zero.model = renumbered(level0);
+  zero.extras.assign(zero.model.elements.size(), nullptr);
+  chain.levels.push_back(std::move(zero));
+  const int bound = o.levels > 0 ? o.levels : o.max_levels;
+  for (int k = 0;; ++k) {
+    const mesh::Model& current = chain.levels.back().model;
+    const std::size_t n = current.elements.size();
+    if (o.target_elements > 0 && n <= o.target_elements) return chain.stop = "target_elements", chain;
+    if (o.target_triangles > 0 && triangle_count(current) <= o.target_triangles) return chain.stop = "target_triangles", chain;
+    if (k >= bound) return chain.stop = o.levels > 0 ? "levels" : "max_levels", chain;
+    if (n < 2) return chain.stop = "no_progress", chain;
+
+    std::vector<abstraction::Group> groups;
+    if (k == 0 && first_grouped) {
+      groups = first_groups;
+    } else {
+      const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
+      groups = groups_of(grouping);
+    }
+    set_costs(current, groups);
+    abstraction::AbstractOptions ao;
+    ao.strength = o.strength;
+    ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
+    ao.keep_triangles = true;
+    abstraction::AbstractResult r = abstraction::abstract_model(current, groups, ao);
+    if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;
+    Level next;
+    next.groups = groups.size();
+    next.model = renumbered(std::move(r.model));
+    next.operations = std::move(r.operations);
+    next.extras = std::move(r.extras);
+    for (auto& x : next.extras)
+      if (x.is_object()) x["level"] = k + 1;
+    chain.levels.push_back(std::move(next));
+  }
+}
+
+}  // namespace gf::lod

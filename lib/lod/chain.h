@@ -1,0 +1,64 @@
+// Level-of-detail chains (thesis 3.7.2, SPEC 5): abstract's automatic
+// operators applied level after level.
+//
+// Level k+1 is made from level k, never from the original, so parts
+// abstracted once stay abstracted and switching levels pops less. Each step
+// groups level k again (gestalt::group_model; the parts a step made are
+// elements like any other), orders the final groups by their cost to the
+// eye, tau-bar x the group's share of the model's surface area (hidden and
+// small ones first; the projected area is approximated by the surface
+// area), and applies abstract's automatic rules to them one by one until
+// the level has at most (1 - step) x n_k elements. An operation that would
+// add triangles is left out (abstract.h keep_triangles), so triangles never
+// rise. The chain ends at the first of: `levels` levels after level 0, at
+// most `target_elements` elements, at most `target_triangles` triangles, or
+// a step that removes no element; `stop` says which.
+//
+// Level 0 can come grouped (a groups file of gestalt-group for it);
+// otherwise it is grouped here too. Element ids of every level are 0..n-1
+// in order, as a reader of its file sees them. Deterministic.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "abstraction/abstract.h"
+#include "core/progress.h"
+#include "gestalt/grouping.h"
+#include "mesh/model.h"
+
+namespace gf::lod {
+
+struct ChainOptions {
+  double step = 0.2;               // share of the elements each step removes, in (0, 0.9]
+  int levels = 0;                  // levels after level 0 (0 = until a target or a stall)
+  std::size_t target_elements = 0, target_triangles = 0;  // 0 = none
+  gestalt::GroupingOptions grouping;  // for every level's grouping
+  double strength = 0.5;           // abstract's strength (summary counts)
+  int max_levels = 32;             // a bound when no target is given
+};
+
+struct Level {
+  mesh::Model model;
+  std::vector<abstraction::OperationRecord> operations;  // that made it from the level before (empty for 0)
+  std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
+  std::size_t groups = 0;                                // final groups found on the level before
+};
+
+struct Chain {
+  std::vector<Level> levels;
+  std::string stop;  // "levels", "target_elements", "target_triangles", "no_progress", "max_levels"
+};
+
+std::size_t triangle_count(const mesh::Model& model);
+
+// `first_groups`: level 0's groups as abstraction groups (from its groups
+// file), or empty to group level 0 here.
+Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Group>& first_groups, bool first_grouped,
+                  const ChainOptions& options, Progress& progress);
+
+// The abstraction groups of a grouping (final groups, lattices and dominance).
+std::vector<abstraction::Group> groups_of(const gestalt::Grouping& grouping);
+
+}  // namespace gf::lod

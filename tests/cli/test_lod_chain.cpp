@@ -1,0 +1,124 @@
+// lod-chain end to end: level sets of the bundled Ingolstadt building and of
+// the shared real models (skipped without them), byte stability, bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "cli_util.h"
+
+namespace {
+
+using cli::Json;
+namespace fs = std::filesystem;
+
+const std::string kBundled = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+
+// The properties every chain must have (issue: levels, steps, triangles, silhouettes, distances).
+// strict: the issue's level count and step size too. looks: the silhouette
+// and distance bounds (off only where a known gap is written down below).
+void check_chain(const std::string& name, const std::string& model, std::vector<std::string> extra, bool strict,
+                 bool looks = true) {
+  SCOPED_TRACE(name);
+  cli::TempDir tmp;
+  std::vector<std::string> args{"-i", model, "-o", tmp.file("set"), "--levels", "4", "--views", "16", "--samples", "20000"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = cli::run_tool("lod-chain", args, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json m = cli::read_json(tmp.file("set.lod.json"));
+  const Json& levels = m["levels"];
+  ASSERT_GE(levels.size(), 2u);
+  for (std::size_t k = 0; k < levels.size(); ++k) EXPECT_TRUE(fs::exists(tmp.file(levels[k]["file"].get<std::string>()))) << k;
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    EXPECT_LE(levels[k]["triangles"].get<int>(), levels[k - 1]["triangles"].get<int>()) << "level " << k;
+    EXPECT_LT(levels[k]["elements"].get<int>(), levels[k - 1]["elements"].get<int>()) << "level " << k;
+  }
+  if (strict) {
+    EXPECT_GE(levels.size(), 5u) << m.dump(1);  // level 0 and four more
+    for (std::size_t k = 1; k + 1 < levels.size(); ++k)
+      EXPECT_LE(levels[k]["elements"].get<double>(), 0.85 * levels[k - 1]["elements"].get<double>()) << "level " << k;
+  }
+  const Json& one = levels[1]["metrics"];
+  const Json& last = levels.back()["metrics"];
+  if (looks) {
+    EXPECT_GE(one["silhouette"]["mean"].get<double>(), 0.97) << one.dump();
+    EXPECT_LE(one["hausdorff_pct"].get<double>(), 2.0) << one.dump();
+    EXPECT_GE(last["silhouette"]["mean"].get<double>(), 0.85) << last.dump();
+    EXPECT_GE(last["silhouette"]["p5"].get<double>(), 0.75) << last.dump();
+  }
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    EXPECT_TRUE(levels[k].contains("baseline")) << k;
+    EXPECT_NEAR(levels[k]["geometric_error"].get<double>(), levels[k]["metrics"]["hausdorff_m"].get<double>(), 1e-9);
+  }
+  std::printf("%s:", name.c_str());
+  for (const auto& l : levels)
+    std::printf(" %d/%d (sil %.3f, H %.2f %%)", l["elements"].get<int>(), l["triangles"].get<int>(),
+                l["metrics"]["silhouette"]["mean"].get<double>(), l["metrics"]["hausdorff_pct"].get<double>());
+  std::printf("\n");
+}
+
+}  // namespace
+
+TEST(LodChain, BundledIngolstadtGivesFourLevelsThatKeepTheirLook) { check_chain("4018257", kBundled, {}, true); }
+
+TEST(LodChain, SharedModels) {
+  // Known gap: the Rotterdam block's 15 row houses are one similarity group,
+  // the smallest operation the chain has, so level 1 embraces all of them at
+  // once (16 -> 2 elements, silhouette 0.93); splitting such a group is not
+  // done yet. Its levels are still checked for counts and triangles.
+  const std::vector<std::tuple<std::string, std::string, std::vector<std::string>, bool>> cases = {
+      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, true},
+      {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, true},
+      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, true},
+      {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, false},
+  };
+  int ran = 0;
+  for (const auto& [name, rel, extra, looks] : cases) {
+    const std::string p = cli::shared_data(rel);
+    if (!fs::exists(p)) continue;
+    ++ran;
+    check_chain(name, p, extra, false, looks);
+  }
+  if (ran == 0) GTEST_SKIP() << "no shared data";
+}
+
+TEST(LodChain, ByteStableAcrossRunsAndThreads) {
+  cli::TempDir tmp;
+  for (const char* t : {"1", "2"}) {
+    const auto r = cli::run_tool("lod-chain", {"-i", kBundled, "-o", tmp.file(std::string("s") + t), "--levels", "2", "--views",
+                                               "8", "--samples", "5000", "--threads", t, "--format", "obj"}, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  for (const char* level : {"-lod0.obj", "-lod1.obj", "-lod2.obj"})
+    EXPECT_EQ(cli::read_text(tmp.file(std::string("s1") + level)), cli::read_text(tmp.file(std::string("s2") + level))) << level;
+  std::string a = cli::without_generator_line(cli::read_text(tmp.file("s1.lod.json")));
+  std::string b = cli::without_generator_line(cli::read_text(tmp.file("s2.lod.json")));
+  for (std::string* s : {&a, &b})  // the level files are named after their prefix
+    for (std::size_t at; (at = s->find("\"s1-lod")) != std::string::npos || (at = s->find("\"s2-lod")) != std::string::npos;)
+      s->replace(at, 3, "\"sX");
+  EXPECT_EQ(a, b);
+}
+
+TEST(LodChain, BadInputWritesNothing) {
+  cli::TempDir tmp;
+  auto run = [&](std::vector<std::string> args) { return cli::run_tool("lod-chain", args, tmp); };
+  EXPECT_EQ(run({"-i", kBundled, "-o", tmp.file("x"), "--step", "0"}).code, 2);
+  EXPECT_EQ(run({"-i", kBundled, "-o", tmp.file("x"), "--step", "0.95"}).code, 2);
+  EXPECT_EQ(run({"-i", kBundled, "-o", tmp.file("x"), "--target-elements", "116"}).code, 2);
+  EXPECT_EQ(run({"-i", kBundled, "-o", tmp.file("x"), "--baseline", "gltfpack"}).code, 2);
+  EXPECT_EQ(run({"-i", kBundled, "-o", tmp.file("x"), "--format", "stl"}).code, 2);
+  std::ostringstream one;
+  int base = 1;
+  cli::obj_box(one, base, "only", 0, 0, 0, 1, 1, 1);
+  cli::write_text(tmp.file("one.obj"), one.str());
+  const auto r = run({"-i", tmp.file("one.obj"), "-o", tmp.file("x")});
+  EXPECT_EQ(r.code, 1) << r.err;
+  // Groups of another model.
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  ASSERT_EQ(cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--views", "8", "--rays", "16"}, tmp).code, 0);
+  EXPECT_EQ(run({"-i", kBundled, "-g", tmp.file("g.json"), "-o", tmp.file("x")}).code, 1);
+  for (const auto& e : tmp.entries()) EXPECT_EQ(e.rfind("x", 0), std::string::npos) << e;
+}

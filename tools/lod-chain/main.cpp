@@ -1,0 +1,227 @@
+// lod-chain: level-of-detail sets that keep what a person sees (thesis
+// 3.7.2): abstract's automatic operators applied level after level
+// (lib/lod/chain.h), every level measured against level 0 the way a viewer
+// sees it (lib/lod/metrics.h) beside plain decimation to the same triangle
+// count (lib/lod/baseline.h). Writes PREFIX-lod0..N and PREFIX.lod.json as
+// one set, nothing on failure.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "core/error.h"
+#include "core/output.h"
+#include "core/tool.h"
+#include "gestalt/groups_json.h"
+#include "gestalt/intent.h"
+#include "io/geojson.h"
+#include "lod/baseline.h"
+#include "lod/chain.h"
+#include "lod/metrics.h"
+#include "mesh/labels.h"
+#include "mesh/read.h"
+#include "mesh/write.h"
+
+namespace {
+
+using Json = nlohmann::json;
+namespace ab = gf::abstraction;
+
+struct Flags {
+  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "z";
+  double step = 0.2, strength = 0.5;
+  int levels = 0, views = 32, resolution = 256, threads = 0;
+  std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
+  bool no_metrics = false;
+};
+
+double r6(double v) { return gf::io::round_to(v, 6); }
+
+ab::Group to_group(const gf::gestalt::GroupsEntry& g) {
+  ab::Group out;
+  out.id = g.id;
+  out.type = gf::gestalt::group_type_name(g.type);
+  out.elements = g.elements;
+  out.spacing = g.spacing;
+  out.dominance = g.dominance;
+  if (g.has_lattice) {
+    out.lattice.order = g.order;
+    out.lattice.cells = g.cells;
+    out.lattice.step_u = g.step_u;
+    out.lattice.step_v = g.step_v;
+    out.lattice.rows = g.rows;
+    out.lattice.columns = g.columns;
+  }
+  return out;
+}
+
+Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal, const gf::lod::ViewSet& views,
+                  const std::vector<std::vector<std::uint8_t>>& masks0, std::size_t samples) {
+  const gf::lod::Distances d = gf::lod::surface_distances(level0, level, samples);
+  const gf::lod::SilhouetteStats s = gf::lod::silhouette_iou(masks0, gf::lod::silhouettes(level, views));
+  return {{"hausdorff_pct", r6(100.0 * d.hausdorff / diagonal)},
+          {"mean_pct", r6(100.0 * d.mean / diagonal)},
+          {"hausdorff_m", r6(d.hausdorff)},
+          {"silhouette", {{"mean", r6(s.mean)}, {"p5", r6(s.p5)}, {"min", r6(s.min)}}}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags f;
+  return gf::run_tool(
+      "lod-chain",
+      "Level-of-detail sets that keep what a person sees (thesis 3.7.2): gestalt-group's groups abstracted\n"
+      "by abstract's automatic rules level after level, each level made from the one before, every level\n"
+      "measured against level 0 beside plain decimation (meshoptimizer) at the same triangle count.",
+      argc, argv,
+      [&](CLI::App& app, gf::CommonOptions&) {
+        const std::string io = "Input and output";
+        app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")->group(io);
+        app.add_option("-g,--groups", f.groups, "Level 0's groups (gestalt-group -o); without it level 0 is grouped here")
+            ->group(io);
+        app.add_option("-o,--output", f.output, "Prefix: writes PREFIX-lod0.., PREFIX.lod.json")->group(io);
+        app.add_option("--format", f.format, "Level files")->check(CLI::IsMember({"glb", "obj"}))->capture_default_str()->group(io);
+        app.add_option("--elements", f.elements, "Without -g: what an element is (as gestalt-group)")
+            ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
+        app.add_option("--up", f.up, "Without -g: up axis of the file (glTF is always y up)")
+            ->check(CLI::IsMember({"y", "z"}))->capture_default_str()->group(io);
+        app.add_option("--labels", f.labels, "CSV with a class label per element (columns group and label, or ifc_class)")->group(io);
+        const std::string c = "Chain";
+        app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
+        app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
+            ->check(CLI::Range(0, 64))->capture_default_str()->group(c);
+        app.add_option("--target-elements", f.target_elements, "Stop at this many elements or fewer")->group(c);
+        app.add_option("--target-triangles", f.target_triangles, "Stop at this many triangles or fewer")->group(c);
+        app.add_option("--strength", f.strength, "abstract's strength (how many exemplars summaries keep)")
+            ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(c);
+        const std::string m = "Metrics";
+        app.add_flag("--no-metrics", f.no_metrics, "Skip the metrics and the baseline")->group(m);
+        app.add_option("--baseline", f.baseline, "Decimation to compare with at each level's triangle count")
+            ->check(CLI::IsMember({"meshopt", "openmesh", "none"}))->capture_default_str()->group(m);
+        app.add_option("--views", f.views, "Orthographic views (plus one along each large wall)")
+            ->check(CLI::Range(1, 1024))->capture_default_str()->group(m);
+        app.add_option("--resolution", f.resolution, "Pixels a side of each view")->check(CLI::Range(16, 4096))->capture_default_str()->group(m);
+        app.add_option("--samples", f.samples, "Surface samples per model for the distances")->capture_default_str()->group(m);
+        app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
+            ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
+      },
+      [&](gf::CommonOptions& common) {
+        std::unique_ptr<tbb::global_control> threads;
+        if (f.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
+        if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o PREFIX");
+        if (!(f.step > 0 && f.step <= 0.9)) throw gf::UsageError("--step", "must lie in (0, 0.9]");
+        if (f.output == "-") throw gf::UsageError("-o", "a level set cannot go to standard output: give a prefix");
+
+        // Level 0 as the groups file says it was read, or as the flags say.
+        gf::gestalt::GroupsFile file;
+        std::vector<ab::Group> first;
+        std::string elements = f.elements, up = f.up;
+        if (!f.groups.empty()) {
+          file = gf::gestalt::read_groups(f.groups);
+          elements = file.parameters.elements, up = file.parameters.up;
+        }
+        gf::mesh::Model model = gf::mesh::read_model(f.input, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
+                                                     gf::mesh::parse_up(up));
+        if (model.elements.size() < 2)
+          throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
+                                            " element: nothing to abstract (try --elements components)");
+        if (!f.groups.empty()) {
+          gf::gestalt::check_groups_match_model(file, model, f.groups);
+          for (const auto& g : file.groups) first.push_back(to_group(g));
+        }
+        if (!f.labels.empty()) gf::mesh::apply_labels_csv(model, f.labels);
+        const std::size_t n0 = model.elements.size(), t0 = gf::lod::triangle_count(model);
+        if (f.target_elements > 0 && f.target_elements >= n0)
+          throw gf::UsageError("--target-elements", std::to_string(f.target_elements) + " is not below level 0's " + std::to_string(n0) + " elements");
+        if (f.target_triangles > 0 && f.target_triangles >= t0)
+          throw gf::UsageError("--target-triangles", std::to_string(f.target_triangles) + " is not below level 0's " + std::to_string(t0) + " triangles");
+
+        gf::lod::ChainOptions o;
+        o.step = f.step;
+        o.levels = f.levels;
+        o.target_elements = f.target_elements;
+        o.target_triangles = f.target_triangles;
+        o.strength = f.strength;
+        o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
+        o.grouping.seed = f.groups.empty() ? common.seed : o.grouping.seed;
+        gf::Progress progress(common.progress_mode());
+        const gf::lod::Chain chain = gf::lod::build_chain(model, first, !f.groups.empty(), o, progress);
+
+        // Metrics against level 0, ours and the baseline's at the same triangle count.
+        const gf::mesh::Model& level0 = chain.levels.front().model;
+        gf::mesh::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+        for (const auto& e : level0.elements)
+          for (const auto& p : e.positions)
+            for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+        const double diagonal = std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                                         (hi[2] - lo[2]) * (hi[2] - lo[2])));
+        gf::lod::ViewSet views;
+        std::vector<std::vector<std::uint8_t>> masks0;
+        if (!f.no_metrics) {
+          views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
+          masks0 = gf::lod::silhouettes(level0, views);
+        }
+
+        gf::OutputSet outputs;
+        const std::string generator = "gestalt-forest lod-chain " + std::string(gf::version_string());
+        Json levels = Json::array();
+        for (std::size_t k = 0; k < chain.levels.size(); ++k) {
+          const gf::lod::Level& L = chain.levels[k];
+          const std::string file_name = f.output + "-lod" + std::to_string(k) + "." + f.format;
+          const std::string bytes = f.format == "glb" ? gf::mesh::write_glb(L.model, generator, L.extras)
+                                                      : gf::mesh::write_obj(L.model, {model.up, "", ""});
+          outputs.add(file_name, bytes);
+          std::size_t vertices = 0;
+          for (const auto& e : L.model.elements) vertices += e.positions.size();
+          std::map<std::string, int> ops;
+          for (const auto& op : L.operations)
+            if (op.op != "none") ++ops[op.op];
+          const std::size_t tris = gf::lod::triangle_count(L.model);
+          Json level = {{"level", k},
+                        {"file", file_name.substr(file_name.find_last_of('/') + 1)},
+                        {"elements", L.model.elements.size()},
+                        {"triangles", tris},
+                        {"vertices", vertices},
+                        {"bytes", bytes.size()},
+                        {"operations", ops},
+                        {"groups", L.groups}};
+          if (!f.no_metrics) {
+            const Json ours = metrics_json(L.model, level0, diagonal, views, masks0, f.samples);
+            level["metrics"] = ours;
+            level["geometric_error"] = ours["hausdorff_m"];
+            if (f.baseline != "none" && k > 0) {
+              const gf::lod::BaselineResult b =
+                  gf::lod::decimate(level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
+              level["baseline"] = {{"method", b.method}, {"triangles", b.triangles},
+                                   {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples)}};
+            }
+          }
+          common.info("level " + std::to_string(k) + ": " + std::to_string(L.model.elements.size()) + " elements, " +
+                      std::to_string(tris) + " triangles");
+          levels.push_back(level);
+        }
+        const Json manifest = {
+            {"levels", levels},
+            {"stop", chain.stop},
+            {"diagonal_m", r6(diagonal)},
+            {"parameters",
+             {{"step", f.step}, {"levels", f.levels}, {"target_elements", f.target_elements}, {"target_triangles", f.target_triangles},
+              {"strength", f.strength}, {"baseline", f.no_metrics ? "none" : f.baseline}, {"views", f.views},
+              {"resolution", f.resolution}, {"samples", f.samples}, {"metrics", !f.no_metrics}, {"groups", f.groups}}},
+            {"generator", {{"tool", "lod-chain"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
+        // Indented, sorted keys, the generator (the command line) alone on one line.
+        Json body = manifest;
+        body.erase("generator");
+        const std::string text = "{\n \"generator\": " + manifest["generator"].dump() + "," + body.dump(1).substr(1) + "\n";
+        outputs.add(f.output + ".lod.json", text);
+        outputs.commit();
+        common.info(std::to_string(chain.levels.size()) + " levels, stopped by " + chain.stop);
+      },
+      /*presets=*/false);
+}
