@@ -5,6 +5,7 @@
 // count (lib/lod/baseline.h). Writes PREFIX-lod0..N and PREFIX.lod.json as
 // one set, nothing on failure.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -72,8 +73,41 @@ Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, d
 
 }  // namespace
 
+// lod-chain summary: one line per model and level from the manifests (for make table).
+void print_summary(const std::vector<std::string>& manifests) {
+  std::printf("%-28s %5s %8s %9s %8s %8s %8s  %-24s %9s %8s %8s\n", "model", "level", "elements", "triangles", "sil.mean",
+              "sil.p5", "haus.%", "baseline", "triangles", "sil.mean", "haus.%");
+  for (const std::string& path : manifests) {
+    const Json m = gf::io::read_json_file(path);
+    std::string name = path.substr(path.find_last_of('/') + 1);
+    if (name.size() > 9 && name.substr(name.size() - 9) == ".lod.json") name.resize(name.size() - 9);
+    if (name == "lod.json") {  // out/<model>/lod.json (examples/03-lod-sets): the folder names the model
+      const std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
+      name = dir.substr(dir.find_last_of('/') + 1);
+    }
+    if (!m.contains("levels") || !m.at("levels").is_array()) throw gf::InputError(path, "not a lod-chain manifest (no levels)");
+    for (const auto& l : m.at("levels")) {
+      const Json& x = l.contains("metrics") ? l.at("metrics") : Json::object();
+      const Json& b = l.contains("baseline") ? l.at("baseline") : Json::object();
+      auto num = [](const Json& j, const char* a, const char* c = nullptr) {
+        const Json* v = j.contains(a) ? &j.at(a) : nullptr;
+        if (v && c) v = v->contains(c) ? &v->at(c) : nullptr;
+        return v && v->is_number() ? v->get<double>() : NAN;
+      };
+      std::printf("%-28s %5d %8d %9d %8.3f %8.3f %8.3f  %-24s %9s %8.3f %8.3f\n", name.c_str(), l.value("level", 0),
+                  l.value("elements", 0), l.value("triangles", 0), num(x, "silhouette", "mean"), num(x, "silhouette", "p5"),
+                  num(x, "hausdorff_pct"), b.value("method", std::string("-")).c_str(),
+                  b.contains("triangles") ? std::to_string(b.at("triangles").get<long long>()).c_str() : "-",
+                  num(b.contains("metrics") ? b.at("metrics") : Json::object(), "silhouette", "mean"),
+                  num(b.contains("metrics") ? b.at("metrics") : Json::object(), "hausdorff_pct"));
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   Flags f;
+  std::vector<std::string> manifests;
+  CLI::App* summary = nullptr;
   return gf::run_tool(
       "lod-chain",
       "Level-of-detail sets that keep what a person sees (thesis 3.7.2): gestalt-group's groups abstracted\n"
@@ -81,6 +115,8 @@ int main(int argc, char** argv) {
       "measured against level 0 beside plain decimation (meshoptimizer) at the same triangle count.",
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
+        summary = app.add_subcommand("summary", "Print one line per model and level of lod-chain manifests (PREFIX.lod.json)");
+        summary->add_option("manifests", manifests, "Manifests to tabulate")->required();
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")->group(io);
         app.add_option("-g,--groups", f.groups, "Level 0's groups (gestalt-group -o); without it level 0 is grouped here")
@@ -112,6 +148,7 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
       },
       [&](gf::CommonOptions& common) {
+        if (summary->parsed()) return print_summary(manifests);
         std::unique_ptr<tbb::global_control> threads;
         if (f.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o PREFIX");

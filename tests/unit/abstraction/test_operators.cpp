@@ -576,3 +576,57 @@ TEST(AbstractionPrinting, ThinPartsAreThickened) {
 }
 
 }  // namespace
+
+#include "abstraction/sketch.h"
+
+namespace {
+
+ab::Stroke timed(std::vector<ab::Pixel2> points, double t0) {
+  ab::Stroke s;
+  s.points = std::move(points);
+  for (std::size_t i = 0; i < s.points.size(); ++i) s.t.push_back(t0 + 0.01 * i);
+  return s;
+}
+
+TEST(AbstractionSketch, StrokeKindsAndSets) {
+  const double diagonal = 1000;
+  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 0}, {100, 100}, {0, 100}, {0, 5}}, 0), diagonal), ab::StrokeKind::closed);
+  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 10}, {0, 20}, {100, 30}, {0, 40}, {100, 50}}, 0), diagonal), ab::StrokeKind::zigzag);
+  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {50, 5}, {100, 0}}, 0), diagonal), ab::StrokeKind::line);
+  // Three strokes: the second starts 0.5 s after the first ends, 10 px from it (3 % of 1000 = 30 px): one set;
+  // the third starts 5 s later: a set of its own.
+  ab::Sketch s;
+  s.camera.width = 800, s.camera.height = 600;  // diagonal 1000
+  s.strokes = {timed({{100, 100}, {200, 100}}, 0), timed({{205, 108}, {300, 100}}, 0.51), timed({{100, 400}, {200, 400}}, 5.5)};
+  const auto sets = ab::stroke_sets(s);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].strokes, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(sets[1].strokes, (std::vector<std::size_t>{2}));
+  EXPECT_EQ(sets[0].kind, ab::StrokeKind::line);
+}
+
+TEST(AbstractionSketch, PrecisionRecallAndF1OfALoopOverHalfAGroup) {
+  // Two 4 x 1 x 4 m boxes side by side seen straight on by an orthographic
+  // camera of 10 m over 100 px: each covers a 40 x 40 px square.
+  const Model m = model_of({gestalt_test::box({-4, 0, -2}, {4, 1, 4}), gestalt_test::box({0, 0, -2}, {4, 1, 4})});
+  ab::Group g;
+  g.type = "proximity";
+  g.elements = {0, 1};
+  ab::Sketch s;
+  s.camera.position = {0, -20, 0}, s.camera.target = {0, 0, 0}, s.camera.up = {0, 0, 1};
+  s.camera.ortho_height = 10, s.camera.fov_deg = 0, s.camera.width = 100, s.camera.height = 100;
+  // A loop around the left box's square exactly: B is 80 x 40 px, A 40 x 40 px.
+  s.strokes = {timed({{10, 30}, {50, 30}, {50, 70}, {10, 70}, {10, 30}}, 0)};
+  const ab::SketchIntent intent = ab::interpret_sketch(m, {g}, s);
+  ASSERT_EQ(intent.ranking.size(), 1u);
+  const auto& r = intent.ranking[0];
+  // By hand: the stroke is drawn 1 % of the diagonal wide (0.71 px each side), so A is
+  // about 41.4^2 = 1714 px of which the 1600 of the left square lie in B (3200 px):
+  // P = 1600 / 3200 = 0.5, R = 1600 / 1714 = 0.933, F1 = 2PR / (P + R) = 0.651.
+  EXPECT_NEAR(r.precision, 0.5, 0.03);
+  EXPECT_NEAR(r.recall, 0.933, 0.03);
+  EXPECT_NEAR(r.f1, 0.651, 0.03);
+  EXPECT_EQ(intent.request.op, ab::Operator::embrace);
+}
+
+}  // namespace
