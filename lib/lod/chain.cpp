@@ -100,8 +100,12 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     next.model = renumbered(std::move(r.model));
     next.operations = std::move(r.operations);
     next.extras = std::move(r.extras);
+    // Per part: what made it, not every source's name (the level file would outgrow the one before).
     for (auto& x : next.extras)
-      if (x.is_object()) x["level"] = k + 1;
+      if (x.is_object()) {
+        x["level"] = k + 1;
+        if (x.contains("sources")) x["source_count"] = x["sources"].size(), x.erase("sources");
+      }
     chain.levels.push_back(std::move(next));
   }
 }

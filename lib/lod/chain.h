@@ -43,6 +43,7 @@ struct Level {
   mesh::Model model;
   std::vector<abstraction::OperationRecord> operations;  // that made it from the level before (empty for 0)
   std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
+                                                         // ({group, operation, label, level, source_count})
   std::size_t groups = 0;                                // final groups found on the level before
 };
 
