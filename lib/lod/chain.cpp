@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "abstraction/geometry.h"
+#include "abstraction/gestalt_groups.h"
 #include "abstraction/members.h"
 
 namespace gf::lod {
@@ -41,29 +42,6 @@ std::size_t triangle_count(const mesh::Model& model) {
   return t;
 }
 
-std::vector<abstraction::Group> groups_of(const gestalt::Grouping& grouping) {
-  std::vector<abstraction::Group> out;
-  for (std::size_t i = 0; i < grouping.groups.size(); ++i) {
-    const auto& fg = grouping.groups[i];
-    const gestalt::CandidateGroup cg = gestalt::restrict_group(grouping.candidates.at(fg.candidate), fg.elements);
-    abstraction::Group g;
-    g.id = static_cast<std::uint32_t>(i);
-    g.type = gestalt::group_type_name(cg.type);
-    g.elements = cg.elements;
-    g.spacing = cg.spacing;
-    g.dominance = i < grouping.group_dominance.size() ? grouping.group_dominance[i] : 0.0;
-    if (cg.type == gestalt::GroupType::regularity) {
-      g.lattice.order = cg.order;
-      g.lattice.cells = cg.cells;
-      g.lattice.step_u = cg.step_u;
-      g.lattice.step_v = cg.step_v;
-      g.lattice.rows = cg.rows;
-      g.lattice.columns = cg.columns;
-    }
-    out.push_back(std::move(g));
-  }
-  return out;
-}
 
 Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Group>& first_groups, bool first_grouped,
                   const ChainOptions& o, Progress& progress) {
@@ -86,7 +64,7 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       groups = first_groups;
     } else {
       const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
-      groups = groups_of(grouping);
+      groups = abstraction::groups_of(grouping);
     }
     set_costs(current, groups);
     abstraction::AbstractOptions ao;

@@ -59,7 +59,4 @@ std::size_t triangle_count(const mesh::Model& model);
 Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Group>& first_groups, bool first_grouped,
                   const ChainOptions& options, Progress& progress);
 
-// The abstraction groups of a grouping (final groups, lattices and dominance).
-std::vector<abstraction::Group> groups_of(const gestalt::Grouping& grouping);
-
 }  // namespace gf::lod

@@ -30,6 +30,7 @@
 
 #include "abstraction/abstract.h"
 #include "abstraction/embrace.h"
+#include "abstraction/gestalt_groups.h"
 #include "abstraction/members.h"
 #include "abstraction/outside.h"
 #include "abstraction/relief.h"
@@ -161,56 +162,12 @@ void print_timing(const std::string& model, const std::string& what, bool per_gr
               percentile(t.ms, 50), percentile(t.ms, 95), note.c_str());
 }
 
-// A final group as abstract reads it from a groups file (tools/abstract's
-// to_group): the candidate cut down to the members that kept it.
-ab::Group abstraction_group(const gestalt::CandidateGroup& candidate, const gestalt::FinalGroup& f, std::uint32_t id,
-                            double dominance) {
-  const gestalt::CandidateGroup c = gestalt::restrict_group(candidate, f.elements);
-  ab::Group g;
-  g.id = id;
-  g.type = gestalt::group_type_name(c.type);
-  g.elements = c.elements;
-  g.spacing = c.spacing;
-  g.dominance = dominance;
-  if (c.type == gestalt::GroupType::regularity) {
-    g.lattice.order = c.order;
-    g.lattice.cells = c.cells;
-    g.lattice.step_u = c.step_u;
-    g.lattice.step_v = c.step_v;
-    g.lattice.rows = c.rows;
-    g.lattice.columns = c.columns;
-  }
-  return g;
-}
-
-// The final groups of a labeling of the grouping's energy. A group that is
-// the same as one of the grouping's keeps its measured dominance; any other
-// takes its candidate's, as measuring visibility again is not part of a cut.
-std::vector<ab::Group> final_abstraction_groups(const gestalt::Grouping& grouping,
-                                                const std::vector<gestalt::FinalGroup>& finals) {
-  std::vector<ab::Group> out;
-  for (std::size_t k = 0; k < finals.size(); ++k) {
-    const gestalt::FinalGroup& f = finals[k];
-    double dominance = grouping.candidate_dominance.empty() ? 0.0 : grouping.candidate_dominance[f.candidate];
-    for (std::size_t j = 0; j < grouping.groups.size(); ++j)
-      if (grouping.groups[j].candidate == f.candidate && grouping.groups[j].elements == f.elements &&
-          j < grouping.group_dominance.size())
-        dominance = grouping.group_dominance[j];
-    out.push_back(abstraction_group(grouping.candidates[f.candidate], f, static_cast<std::uint32_t>(k), dominance));
-  }
-  return out;
-}
-
 void bench_model(const std::string& name, const mesh::Model& model) {
   Progress quiet;
   auto t0 = Clock::now();
   const gestalt::Grouping grouping = gestalt::group_model(model, gestalt::GroupingOptions{}, quiet);
   const double t_group = ms_since(t0);
-  std::vector<ab::Group> groups;
-  for (std::size_t k = 0; k < grouping.groups.size(); ++k)
-    groups.push_back(abstraction_group(grouping.candidates[grouping.groups[k].candidate], grouping.groups[k],
-                                       static_cast<std::uint32_t>(k),
-                                       k < grouping.group_dominance.size() ? grouping.group_dominance[k] : 0.0));
+  const std::vector<ab::Group> groups = ab::groups_of(grouping);
   std::size_t model_triangles = 0;
   for (const auto& e : model.elements) model_triangles += e.triangle_count();
   std::printf("%-12s%-18s%s elements, %s triangles, %zu final groups: %.3f s\n", name.c_str(), "grouping",
@@ -277,7 +234,10 @@ void bench_model(const std::string& name, const mesh::Model& model) {
   // the same labeling and groups, but the cut and final groups are paid.
   report("cut + operations", {{[&] {
            const gestalt::LabelingResult cut = gestalt::alpha_expansion(grouping.energy.problem);
-           abstract(final_abstraction_groups(grouping, gestalt::final_groups(grouping.energy, cut.label)));
+           abstract([&] {
+             const auto finals = gestalt::final_groups(grouping.energy, cut.label);
+             return ab::groups_of(grouping, &finals);
+           }());
          }}},
          false);
 }

@@ -17,6 +17,7 @@
 
 #include "abstraction/abstract.h"
 #include "abstraction/categories.h"
+#include "abstraction/gestalt_groups.h"
 #include "abstraction/outside.h"
 #include "abstraction/preview.h"
 #include "abstraction/printing.h"
@@ -120,23 +121,6 @@ ab::OperationRequest parse_op(const std::string& text) {
   return q;
 }
 
-ab::Group to_group(const gf::gestalt::GroupsEntry& g) {
-  ab::Group out;
-  out.id = g.id;
-  out.type = gf::gestalt::group_type_name(g.type);
-  out.elements = g.elements;
-  out.spacing = g.spacing;
-  out.dominance = g.dominance;
-  if (g.has_lattice) {
-    out.lattice.order = g.order;
-    out.lattice.cells = g.cells;
-    out.lattice.step_u = g.step_u;
-    out.lattice.step_v = g.step_v;
-    out.lattice.rows = g.rows;
-    out.lattice.columns = g.columns;
-  }
-  return out;
-}
 
 // Indented, sorted keys, with the generator object (which holds the command
 // line) alone on one line, so golden comparisons can drop it.
@@ -217,7 +201,7 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   std::vector<std::int32_t> candidate_of(list.size(), -1);
   for (const auto& c : file.candidates) {
     if (std::any_of(list.begin(), list.end(), [&](const ab::Group& g) { return g.elements == c.elements; })) continue;
-    ab::Group g = to_group(c);
+    ab::Group g = ab::group_of_entry(c);
     g.name = "candidate-" + std::to_string(c.id);
     choices.push_back(g);
     candidate_of.push_back(static_cast<std::int32_t>(c.id));
@@ -279,27 +263,9 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   if (!won.won)
     throw gf::InputError(f.strokes, "the sketched candidate-" + std::to_string(c) + " still loses the cut: " +
                                         std::to_string(won.members_won) + " of its " + std::to_string(won.members) + " members take it");
-  list.clear();
-  for (std::size_t i = 0; i < won.groups.size(); ++i) {
-    const auto& fg = won.groups[i];
-    const gf::gestalt::CandidateGroup cg = gf::gestalt::restrict_group(grouping.candidates[fg.candidate], fg.elements);
-    ab::Group g;
-    g.id = static_cast<std::uint32_t>(i);
-    g.type = gf::gestalt::group_type_name(cg.type);
-    g.elements = cg.elements;
-    g.spacing = cg.spacing;
-    g.dominance = grouping.candidate_dominance.empty() ? 0.0 : grouping.candidate_dominance[fg.candidate];
-    if (cg.type == gf::gestalt::GroupType::regularity) {
-      g.lattice.order = cg.order;
-      g.lattice.cells = cg.cells;
-      g.lattice.step_u = cg.step_u;
-      g.lattice.step_v = cg.step_v;
-      g.lattice.rows = cg.rows;
-      g.lattice.columns = cg.columns;
-    }
-    if (fg.candidate == c) q.group = static_cast<std::uint32_t>(i);
-    list.push_back(std::move(g));
-  }
+  list = ab::groups_of(grouping, &won.groups);
+  for (std::size_t i = 0; i < won.groups.size(); ++i)
+    if (won.groups[i].candidate == c) q.group = static_cast<std::uint32_t>(i);
   requests.push_back(q);
   return doc;
 }
@@ -422,7 +388,7 @@ int main(int argc, char** argv) {
         const auto t_read = clock::now();
 
         std::vector<ab::Group> list;
-        for (const auto& g : groups.groups) list.push_back(to_group(g));
+        for (const auto& g : groups.groups) list.push_back(ab::group_of_entry(g));
         Json sketch_doc = nullptr;
         std::vector<ab::OperationRequest> gallery;  // the sketch's runners-up, one model each
         if (!f.strokes.empty()) {

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include "abstraction/gestalt_groups.h"
 #include "core/error.h"
 #include "core/output.h"
 #include "core/tool.h"
@@ -43,23 +44,6 @@ struct Flags {
 
 double r6(double v) { return gf::io::round_to(v, 6); }
 
-ab::Group to_group(const gf::gestalt::GroupsEntry& g) {
-  ab::Group out;
-  out.id = g.id;
-  out.type = gf::gestalt::group_type_name(g.type);
-  out.elements = g.elements;
-  out.spacing = g.spacing;
-  out.dominance = g.dominance;
-  if (g.has_lattice) {
-    out.lattice.order = g.order;
-    out.lattice.cells = g.cells;
-    out.lattice.step_u = g.step_u;
-    out.lattice.step_v = g.step_v;
-    out.lattice.rows = g.rows;
-    out.lattice.columns = g.columns;
-  }
-  return out;
-}
 
 Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal, const gf::lod::ViewSet& views,
                   const std::vector<std::vector<std::uint8_t>>& masks0, std::size_t samples) {
@@ -170,7 +154,7 @@ int main(int argc, char** argv) {
                                             " element: nothing to abstract (try --elements components)");
         if (!f.groups.empty()) {
           gf::gestalt::check_groups_match_model(file, model, f.groups);
-          for (const auto& g : file.groups) first.push_back(to_group(g));
+          for (const auto& g : file.groups) first.push_back(ab::group_of_entry(g));
         }
         if (!f.labels.empty()) gf::mesh::apply_labels_csv(model, f.labels);
         const std::size_t n0 = model.elements.size(), t0 = gf::lod::triangle_count(model);
