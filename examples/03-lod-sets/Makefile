@@ -1,5 +1,6 @@
 # Level-of-detail sets for every model in MODELS (a file or a folder of
-# .obj/.glb): groups, the lod-chain levels and manifest, then `make table`.
+# .obj/.glb): groups, the lod-chain levels, manifest and contact sheet
+# (lod.lod.png), then `make table`.
 #   make                         the bundled Ingolstadt building
 #   make -j4 MODELS=../../../shared/data/meshes/ingolstadt-lod3
 #   make MODELS=path/to/ifc-or-ac3d.obj UP=y     y-up OBJ files (IFC, AC3D exports)
@@ -29,7 +30,7 @@ $(OUT)/%/groups.json: %.glb
 
 # lod-chain writes lod-0..N.glb and lod.lod.json as one set; lod.json is the manifest's stable name.
 $(OUT)/%/lod.json: $(OUT)/%/groups.json
-	$(BIN)/lod-chain -i $(firstword $(filter %/$*.obj %/$*.glb $*.obj $*.glb,$(files))) -g $< -o $(@D)/lod --levels $(LEVELS)
+	$(BIN)/lod-chain -i $(firstword $(filter %/$*.obj %/$*.glb $*.obj $*.glb,$(files))) -g $< -o $(@D)/lod --levels $(LEVELS) --preview
 	mv $(@D)/lod.lod.json $@
 
 table: $(lods)

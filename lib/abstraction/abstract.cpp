@@ -33,7 +33,6 @@ using mesh::sub;
 constexpr double kPlanar = 0.1;       // sigma3 / sigma2 at most for a base shape
 constexpr double kThin = 0.25;        // member width / spacing below which a regular group is thin
 constexpr double kMaxScale = 3.0;     // a summary that needs more becomes base shape
-constexpr int kSummaryMinimum = 21;   // automatic summaries for n > 20 (3.5.1)
 constexpr double kFrontGap = 0.005;   // metres in front of a filled host's surface
 
 double r6(double v) {
@@ -467,10 +466,11 @@ class Abstracter {
         return embraced_by_facet(now, g, m, why + ", but the relief has " + std::to_string(r.elements.front().triangle_count()) +
                                                 " triangles, more than the members' " + std::to_string(m.triangles) + ": ");
       }
-      if (static_cast<int>(g.elements.size()) >= kSummaryMinimum && spacing > 0) {
+      if (static_cast<int>(g.elements.size()) > options_.summary_above && spacing > 0) {
         const int n = axis.cells;
         const int k = summary_count(n, options_.strength, g.dominance);
-        const std::string why = "regular group of " + std::to_string(g.elements.size()) + " > 20, dominance " +
+        const std::string why = "regular group of " + std::to_string(g.elements.size()) + " > " +
+                                std::to_string(options_.summary_above) + ", dominance " +
                                 fixed(g.dominance) + ": " + std::to_string(n) + " cells along its " +
                                 summary_direction_name(dir) + " become " + std::to_string(k);
         if (k < n) {

@@ -14,7 +14,7 @@
 // Automatic rules (no requests; 3.5.1-3.5.2, 3.6.3, 3.7.3), per final group:
 // - regularity groups of thin members (width along the lattice direction
 //   < 0.25 x spacing) lying on a plane (sigma3 <= 0.1 sigma2): base shape;
-// - regularity groups of more than 20: summarization with
+// - regularity groups of more than 20 (summary_above): summarization with
 //   k = summary_count(n, strength, tau-bar); a scale above 3 becomes base
 //   shape (on a plane) or embracing;
 // - every other group: embracing, shape by choose_embrace_shape; never more
@@ -79,6 +79,10 @@ struct AbstractOptions {
   // its hosts' fills) is left out.
   std::size_t stop_at_elements = 0;
   bool keep_triangles = false;
+  // Automatic summaries for regular groups of more than this many members
+  // (3.5.1 gives 20; lod-chain summarizes smaller grids again level after
+  // level, so windows stay countable while they shrink in number).
+  int summary_above = 20;
 };
 
 struct OperationRecord {

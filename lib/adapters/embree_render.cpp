@@ -50,6 +50,10 @@ struct EmbreeScene {
 }  // namespace
 
 std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOptions& o) {
+  return encode_rgb_png(render_rgb(meshes, o), o.width, o.height);
+}
+
+std::vector<std::uint8_t> render_rgb(const std::vector<RenderMesh>& meshes, const RenderOptions& o) {
   // Scene bounds.
   V3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), 0.0};
   V3 hi{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(), 0.0};
@@ -64,6 +68,10 @@ std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOption
     triangles += m.indices.size() / 3;
   }
   if (triangles == 0) throw InputError("preview", "nothing to render");
+  if (o.frame_given) {
+    lo = {o.frame_lo[0], o.frame_lo[1], o.frame_lo[2]};
+    hi = {o.frame_hi[0], o.frame_hi[1], o.frame_hi[2]};
+  }
 
   EmbreeScene es;
   std::vector<Rgb> colour_of;  // by geometry id
@@ -176,7 +184,7 @@ std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOption
       px[2] = static_cast<std::uint8_t>(std::lround(std::clamp(sum.z * 0.25, 0.0, 1.0) * 255.0));
     }
   });
-  return encode_rgb_png(rgb, o.width, o.height);
+  return rgb;
 }
 
 }  // namespace gf::io

@@ -7,6 +7,7 @@
 // Coordinates: metres, z up (x east, y north), as the lots.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,9 +37,16 @@ struct RenderOptions {
   double sun_azimuth_deg = 150.0, sun_elevation_deg = 50.0;
   Rgb ground{196, 206, 180};
   Rgb sky{214, 228, 242};
+  // Frame the camera on this box instead of the meshes' own bounds (so that
+  // several renders share one view, e.g. the levels of a level-of-detail set).
+  bool frame_given = false;
+  std::array<double, 3> frame_lo{0, 0, 0}, frame_hi{0, 0, 0};
 };
 
 // Throws InputError when there is nothing to draw, WriteError when encoding fails.
 std::string render_png(const std::vector<RenderMesh>& meshes, const RenderOptions& options);
+
+// The same image as RGB bytes (width x height x 3, row by row).
+std::vector<std::uint8_t> render_rgb(const std::vector<RenderMesh>& meshes, const RenderOptions& options);
 
 }  // namespace gf::io

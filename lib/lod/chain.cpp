@@ -71,6 +71,7 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     ao.strength = o.strength;
     ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
     ao.keep_triangles = true;
+    ao.summary_above = o.summary_above;
     abstraction::AbstractResult r = abstraction::abstract_model(current, groups, ao);
     if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;
     Level next;

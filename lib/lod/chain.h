@@ -7,7 +7,9 @@
 // elements like any other), orders the final groups by their cost to the
 // eye, tau-bar x the group's share of the model's surface area (hidden and
 // small ones first; the projected area is approximated by the surface
-// area), and applies abstract's automatic rules to them one by one until
+// area), and applies abstract's automatic rules to them one by one (regular
+// groups of more than 3 members summarized again, not only those over 20, so
+// a window grid keeps fewer but countable windows level after level) until
 // the level has at most (1 - step) x n_k elements. An operation that would
 // add triangles is left out (abstract.h keep_triangles), so triangles never
 // rise. The chain ends at the first of: `levels` levels after level 0, at
@@ -36,6 +38,7 @@ struct ChainOptions {
   std::size_t target_elements = 0, target_triangles = 0;  // 0 = none
   gestalt::GroupingOptions grouping;  // for every level's grouping
   double strength = 0.5;           // abstract's strength (summary counts)
+  int summary_above = 3;           // regular groups of more members are summarized again (abstract: 20)
   int max_levels = 32;             // a bound when no target is given
 };
 

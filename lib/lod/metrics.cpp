@@ -446,4 +446,230 @@ SilhouetteStats silhouette_iou(const std::vector<std::vector<std::uint8_t>>& a,
   return s;
 }
 
+namespace {
+
+// The first triangle of `tris` that the ray origin + t direction (t > 0)
+// crosses, Moeller & Trumbore (1997) with exact bounds; when rounding lets
+// the ray slip through every triangle, the one closest to `point` (the hit
+// Embree reported). Lowest index on ties.
+const Triangle* triangle_hit(const std::vector<Triangle>& tris, const Vec3& origin, const Vec3& direction,
+                             const Vec3& point) {
+  const Triangle* best = nullptr;
+  double best_t = kInf;
+  for (const Triangle& tri : tris) {
+    const Vec3 e1 = sub(tri.b, tri.a), e2 = sub(tri.c, tri.a);
+    const Vec3 p = cross(direction, e2);
+    const double det = dot(e1, p);
+    if (det == 0 || !std::isfinite(det)) continue;
+    const double inv = 1.0 / det;
+    const Vec3 s = sub(origin, tri.a);
+    const double u = dot(s, p) * inv;
+    if (u < 0 || u > 1) continue;
+    const Vec3 q = cross(s, e1);
+    const double v = dot(direction, q) * inv;
+    if (v < 0 || u + v > 1) continue;
+    const double t = dot(e2, q) * inv;
+    if (t > 0 && t < best_t) best_t = t, best = &tri;
+  }
+  if (best != nullptr) return best;
+  double best_d = kInf;
+  for (const Triangle& tri : tris) {
+    const double d = distance_squared(point, tri);
+    if (d < best_d) best_d = d, best = &tri;
+  }
+  return best;
+}
+
+// Angle between two normals, degrees (atan2: exact near 0 as acos is not).
+double angle_deg(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  const Vec3 x{a[0], a[1], a[2]}, y{b[0], b[1], b[2]};
+  return std::atan2(norm(cross(x, y)), dot(x, y)) * 180.0 / kPi;
+}
+
+// Edge pixels of one view (see compare_buffers).
+std::vector<std::uint8_t> edge_pixels(const ViewBuffers& v, std::size_t res, double diagonal) {
+  std::vector<std::uint8_t> edge(res * res, 0);
+  const auto differs = [&](std::size_t p, std::size_t q) {
+    if (v.hit[p] != v.hit[q]) return true;
+    if (v.hit[p] == 0) return false;
+    return v.element[p] != v.element[q] ||
+           std::abs(static_cast<double>(v.depth[p]) - static_cast<double>(v.depth[q])) > 0.01 * diagonal ||
+           angle_deg(v.normal[p], v.normal[q]) > 30.0;
+  };
+  for (std::size_t r = 0; r < res; ++r)
+    for (std::size_t c = 0; c < res; ++c) {
+      const std::size_t p = r * res + c;
+      if ((c + 1 < res && differs(p, p + 1)) || (r + 1 < res && differs(p, p + res))) edge[p] = 1;
+    }
+  return edge;
+}
+
+std::size_t covered_count(const std::vector<std::uint8_t>& mask) {
+  std::size_t n = 0;
+  for (const std::uint8_t p : mask) n += p != 0;
+  return n;
+}
+
+// How many pixels of `from` have a pixel of `to` within 1 px (8-neighbourhood).
+std::size_t matched(const std::vector<std::uint8_t>& from, const std::vector<std::uint8_t>& to, std::size_t res) {
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < res; ++r)
+    for (std::size_t c = 0; c < res; ++c) {
+      if (from[r * res + c] == 0) continue;
+      bool found = false;
+      for (std::size_t y = r == 0 ? 0 : r - 1; y <= std::min(r + 1, res - 1) && !found; ++y)
+        for (std::size_t x = c == 0 ? 0 : c - 1; x <= std::min(c + 1, res - 1) && !found; ++x)
+          found = to[y * res + x] != 0;
+      n += found;
+    }
+  return n;
+}
+
+}  // namespace
+
+std::vector<ViewBuffers> view_buffers(const mesh::Model& model, const ViewSet& views) {
+  if (views.resolution < 1)
+    throw InputError("view buffers", "resolution must be at least 1 (got " + std::to_string(views.resolution) + ")");
+  if (!(views.radius > 0) || !std::isfinite(views.radius))
+    throw InputError("view buffers", "the view radius must be positive and finite");
+  for (const Vec3& d : views.directions)
+    if (!(norm(d) > 0) || !std::isfinite(norm(d)))
+      throw InputError("view buffers", "a view direction is zero or not finite");
+  const auto res = static_cast<std::size_t>(views.resolution);
+  const std::size_t pixels = res * res;
+  std::vector<ViewBuffers> out(views.directions.size());
+  for (ViewBuffers& v : out) {
+    v.hit.assign(pixels, 0);
+    v.depth.assign(pixels, std::numeric_limits<float>::infinity());
+    v.normal.assign(pixels, {0.0f, 0.0f, 0.0f});
+    v.element.assign(pixels, -1);
+  }
+  if (out.empty() || triangles_of(model, "view buffers").empty()) return out;
+
+  // Each element's triangles of positive area, by element index.
+  std::vector<std::vector<Triangle>> element_triangles(model.elements.size());
+  for (std::size_t i = 0; i < model.elements.size(); ++i) {  // indices checked by triangles_of above
+    const mesh::Element& e = model.elements[i];
+    for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3) {
+      const Triangle tri{e.positions[e.triangles[t]], e.positions[e.triangles[t + 1]], e.positions[e.triangles[t + 2]]};
+      if (norm(cross(sub(tri.b, tri.a), sub(tri.c, tri.a))) > 0) element_triangles[i].push_back(tri);
+    }
+  }
+
+  // As silhouettes: ids other than 0, 1, ... in order are renumbered on a copy.
+  bool ordered = true;
+  for (std::size_t i = 0; i < model.elements.size(); ++i) ordered = ordered && model.elements[i].id == i;
+  mesh::Model renumbered;
+  if (!ordered) {
+    renumbered.elements = model.elements;
+    for (std::size_t i = 0; i < renumbered.elements.size(); ++i)
+      renumbered.elements[i].id = static_cast<std::uint32_t>(i);
+  }
+  const gestalt::detail::ElementScene scene(ordered ? model : renumbered);
+
+  struct Frame {
+    Vec3 direction, right, up, start;
+  };
+  std::vector<Frame> frames;
+  for (const Vec3& d0 : views.directions) {
+    const Vec3 d = unit(d0);
+    const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
+    const Vec3 up = unit(sub(helper, scale(d, dot(helper, d))));
+    frames.push_back({d, cross(d, up), up, add(views.centre, scale(d, -2.0 * views.radius))});
+  }
+  const double pixel = 2.0 * views.radius / static_cast<double>(res);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, frames.size() * res), [&](const tbb::blocked_range<std::size_t>& rows) {
+        std::vector<std::uint32_t> hits;
+        std::vector<double> distances;
+        for (std::size_t i = rows.begin(); i != rows.end(); ++i) {
+          const std::size_t view = i / res, row = i % res;
+          const Frame& f = frames[view];
+          ViewBuffers& out_view = out[view];
+          const double y = views.radius - (static_cast<double>(row) + 0.5) * pixel;
+          const Vec3 row_start = add(f.start, scale(f.up, y));
+          for (std::size_t col = 0; col < res; ++col) {
+            const double x = -views.radius + (static_cast<double>(col) + 0.5) * pixel;
+            const Vec3 origin = add(row_start, scale(f.right, x));
+            const std::int64_t nearest = scene.all_hits(origin, f.direction, hits, distances);
+            if (nearest < 0 || static_cast<std::size_t>(nearest) >= element_triangles.size()) continue;
+            double depth = kInf;
+            for (std::size_t k = 0; k < hits.size(); ++k)
+              if (hits[k] == static_cast<std::uint32_t>(nearest)) depth = std::min(depth, distances[k]);
+            if (!std::isfinite(depth)) continue;
+            const Triangle* tri = triangle_hit(element_triangles[static_cast<std::size_t>(nearest)], origin,
+                                               f.direction, add(origin, scale(f.direction, depth)));
+            if (tri == nullptr) continue;
+            Vec3 n = unit(cross(sub(tri->b, tri->a), sub(tri->c, tri->a)));
+            if (dot(n, f.direction) > 0) n = scale(n, -1.0);
+            const std::size_t p = row * res + col;
+            out_view.hit[p] = 1;
+            out_view.depth[p] = static_cast<float>(depth);
+            out_view.normal[p] = {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])};
+            out_view.element[p] = static_cast<std::int32_t>(nearest);
+          }
+        }
+      });
+  return out;
+}
+
+BufferStats compare_buffers(const std::vector<ViewBuffers>& a, const std::vector<ViewBuffers>& b, double diagonal) {
+  if (!(diagonal > 0) || !std::isfinite(diagonal))
+    throw InputError("compare buffers", "the diagonal must be positive and finite");
+  if (a.size() != b.size())
+    throw InputError("compare buffers", std::to_string(a.size()) + " views against " + std::to_string(b.size()));
+  BufferStats s;
+  if (a.empty()) return s;
+  double depth_sum = 0, n10_sum = 0, mean_sum = 0, f1_sum = 0;
+  std::size_t covered_views = 0;
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    const std::size_t n = a[v].hit.size();
+    for (const ViewBuffers* x : {&a[v], &b[v]})
+      if (x->hit.size() != n || x->depth.size() != n || x->normal.size() != n || x->element.size() != n)
+        throw InputError("compare buffers", "view " + std::to_string(v) + ": buffers of different sizes");
+    auto res = static_cast<std::size_t>(std::llround(std::sqrt(static_cast<double>(n))));
+    while (res * res > n) --res;
+    while ((res + 1) * (res + 1) <= n) ++res;
+    if (res * res != n)
+      throw InputError("compare buffers", "view " + std::to_string(v) + ": " + std::to_string(n) +
+                                              " pixels is not a square image");
+
+    std::size_t both = 0, far = 0, bent = 0;
+    double angle_sum = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      if (a[v].hit[p] == 0 || b[v].hit[p] == 0) continue;
+      ++both;
+      far += std::abs(static_cast<double>(a[v].depth[p]) - static_cast<double>(b[v].depth[p])) > 0.005 * diagonal;
+      const double angle = angle_deg(a[v].normal[p], b[v].normal[p]);
+      bent += angle > 10.0;
+      angle_sum += angle;
+    }
+    if (both > 0) {
+      const auto nb = static_cast<double>(both);
+      ++covered_views;
+      depth_sum += static_cast<double>(far) / nb;
+      n10_sum += static_cast<double>(bent) / nb;
+      mean_sum += angle_sum / nb;
+    }
+
+    const std::vector<std::uint8_t> ea = edge_pixels(a[v], res, diagonal), eb = edge_pixels(b[v], res, diagonal);
+    const std::size_t na = covered_count(ea), nbe = covered_count(eb);
+    if (na == 0 && nbe == 0) {
+      f1_sum += 1.0;
+    } else {
+      const double precision = nbe == 0 ? 0.0 : static_cast<double>(matched(eb, ea, res)) / static_cast<double>(nbe);
+      const double recall = na == 0 ? 0.0 : static_cast<double>(matched(ea, eb, res)) / static_cast<double>(na);
+      f1_sum += precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+    }
+  }
+  if (covered_views > 0) {
+    const auto c = static_cast<double>(covered_views);
+    s.depth_share = depth_sum / c;
+    s.n10 = n10_sum / c;
+    s.normal_mean_deg = mean_sum / c;
+  }
+  s.edge_f1 = f1_sum / static_cast<double>(a.size());
+  return s;
+}
+
 }  // namespace gf::lod

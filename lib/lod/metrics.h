@@ -40,6 +40,7 @@
 //   counts or sizes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -75,5 +76,60 @@ struct SilhouetteStats {
 };
 
 SilhouetteStats silhouette_iou(const std::vector<std::vector<std::uint8_t>>& a, const std::vector<std::vector<std::uint8_t>>& b);
+
+// --- Buffers: depth, normal and element per pixel ----------------------------
+//
+// The same rays as silhouettes (same views, framing, image basis, pixel
+// order, bad-input checks), keeping per pixel what the nearest hit saw.
+// Per view, row-major, resolution^2 entries in each vector:
+// - hit: 1 where the ray meets the model, else 0;
+// - depth: distance along the (unit) ray from its start (2 x radius back
+//   from the centre) to the nearest hit, metres; +infinity on a miss;
+// - normal: the unit geometric normal of the triangle hit, turned toward the
+//   viewer (dot(normal, -direction) >= 0, so winding does not matter);
+//   (0, 0, 0) on a miss;
+// - element: the hit element's index in model.elements (its id when ids
+//   are 0, 1, ... in order), -1 on a miss.
+// The triangle hit: Embree (gestalt's ElementScene) gives the nearest
+// element and its distance; among that element's triangles the one the ray
+// crosses nearest (Moeller-Trumbore, exact bounds, in double; ties to the
+// lower triangle) gives the normal; when rounding lets the ray slip between
+// the element's triangles, the triangle closest to the hit point (lowest
+// index on ties) does. Deterministic whatever the thread count.
+struct ViewBuffers {
+  std::vector<std::uint8_t> hit;
+  std::vector<float> depth;
+  std::vector<std::array<float, 3>> normal;
+  std::vector<std::int32_t> element;
+};
+
+std::vector<ViewBuffers> view_buffers(const mesh::Model& model, const ViewSet& views);
+
+// Buffers of `b` (a level of detail, say) against `a` (level 0), per view,
+// then averaged over views. `diagonal` (metres; level 0's box diagonal)
+// scales the depth thresholds. Over the pixels hit in both:
+// - depth_share: share whose depths differ by more than 0.5 % of diagonal;
+// - n10: share whose normals differ by more than 10 degrees;
+// - normal_mean_deg: mean angle between the normals, degrees.
+// These three average over the views with at least one pixel hit in both
+// (0 when there is none).
+// - edge_f1: an edge pixel is one whose right or lower neighbour differs
+//   from it: hit against miss, or both hit with a depth jump > 1 % of
+//   diagonal, normals more than 30 degrees apart, or another element.
+//   Precision = share of b's edge pixels with an edge pixel of a within
+//   1 px (its 8-neighbourhood or itself), recall = share of a's edge pixels
+//   with one of b's within 1 px, F1 = 2PR / (P + R): 1 when neither has edge
+//   pixels, 0 when only one has. Averaged over all views (1 for no views).
+// Bad input throws InputError: a diagonal that is not positive and finite,
+// different view counts, a view whose four vectors differ in size, or whose
+// size differs between a and b or is not a square.
+struct BufferStats {
+  double depth_share = 0;
+  double n10 = 0;
+  double normal_mean_deg = 0;
+  double edge_f1 = 1;
+};
+
+BufferStats compare_buffers(const std::vector<ViewBuffers>& a, const std::vector<ViewBuffers>& b, double diagonal);
 
 }  // namespace gf::lod

@@ -25,6 +25,7 @@
 #include "lod/baseline.h"
 #include "lod/chain.h"
 #include "lod/metrics.h"
+#include "lod/preview.h"
 #include "mesh/labels.h"
 #include "mesh/read.h"
 #include "mesh/write.h"
@@ -39,20 +40,29 @@ struct Flags {
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
-  bool no_metrics = false;
+  bool no_metrics = false, preview = false;
 };
 
 double r6(double v) { return gf::io::round_to(v, 6); }
 
 
 Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal, const gf::lod::ViewSet& views,
-                  const std::vector<std::vector<std::uint8_t>>& masks0, std::size_t samples) {
+                  const std::vector<gf::lod::ViewBuffers>& buffers0, std::size_t samples) {
   const gf::lod::Distances d = gf::lod::surface_distances(level0, level, samples);
-  const gf::lod::SilhouetteStats s = gf::lod::silhouette_iou(masks0, gf::lod::silhouettes(level, views));
+  const std::vector<gf::lod::ViewBuffers> buffers = gf::lod::view_buffers(level, views);
+  std::vector<std::vector<std::uint8_t>> masks0, masks;
+  for (const auto& b : buffers0) masks0.push_back(b.hit);
+  for (const auto& b : buffers) masks.push_back(b.hit);
+  const gf::lod::SilhouetteStats s = gf::lod::silhouette_iou(masks0, masks);
+  const gf::lod::BufferStats c = gf::lod::compare_buffers(buffers0, buffers, diagonal);
   return {{"hausdorff_pct", r6(100.0 * d.hausdorff / diagonal)},
           {"mean_pct", r6(100.0 * d.mean / diagonal)},
           {"hausdorff_m", r6(d.hausdorff)},
-          {"silhouette", {{"mean", r6(s.mean)}, {"p5", r6(s.p5)}, {"min", r6(s.min)}}}};
+          {"silhouette", {{"mean", r6(s.mean)}, {"p5", r6(s.p5)}, {"min", r6(s.min)}}},
+          {"depth_share", r6(c.depth_share)},
+          {"n10", r6(c.n10)},
+          {"normal_mean_deg", r6(c.normal_mean_deg)},
+          {"edge_f1", r6(c.edge_f1)}};
 }
 
 }  // namespace
@@ -106,6 +116,10 @@ int main(int argc, char** argv) {
         app.add_option("-g,--groups", f.groups, "Level 0's groups (gestalt-group -o); without it level 0 is grouped here")
             ->group(io);
         app.add_option("-o,--output", f.output, "Prefix: writes PREFIX-lod0.., PREFIX.lod.json")->group(io);
+        app.add_flag("--preview", f.preview,
+                     "Also write PREFIX.lod.png: a contact sheet, one row per level, the chain's model beside the baseline's "
+                     "at the same triangle count, one camera framed on level 0")
+            ->group(io);
         app.add_option("--format", f.format, "Level files")->check(CLI::IsMember({"glb", "obj"}))->capture_default_str()->group(io);
         app.add_option("--elements", f.elements, "Without -g: what an element is (as gestalt-group)")
             ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
@@ -183,15 +197,17 @@ int main(int argc, char** argv) {
         const double diagonal = std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                                          (hi[2] - lo[2]) * (hi[2] - lo[2])));
         gf::lod::ViewSet views;
-        std::vector<std::vector<std::uint8_t>> masks0;
+        std::vector<gf::lod::ViewBuffers> masks0;
         if (!f.no_metrics) {
           views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
-          masks0 = gf::lod::silhouettes(level0, views);
+          masks0 = gf::lod::view_buffers(level0, views);
         }
 
         gf::OutputSet outputs;
         const std::string generator = "gestalt-forest lod-chain " + std::string(gf::version_string());
         Json levels = Json::array();
+        std::vector<gf::mesh::Model> baselines(chain.levels.size());  // for the contact sheet
+        std::vector<bool> has_baseline(chain.levels.size(), false);
         for (std::size_t k = 0; k < chain.levels.size(); ++k) {
           const gf::lod::Level& L = chain.levels[k];
           const std::string file_name = f.output + "-lod" + std::to_string(k) + "." + f.format;
@@ -221,13 +237,30 @@ int main(int argc, char** argv) {
                   gf::lod::decimate(level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
               level["baseline"] = {{"method", b.method}, {"triangles", b.triangles},
                                    {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples)}};
+              if (f.preview) baselines[k] = b.model, has_baseline[k] = true;
             }
           }
           common.info("level " + std::to_string(k) + ": " + std::to_string(L.model.elements.size()) + " elements, " +
                       std::to_string(tris) + " triangles");
           levels.push_back(level);
         }
+        if (f.preview) {
+          // Without metrics the baseline is made for the sheet alone.
+          std::vector<const gf::mesh::Model*> ours, theirs;
+          for (std::size_t k = 0; k < chain.levels.size(); ++k) {
+            if (!has_baseline[k] && k > 0 && f.baseline != "none") {
+              baselines[k] = gf::lod::decimate(level0, gf::lod::triangle_count(chain.levels[k].model),
+                                               f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh)
+                                 .model;
+              has_baseline[k] = true;
+            }
+            ours.push_back(&chain.levels[k].model);
+            theirs.push_back(has_baseline[k] ? &baselines[k] : nullptr);
+          }
+          outputs.add(f.output + ".lod.png", gf::lod::contact_sheet_png(ours, theirs));
+        }
         const Json manifest = {
+            {"preview", f.preview ? Json(f.output.substr(f.output.find_last_of('/') + 1) + ".lod.png") : Json(nullptr)},
             {"levels", levels},
             {"stop", chain.stop},
             {"diagonal_m", r6(diagonal)},

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -338,6 +339,158 @@ TEST(LodMetricsIoU, StatisticsOverViews) {
   Masks shorter = b;
   shorter[3].pop_back();
   EXPECT_THROW(gf::lod::silhouette_iou(a, shorter), gf::InputError);
+}
+
+// --- view_buffers / compare_buffers --------------------------------------------
+
+using Buffers = std::vector<gf::lod::ViewBuffers>;
+
+TEST(LodBuffers, IdenticalModels) {
+  const Model m = model_of({box({0, 0, 0}, {4, 2, 3}, 2), box({1, 0.5, 3}, {1, 1, 2})});
+  const gf::lod::ViewSet views = gf::lod::make_views(m, 12, 64, 2);
+  const Buffers a = gf::lod::view_buffers(m, views), b = gf::lod::view_buffers(m, views);
+  const Masks masks = gf::lod::silhouettes(m, views);
+  ASSERT_EQ(a.size(), views.directions.size());
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    EXPECT_EQ(a[v].hit, masks[v]);  // the same rays as the silhouettes
+    const Vec3& d = views.directions[v];
+    for (std::size_t p = 0; p < a[v].hit.size(); ++p) {
+      if (a[v].hit[p] == 0) {
+        EXPECT_EQ(a[v].element[p], -1);
+        continue;
+      }
+      const auto& n = a[v].normal[p];
+      EXPECT_NEAR(std::hypot(n[0], n[1], n[2]), 1.0, 1e-6);
+      EXPECT_GE(-(n[0] * d[0] + n[1] * d[1] + n[2] * d[2]), 0.0);  // toward the viewer
+      EXPECT_TRUE(a[v].element[p] == 0 || a[v].element[p] == 1);
+      EXPECT_GT(a[v].depth[p], 0.0f);
+      EXPECT_LT(a[v].depth[p], 4 * views.radius);
+    }
+  }
+  const double diagonal = 2 * views.radius;
+  const gf::lod::BufferStats s = gf::lod::compare_buffers(a, b, diagonal);
+  EXPECT_EQ(s.depth_share, 0.0);
+  EXPECT_EQ(s.n10, 0.0);
+  EXPECT_LT(s.normal_mean_deg, 1e-3);
+  EXPECT_EQ(s.edge_f1, 1.0);
+
+  // Deterministic whatever the thread count, and for out-of-order ids.
+  {
+    tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    const Buffers one = gf::lod::view_buffers(m, views);
+    for (std::size_t v = 0; v < a.size(); ++v) {
+      EXPECT_EQ(one[v].hit, a[v].hit);
+      EXPECT_EQ(one[v].depth, a[v].depth);
+      EXPECT_EQ(one[v].normal, a[v].normal);
+      EXPECT_EQ(one[v].element, a[v].element);
+    }
+  }
+
+  // A model that is not there: no pixel hit in both, every edge missed.
+  const Buffers none = gf::lod::view_buffers(Model{}, views);
+  const gf::lod::BufferStats e = gf::lod::compare_buffers(a, none, diagonal);
+  EXPECT_EQ(e.depth_share, 0.0);
+  EXPECT_EQ(e.n10, 0.0);
+  EXPECT_EQ(e.edge_f1, 0.0);
+  EXPECT_EQ(gf::lod::compare_buffers(none, none, diagonal).edge_f1, 1.0);
+  EXPECT_EQ(gf::lod::compare_buffers({}, {}, diagonal).edge_f1, 1.0);
+
+  EXPECT_THROW(gf::lod::compare_buffers(a, b, 0.0), gf::InputError);
+  EXPECT_THROW(gf::lod::compare_buffers(a, Buffers(b.begin(), b.end() - 1), diagonal), gf::InputError);
+  Buffers shorter = b;
+  shorter[2].depth.pop_back();
+  EXPECT_THROW(gf::lod::compare_buffers(a, shorter, diagonal), gf::InputError);
+  gf::lod::ViewSet bad = views;
+  bad.directions[0] = {0, 0, 0};
+  EXPECT_THROW(gf::lod::view_buffers(m, bad), gf::InputError);
+}
+
+// The unit box, its top face a separate element; the tilted copy raises the
+// top's edge x = 1 by tan 15 deg (all vertices there, so the box stays
+// closed: the +x face grows, the +-y faces become planar trapezoids, only the
+// top's normal turns, by 15 degrees). Every pixel that saw the top of the
+// untilted box and is hit in both now sees a surface 15 (the tilted top) or
+// 90 (the taller sides) degrees off; no other pixel's normal changes.
+TEST(LodBuffers, TiltedTopFace) {
+  Element sides, top;
+  {
+    const Element all = box({0, 0, 0}, {1, 1, 1});  // six faces of 4 vertices, 2 triangles; +z last
+    sides.positions.assign(all.positions.begin(), all.positions.begin() + 20);
+    sides.triangles.assign(all.triangles.begin(), all.triangles.begin() + 30);
+    add_patch(top, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 2);
+  }
+  const Model flat = model_of({sides, top});
+  Model tilted = flat;
+  const double h = std::tan(15.0 * 3.14159265358979323846 / 180.0);
+  for (Element& e : tilted.elements)
+    for (Vec3& p : e.positions) {
+      if (p[0] == 1.0 && p[2] == 1.0) p[2] = 1.0 + h;
+      else if (p[2] == 1.0) p[2] = 1.0 + h * p[0];  // the top's inner vertices: stay on its plane
+    }
+  const gf::lod::ViewSet views = gf::lod::make_views(tilted, 24, 128, 3);
+  const Buffers a = gf::lod::view_buffers(flat, views), b = gf::lod::view_buffers(tilted, views);
+  const double diagonal = std::sqrt(3.0);
+  int seen = 0;
+  double expected_sum = 0;
+  std::size_t covered_views = 0;
+  double max_error = 0;
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    std::size_t both = 0, on_top = 0;
+    for (std::size_t p = 0; p < a[v].hit.size(); ++p) {
+      if (a[v].hit[p] == 0 || b[v].hit[p] == 0) continue;
+      ++both;
+      on_top += a[v].element[p] == 1;
+    }
+    if (both == 0) continue;
+    ++covered_views;
+    const double expected = static_cast<double>(on_top) / static_cast<double>(both);
+    expected_sum += expected;
+    const gf::lod::BufferStats s = gf::lod::compare_buffers({a[v]}, {b[v]}, diagonal);
+    if (on_top > 0) {
+      ++seen;
+      EXPECT_NEAR(s.n10, expected, 0.02) << "view " << v;
+      max_error = std::max(max_error, std::abs(s.n10 - expected));
+      EXPECT_GT(s.normal_mean_deg, 15.0 * expected - 0.5);
+    } else {
+      EXPECT_LT(s.n10, 0.02) << "view " << v;
+    }
+  }
+  EXPECT_GT(seen, 5);
+  const gf::lod::BufferStats all = gf::lod::compare_buffers(a, b, diagonal);
+  std::printf("tilted top: %d of %zu views see it; n10 %.4f (expected %.4f), mean %.2f deg, depth %.4f, edge F1 %.4f\n",
+              seen, covered_views, all.n10, expected_sum / static_cast<double>(covered_views), all.normal_mean_deg,
+              all.depth_share, all.edge_f1);
+  std::printf("tilted top: largest per-view n10 error %.5f\n", max_error);
+  EXPECT_NEAR(all.n10, expected_sum / static_cast<double>(covered_views), 0.02);
+  EXPECT_GT(all.n10, 0.0);
+  EXPECT_LT(all.edge_f1, 1.0);
+  EXPECT_GT(all.edge_f1, 0.5);
+}
+
+// A box 0.1 m nearer the camera, seen along the shift: every pixel hit in
+// both is 0.1 m shallower, above 0.5 % of a small diagonal, below a large one.
+TEST(LodBuffers, ShiftedTowardTheCamera) {
+  const Model a = model_of({box({0, 0, 0}, {1, 1, 1})}), b = model_of({box({-0.1, 0, 0}, {1, 1, 1})});
+  gf::lod::ViewSet views;
+  views.centre = {0.5, 0.5, 0.5};
+  views.radius = 1;
+  views.resolution = 64;
+  views.directions = {{1, 0, 0}};  // looking +x: the camera is toward -x
+  const Buffers ba = gf::lod::view_buffers(a, views), bb = gf::lod::view_buffers(b, views);
+  std::size_t hits = 0;
+  for (std::size_t p = 0; p < ba[0].hit.size(); ++p) {
+    if (ba[0].hit[p] == 0) continue;
+    ++hits;
+    EXPECT_NEAR(ba[0].depth[p], 1.5, 1e-5);  // from x = 0.5 - 2 to the face x = 0
+    EXPECT_NEAR(bb[0].depth[p], 1.4, 1e-5);
+    EXPECT_NEAR(ba[0].normal[p][0], -1.0f, 1e-6);
+  }
+  EXPECT_EQ(hits, 32u * 32u);  // 1 m of the 2 m image
+  const gf::lod::BufferStats near = gf::lod::compare_buffers(ba, bb, std::sqrt(3.0));
+  EXPECT_NEAR(near.depth_share, 1.0, 1e-12);
+  EXPECT_EQ(near.n10, 0.0);
+  EXPECT_EQ(near.edge_f1, 1.0);
+  EXPECT_EQ(gf::lod::compare_buffers(ba, bb, 100.0).depth_share, 0.0);  // 0.1 m < 0.5 m
 }
 
 }  // namespace
