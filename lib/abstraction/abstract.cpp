@@ -90,7 +90,7 @@ class Abstracter {
  public:
   Abstracter(const mesh::Model& model, const AbstractOptions& options)
       : input_(model), options_(options), front_(sky_side(model)), openings_(model, front_) {
-    current_ = model.elements;
+    now_.elements = model.elements;
     removed_.assign(model.elements.size(), false);
     host_.assign(model.elements.size(), false);
     inserted_.resize(model.elements.size());
@@ -103,8 +103,7 @@ class Abstracter {
                                  (id >= input_.elements.size() ? ", which the model does not have" : ", which an earlier operation replaced"));
     group_ = g.elements;  // what swallowed() never counts as buried
     // Members as they are now (a host filled earlier keeps its fill).
-    mesh::Model now;
-    now.elements = current_;
+    const mesh::Model& now = now_;
     const Members m = gather_members(now, g.elements);
     Made made = request ? requested(now, g, m, *request) : automatic(now, g, m);
 
@@ -380,9 +379,8 @@ class Abstracter {
     return out;
   }
 
-  Made summarized(const mesh::Model& now, const Group& g, SummaryDirection dir, int k, const std::string& why) {
+  Made summarized(const mesh::Model& now, const SummaryResult& s, const std::string& why) {
     Made made;
-    const SummaryResult s = summarize(now, g.lattice, dir, k);
     made.op = "summary";
     made.reason = why;
     made.parameters = {{"direction", summary_direction_name(s.direction)},
@@ -437,7 +435,7 @@ class Abstracter {
                                    " group: only regularity groups can be summarized");
         const LatticeAxis axis = lattice_axis(g.lattice, q.direction);
         const int k = q.k > 0 ? q.k : summary_count(axis.cells, options_.strength, g.dominance);
-        return summarized(now, g, axis.direction, k, asked);
+        return summarized(now, summarize(now, g.lattice, axis.direction, k), asked);
       }
       case Operator::relief: {
         const double p = planarity(m);
@@ -474,11 +472,9 @@ class Abstracter {
                                 fixed(g.dominance) + ": " + std::to_string(n) + " cells along its " +
                                 summary_direction_name(dir) + " become " + std::to_string(k);
         if (k < n) {
-          const double s_new = [&] {
-            const SummaryResult probe = summarize(now, g.lattice, dir, k);
-            return probe.scale;
-          }();
-          if (s_new <= kMaxScale) return summarized(now, g, dir, k, why);
+          const SummaryResult summary = summarize(now, g.lattice, dir, k);
+          const double s_new = summary.scale;
+          if (s_new <= kMaxScale) return summarized(now, summary, why);
           if (planar) {
             Made r = relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
             if (r.elements.front().triangle_count() <= m.triangles) return r;
@@ -526,7 +522,8 @@ class Abstracter {
   FrontOf front_;
   std::vector<std::uint32_t> group_;  // the group being abstracted, sorted
   OpeningIndex openings_;
-  std::vector<mesh::Element> current_;
+  mesh::Model now_;                                  // the model as operations have left it so far
+  std::vector<mesh::Element>& current_ = now_.elements;  // its elements, by input id (replaced ones stay until finish)
   std::vector<bool> removed_, host_;
   std::vector<std::vector<Inserted>> inserted_;
   std::vector<OperationRecord> records_;

@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/triangle.h"
 #include "mesh/vec3.h"
 
 namespace gf::abstraction {
-
-namespace {
 
 using mesh::add;
 using mesh::cross;
@@ -17,44 +16,6 @@ using mesh::dot;
 using mesh::norm;
 using mesh::scale;
 using mesh::sub;
-
-// Moeller-Trumbore: does the ray p + t d, t > 0, cross triangle abc?
-bool crosses(const Vec3& p, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e1 = sub(b, a), e2 = sub(c, a), h = cross(d, e2);
-  const double det = dot(e1, h);
-  if (std::abs(det) < 1e-14) return false;
-  const Vec3 s = sub(p, a);
-  const double u = dot(s, h) / det;
-  if (u < 0 || u > 1) return false;
-  const Vec3 q = cross(s, e1);
-  const double v = dot(d, q) / det;
-  if (v < 0 || u + v > 1) return false;
-  return dot(e2, q) / det > 0;
-}
-
-// Distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
-double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return norm(ap);
-  const Vec3 bp = sub(p, b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return norm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm(sub(p, add(a, scale(ab, d1 / (d1 - d3)))));
-  const Vec3 cp = sub(p, c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return norm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm(sub(p, add(a, scale(ac, d2 / (d2 - d6)))));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return norm(sub(p, add(b, scale(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))))));
-  const double denom = 1 / (va + vb + vc);
-  return norm(sub(p, add(a, add(scale(ab, vb * denom), scale(ac, vc * denom)))));
-}
-
-}  // namespace
 
 double depth_inside(const TriangleMesh& m, const Vec3& p) {
   if (m.positions.empty()) return 0;
@@ -68,15 +29,16 @@ double depth_inside(const TriangleMesh& m, const Vec3& p) {
   for (const Vec3& d : dirs) {
     int hits = 0;
     for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3)
-      hits += crosses(p, d, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]], m.positions[m.triangles[t + 2]]);
+      hits += std::isfinite(mesh::ray_triangle(p, d, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]],
+                                               m.positions[m.triangles[t + 2]]));
     inside += hits % 2;
   }
   if (inside < 2) return 0;
   double best = INFINITY;
   for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3)
-    best = std::min(best, distance_to_triangle(p, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]],
-                                               m.positions[m.triangles[t + 2]]));
-  return std::isfinite(best) ? best : 0.0;
+    best = std::min(best, mesh::point_triangle_distance_squared(p, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]],
+                                                                m.positions[m.triangles[t + 2]]));
+  return std::isfinite(best) ? std::sqrt(best) : 0.0;
 }
 
 bool behind_plate(const TriangleMesh& m, const Vec3& p, double max_depth) {

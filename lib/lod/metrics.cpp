@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "gestalt/visibility.h"
+#include "mesh/triangle.h"
 #include "mesh/vec3.h"
 
 namespace gf::lod {
@@ -59,34 +60,7 @@ std::vector<Triangle> triangles_of(const mesh::Model& model, const char* where) 
 
 double area(const Triangle& t) { return 0.5 * norm(cross(sub(t.b, t.a), sub(t.c, t.a))); }
 
-// Squared distance from p to the closest point of triangle abc: Ericson,
-// Real-Time Collision Detection (2005), 5.1.5 ClosestPtPointTriangle, by
-// Voronoi regions of the vertices, edges and face.
-double distance_squared(const Vec3& p, const Triangle& t) {
-  const auto d2 = [&](const Vec3& q) {
-    const Vec3 d = sub(p, q);
-    return dot(d, d);
-  };
-  const Vec3 ab = sub(t.b, t.a), ac = sub(t.c, t.a), ap = sub(p, t.a);
-  const double d1 = dot(ab, ap), d2v = dot(ac, ap);
-  if (d1 <= 0 && d2v <= 0) return d2(t.a);
-  const Vec3 bp = sub(p, t.b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return d2(t.b);
-  const double vc = d1 * d4 - d3 * d2v;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return d2(add(t.a, scale(ab, d1 / (d1 - d3))));
-  const Vec3 cp = sub(p, t.c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return d2(t.c);
-  const double vb = d5 * d2v - d1 * d6;
-  if (vb <= 0 && d2v >= 0 && d6 <= 0) return d2(add(t.a, scale(ac, d2v / (d2v - d6))));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return d2(add(t.b, scale(sub(t.c, t.b), (d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-  const double sum = va + vb + vc;  // |ab x ac|^2; a sliver can round it to 0
-  if (!(sum > 0)) return std::min({d2(t.a), d2(t.b), d2(t.c)});
-  return d2(add(t.a, add(scale(ab, vb / sum), scale(ac, vc / sum))));
-}
+double distance_squared(const Vec3& p, const Triangle& t) { return mesh::point_triangle_distance_squared(p, t.a, t.b, t.c); }
 
 // Squared distance from p to the box [lo, hi].
 double box_distance_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
@@ -96,6 +70,35 @@ double box_distance_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
     s += d * d;
   }
   return s;
+}
+
+// The scene attaches geometry by element id: a model whose ids are not 0,
+// 1, ... in order (a decimator's output, say) is renumbered into `copy`.
+const mesh::Model& scene_ready(const mesh::Model& model, mesh::Model& copy) {
+  bool ordered = true;
+  for (std::size_t i = 0; i < model.elements.size(); ++i) ordered = ordered && model.elements[i].id == i;
+  if (ordered) return model;
+  copy.elements = model.elements;
+  for (std::size_t i = 0; i < copy.elements.size(); ++i) copy.elements[i].id = static_cast<std::uint32_t>(i);
+  return copy;
+}
+
+// Per view: right and up span the image plane (up = world z projected,
+// world x when looking near vertically), row 0 at the top; rays start
+// 2 x radius back from the centre.
+struct Frame {
+  Vec3 direction, right, up, start;
+};
+
+std::vector<Frame> view_frames(const ViewSet& views) {
+  std::vector<Frame> frames;
+  for (const Vec3& d0 : views.directions) {
+    const Vec3 d = mesh::normalised(d0, {0, 0, 0});
+    const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
+    const Vec3 up = mesh::normalised(sub(helper, scale(d, dot(helper, d))), {0, 0, 0});
+    frames.push_back({d, cross(d, up), up, add(views.centre, scale(d, -2.0 * views.radius))});
+  }
+  return frames;
 }
 
 // Area-weighted random points on a triangle set.
@@ -374,30 +377,10 @@ std::vector<std::vector<std::uint8_t>> silhouettes(const mesh::Model& model, con
   std::vector<std::vector<std::uint8_t>> masks(views.directions.size(), std::vector<std::uint8_t>(res * res, 0));
   if (masks.empty() || triangles_of(model, "silhouettes").empty()) return masks;
 
-  // The scene attaches geometry by element id: ids other than 0, 1, ... in
-  // order (a decimator's output, say) are renumbered on a copy.
-  bool ordered = true;
-  for (std::size_t i = 0; i < model.elements.size(); ++i) ordered = ordered && model.elements[i].id == i;
   mesh::Model renumbered;
-  if (!ordered) {
-    renumbered.elements = model.elements;
-    for (std::size_t i = 0; i < renumbered.elements.size(); ++i)
-      renumbered.elements[i].id = static_cast<std::uint32_t>(i);
-  }
-  const gestalt::detail::ElementScene scene(ordered ? model : renumbered);
+  const gestalt::detail::ElementScene scene(scene_ready(model, renumbered));
 
-  // Per view: right and up span the image plane (up = world z projected,
-  // world x when looking near vertically), row 0 at the top.
-  struct Frame {
-    Vec3 direction, right, up, start;
-  };
-  std::vector<Frame> frames;
-  for (const Vec3& d0 : views.directions) {
-    const Vec3 d = unit(d0);
-    const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-    const Vec3 up = unit(sub(helper, scale(d, dot(helper, d))));
-    frames.push_back({d, cross(d, up), up, add(views.centre, scale(d, -2.0 * views.radius))});
-  }
+  const std::vector<Frame> frames = view_frames(views);
   const double pixel = 2.0 * views.radius / static_cast<double>(res);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frames.size() * res),
                     [&](const tbb::blocked_range<std::size_t>& rows) {
@@ -457,19 +440,8 @@ const Triangle* triangle_hit(const std::vector<Triangle>& tris, const Vec3& orig
   const Triangle* best = nullptr;
   double best_t = kInf;
   for (const Triangle& tri : tris) {
-    const Vec3 e1 = sub(tri.b, tri.a), e2 = sub(tri.c, tri.a);
-    const Vec3 p = cross(direction, e2);
-    const double det = dot(e1, p);
-    if (det == 0 || !std::isfinite(det)) continue;
-    const double inv = 1.0 / det;
-    const Vec3 s = sub(origin, tri.a);
-    const double u = dot(s, p) * inv;
-    if (u < 0 || u > 1) continue;
-    const Vec3 q = cross(s, e1);
-    const double v = dot(direction, q) * inv;
-    if (v < 0 || u + v > 1) continue;
-    const double t = dot(e2, q) * inv;
-    if (t > 0 && t < best_t) best_t = t, best = &tri;
+    const double t = mesh::ray_triangle(origin, direction, tri.a, tri.b, tri.c);
+    if (t < best_t) best_t = t, best = &tri;
   }
   if (best != nullptr) return best;
   double best_d = kInf;
@@ -556,27 +528,10 @@ std::vector<ViewBuffers> view_buffers(const mesh::Model& model, const ViewSet& v
     }
   }
 
-  // As silhouettes: ids other than 0, 1, ... in order are renumbered on a copy.
-  bool ordered = true;
-  for (std::size_t i = 0; i < model.elements.size(); ++i) ordered = ordered && model.elements[i].id == i;
   mesh::Model renumbered;
-  if (!ordered) {
-    renumbered.elements = model.elements;
-    for (std::size_t i = 0; i < renumbered.elements.size(); ++i)
-      renumbered.elements[i].id = static_cast<std::uint32_t>(i);
-  }
-  const gestalt::detail::ElementScene scene(ordered ? model : renumbered);
+  const gestalt::detail::ElementScene scene(scene_ready(model, renumbered));
 
-  struct Frame {
-    Vec3 direction, right, up, start;
-  };
-  std::vector<Frame> frames;
-  for (const Vec3& d0 : views.directions) {
-    const Vec3 d = unit(d0);
-    const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-    const Vec3 up = unit(sub(helper, scale(d, dot(helper, d))));
-    frames.push_back({d, cross(d, up), up, add(views.centre, scale(d, -2.0 * views.radius))});
-  }
+  const std::vector<Frame> frames = view_frames(views);
   const double pixel = 2.0 * views.radius / static_cast<double>(res);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, frames.size() * res), [&](const tbb::blocked_range<std::size_t>& rows) {

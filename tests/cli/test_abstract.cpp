@@ -268,6 +268,24 @@ TEST(AbstractReal, BundledIngolstadt4018257) {
   check_real_model({"4018257", model, {}});
 }
 
+// The hole rule against the data's own count (SOURCES.md of the shared
+// meshes): 47 of 4018257's 99 windows and all 54 of 4018115's sit in holes
+// cut into their walls; the rest lie on the walls.
+TEST(AbstractReal, WindowsInHolesMatchTheData) {
+  std::vector<std::pair<std::string, int>> cases = {
+      {std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj", 47}};
+  if (fs::exists(shared_model("meshes/ingolstadt-lod3/4018115.obj")))
+    cases.push_back({shared_model("meshes/ingolstadt-lod3/4018115.obj"), 54});
+  for (const auto& [path, expected] : cases) {
+    const auto m = gf::mesh::read_model(path);
+    const gf::abstraction::OpeningIndex index(m, gf::abstraction::sky_side(m));
+    int in_holes = 0;
+    for (const auto& e : m.elements)
+      if (e.name.rfind("Window", 0) == 0 && !index.holes_of(e, {}).empty()) ++in_holes;
+    EXPECT_EQ(in_holes, expected) << path;
+  }
+}
+
 TEST(AbstractReal, SharedModels) {
   const std::vector<RealCase> cases = {
       {"4018115", shared_model("meshes/ingolstadt-lod3/4018115.obj"), {}},

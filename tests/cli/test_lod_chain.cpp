@@ -64,6 +64,24 @@ void check_chain(const std::string& name, const std::string& model, std::vector<
 
 TEST(LodChain, BundledIngolstadtGivesFourLevelsThatKeepTheirLook) { check_chain("4018257", kBundled, {}, true); }
 
+// Against plain decimation at the same triangle count: fewer turned normals on
+// every level (the facade keeps its windows' planes), and the surface nearer
+// to level 0. Silhouettes barely tell the two apart; these do.
+TEST(LodChain, BundledIngolstadtBeatsDecimationOnNormalsAndDistance) {
+  cli::TempDir tmp;
+  const auto r = cli::run_tool("lod-chain", {"-i", kBundled, "-o", tmp.file("set"), "--levels", "4", "--views", "16",
+                                             "--samples", "20000"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json levels = cli::read_json(tmp.file("set.lod.json"))["levels"];
+  ASSERT_GE(levels.size(), 3u);
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    const Json& ours = levels[k]["metrics"];
+    const Json& theirs = levels[k]["baseline"]["metrics"];
+    EXPECT_LE(ours["n10"].get<double>(), theirs["n10"].get<double>()) << "level " << k << ": " << levels[k].dump();
+    EXPECT_LT(ours["hausdorff_pct"].get<double>(), theirs["hausdorff_pct"].get<double>()) << "level " << k;
+  }
+}
+
 TEST(LodChain, SharedModels) {
   // Known gap: the Rotterdam block's 15 row houses are one similarity group,
   // the smallest operation the chain has, so level 1 embraces all of them at
