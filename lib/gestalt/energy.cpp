@@ -139,10 +139,24 @@ GroupingEnergy grouping_energy(const EnergyInput& in, const EnergyOptions& o) {
   LabelingProblem& pb = ge.problem;
   pb.sites = sites;
   pb.labels = c + sites;
-  pb.data.assign(sites * pb.labels, kInf);
   auto weight = [&](double a) { return o.visibility_floor + (1.0 - o.visibility_floor) * (1.0 - a); };
   auto alone = [&](std::uint32_t e) { return in.visibility_alone.empty() ? 0.0 : in.visibility_alone[e]; };
 
+  // One row per site: the candidates that hold it (by index), then its
+  // singleton C + s. Everything else is forbidden, and is not stored.
+  // An element listed twice in one candidate keeps the last cost, once.
+  std::vector<std::uint32_t> last_label(sites, std::numeric_limits<std::uint32_t>::max());
+  pb.row_begin.assign(sites + 1, 0);
+  for (std::size_t l = 0; l < c; ++l)
+    for (std::uint32_t e : in.candidates[l].elements) {
+      const auto s = static_cast<std::size_t>(ge.element_site[e]);
+      if (last_label[s] != l) last_label[s] = static_cast<std::uint32_t>(l), ++pb.row_begin[s + 1];
+    }
+  for (std::size_t s = 0; s < sites; ++s) pb.row_begin[s + 1] += pb.row_begin[s] + 1;  // + the singleton
+  pb.row_labels.resize(pb.row_begin[sites]);
+  pb.row_costs.resize(pb.row_begin[sites]);
+  std::vector<std::size_t> end(pb.row_begin.begin(), pb.row_begin.end() - 1);  // next free entry per row
+  last_label.assign(sites, std::numeric_limits<std::uint32_t>::max());
   for (std::size_t l = 0; l < c; ++l) {
     const CandidateGroup& g = in.candidates[l];
     const std::vector<double> d = member_data_costs(g, in.points, in.descriptors, o);
@@ -153,11 +167,16 @@ GroupingEnergy grouping_energy(const EnergyInput& in, const EnergyOptions& o) {
       const std::uint32_t e = g.elements[i];
       const double vis = a ? (*a)[i] : alone(e);
       check_unit(vis, "visibility");
-      pb.data[static_cast<std::size_t>(ge.element_site[e]) * pb.labels + l] = weight(vis) * d[i];
+      const auto s = static_cast<std::size_t>(ge.element_site[e]);
+      if (last_label[s] != l) last_label[s] = static_cast<std::uint32_t>(l), ++end[s];
+      pb.row_labels[end[s] - 1] = static_cast<std::uint32_t>(l);
+      pb.row_costs[end[s] - 1] = weight(vis) * d[i];
     }
   }
-  for (std::size_t s = 0; s < sites; ++s)
-    pb.data[s * pb.labels + c + s] = weight(alone(ge.site_element[s])) * o.singleton_cost;
+  for (std::size_t s = 0; s < sites; ++s) {
+    pb.row_labels[end[s]] = static_cast<std::uint32_t>(c + s);
+    pb.row_costs[end[s]] = weight(alone(ge.site_element[s])) * o.singleton_cost;
+  }
 
   const double scale = o.smoothness_scale > 0 ? o.smoothness_scale : 1.0;
   for (const ProximityEdge& edge : in.edges) {
@@ -187,7 +206,7 @@ std::vector<FinalGroup> final_groups(const GroupingEnergy& ge, const std::vector
     if (g < 0) continue;
     FinalGroup& f = by_candidate[static_cast<std::size_t>(g)];
     f.elements.push_back(ge.site_element[s]);
-    f.cost += ge.problem.data[s * ge.problem.labels + labels[s]];
+    f.cost += ge.problem.cost(s, labels[s]);
   }
   std::vector<FinalGroup> out;
   for (std::size_t g = 0; g < ge.candidates; ++g) {
@@ -205,7 +224,7 @@ double candidate_cost(const GroupingEnergy& ge, std::uint32_t candidate) {
   if (candidate >= ge.candidates) throw InputError("energy", "no candidate " + std::to_string(candidate));
   double cost = ge.problem.label_cost[candidate];
   for (std::size_t s = 0; s < ge.site_element.size(); ++s) {
-    const double d = ge.problem.data[s * ge.problem.labels + candidate];
+    const double d = ge.problem.cost(s, candidate);
     if (std::isfinite(d)) cost += d;
   }
   return cost;

@@ -28,6 +28,9 @@
 //     specific principle wins ties (a grid's windows form both a similarity and
 //     a regularity group).
 //   D(p, g) = +infinity for p not in g; D(p, singleton of p) = d0 (0.5).
+//   Only the allowed costs are stored (graph_cut.h's rows): per site its
+//   candidates and its singleton, so the table holds the sum of the candidate
+//   sizes + the number of sites, not sites x labels.
 // Visibility weight (eq. 3.8): D is multiplied by a_floor + (1 - a_floor)(1 - A),
 //   A = A(p, g) = element visibility with g as p's group (A(p) with p alone for
 //   its singleton); a_floor = 0.25 keeps the geometric evidence when an element

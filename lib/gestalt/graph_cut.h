@@ -10,6 +10,7 @@
 // Units: whatever the caller's costs are in; all terms are added as they are.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -17,9 +18,16 @@ namespace gf::gestalt {
 
 struct LabelingProblem {
   std::size_t sites = 0, labels = 0;
-  // sites x labels, row-major: data[p * labels + l] = D(p, l). +infinity means
-  // "label l is not allowed at p"; a large finite value is just a large cost.
-  std::vector<double> data;
+  // Data costs D(p, l) in compressed rows, one row per site: site p may take
+  // the labels row_labels[row_begin[p] .. row_begin[p + 1]) (strictly
+  // increasing), at the costs row_costs[same range]. A label not listed at p,
+  // or listed at +infinity, is not allowed there; a large finite value is just
+  // a large cost. row_begin has sites + 1 entries, from 0 to row_labels.size()
+  // (may be empty when there are no sites). Memory: the number of listed
+  // costs, not sites x labels.
+  std::vector<std::size_t> row_begin;
+  std::vector<std::uint32_t> row_labels;
+  std::vector<double> row_costs;
   struct Edge {
     std::uint32_t p, q;
     double weight;  // Potts weight w_pq >= 0, finite
@@ -27,6 +35,19 @@ struct LabelingProblem {
   std::vector<Edge> edges;  // neighbours; p != q; a pair listed twice counts twice
   // h_l >= 0 and finite, paid once if any site uses l. Empty = no label costs.
   std::vector<double> label_cost;
+
+  // D(site, label); +infinity where the label is not listed. Needs well-formed
+  // rows and site < sites.
+  double cost(std::size_t site, std::uint32_t label) const;
+  // The stored cost of a listed label, to change it in place; nullptr if not listed.
+  double* find_cost(std::size_t site, std::uint32_t label);
+  std::size_t costs() const { return row_costs.size(); }  // listed costs
+
+  // From a dense sites x labels table, row-major (data[p * labels + l] =
+  // D(p, l)); +infinity entries are left out. Throws gf::InputError if
+  // data.size() != sites x labels.
+  static LabelingProblem from_dense(std::size_t sites, std::size_t labels, const std::vector<double>& data,
+                                    std::vector<Edge> edges = {}, std::vector<double> label_cost = {});
 };
 
 struct LabelingOptions {
@@ -47,7 +68,11 @@ struct LabelingResult {
 // input gives the same output. Never moves a site to a forbidden (+infinity)
 // label; a site whose current label is forbidden is moved to any allowed
 // alpha that is tried. Throws gf::InputError on malformed input (sizes,
-// indices, negative or non-finite weights and label costs, NaN data).
+// indices, rows not strictly increasing, negative or non-finite weights and
+// label costs, NaN or -infinity data).
+// Cost per sweep: the expansion of alpha involves only the sites that allow
+// alpha and their edges, so a sweep is about linear in the listed costs and
+// edges (plus the min cuts), not sites x labels.
 LabelingResult alpha_expansion(const LabelingProblem& problem, const LabelingOptions& options = {});
 
 // The energy of a labeling, and optionally its three parts. +infinity if a

@@ -39,13 +39,13 @@ Favoured favour_candidate(const GroupingEnergy& energy, const LabelingResult& st
   LabelingProblem& pb = e.problem;
   Favoured out;
   for (std::size_t s = 0; s < pb.sites; ++s) {
-    double& own = pb.data[s * pb.labels + candidate];
-    if (!std::isfinite(own)) continue;  // not a member
+    double* own = pb.find_cost(s, candidate);
+    if (!own || !std::isfinite(*own)) continue;  // not a member
     ++out.members;
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t l = 0; l < pb.labels; ++l)
-      if (l != candidate && std::isfinite(pb.data[s * pb.labels + l])) best = std::min(best, pb.data[s * pb.labels + l]);
-    if (std::isfinite(best)) own = std::min(own, weight * best);  // never dearer than it was
+    for (std::size_t i = pb.row_begin[s]; i < pb.row_begin[s + 1]; ++i)
+      if (pb.row_labels[i] != candidate && std::isfinite(pb.row_costs[i])) best = std::min(best, pb.row_costs[i]);
+    if (std::isfinite(best)) *own = std::min(*own, weight * best);  // never dearer than it was
   }
   // A picked group pays no label cost (SPEC 3, after Takahashi et al. 2024:
   // a lower label cost for user-picked groups).
@@ -54,7 +54,7 @@ Favoured favour_candidate(const GroupingEnergy& energy, const LabelingResult& st
   lo.initial = start.label;
   out.labeling = alpha_expansion(pb, lo);
   for (std::size_t s = 0; s < pb.sites; ++s)
-    if (std::isfinite(energy.problem.data[s * pb.labels + candidate]) && out.labeling.label[s] == candidate) ++out.members_won;
+    if (out.labeling.label[s] == candidate && std::isfinite(energy.problem.cost(s, candidate))) ++out.members_won;
   out.won = out.members > 0 && out.members_won == out.members;
   out.groups = final_groups(e, out.labeling.label);
   return out;

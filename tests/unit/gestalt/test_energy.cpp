@@ -151,11 +151,35 @@ TEST(Energy, ElementsInNoCandidateAreNotSitesAndBadInputThrows) {
   const GroupingEnergy e = grouping_energy({s.points, s.descriptors, s.edges, cands, {}, {}, {}});
   EXPECT_EQ(e.problem.sites, 3u);
   EXPECT_EQ(e.element_site[4], -1);
-  EXPECT_TRUE(std::isinf(e.problem.data[0 * e.problem.labels + 2]));  // site 0, singleton of site 1
+  EXPECT_TRUE(std::isinf(e.problem.cost(0, 2)));  // site 0, singleton of site 1
   const std::vector<double> bad_visibility(6, 1.5);
   EXPECT_THROW(grouping_energy({s.points, s.descriptors, s.edges, cands, bad_visibility, {}, {}}), gf::InputError);
   const std::vector<double> nan_dominance = {std::nan("")};
   EXPECT_THROW(grouping_energy({s.points, s.descriptors, s.edges, cands, {}, {}, nan_dominance}), gf::InputError);
   const std::vector<CandidateGroup> out_of_range = {group_of(GroupType::proximity, 4, 3)};
   EXPECT_THROW(grouping_energy({s.points, s.descriptors, s.edges, out_of_range, {}, {}, {}}), gf::InputError);
+}
+
+// The table holds only the labels a site can take: its candidates and its
+// singleton, so its size is the sum of the candidate sizes + the sites, not
+// sites x labels (here 40,000 costs where a dense table would hold 440
+// million), and alpha-expansion on it runs to the end.
+TEST(Energy, LargeGroupingHasATableOfGroupSizesPlusSites) {
+  constexpr int rows = 2000, columns = 10;
+  const Scene s = window_grid(rows, columns);
+  std::vector<CandidateGroup> cands;
+  for (int r = 0; r < rows; ++r)
+    cands.push_back(group_of(GroupType::regularity, static_cast<std::uint32_t>(r * columns), columns));
+  const GroupingEnergy e = grouping_energy({s.points, s.descriptors, s.edges, cands, {}, {}, {}});
+  const std::size_t sites = rows * columns;
+  ASSERT_EQ(e.problem.sites, sites);
+  EXPECT_EQ(e.problem.labels, rows + sites);
+  EXPECT_EQ(e.problem.costs(), sites + sites);  // sum of the group sizes + one singleton per site
+  EXPECT_EQ(e.problem.row_begin.size(), sites + 1);
+  const LabelingResult r = solve(e);
+  EXPECT_LT(r.sweeps, LabelingOptions{}.max_sweeps);
+  EXPECT_TRUE(std::isfinite(r.energy));
+  // Every row beats its singletons, as the 4 x 5 grid above does.
+  for (std::size_t p = 0; p < sites; ++p) ASSERT_EQ(r.label[p], p / columns) << "site " << p;
+  EXPECT_EQ(final_groups(e, r.label).size(), static_cast<std::size_t>(rows));
 }

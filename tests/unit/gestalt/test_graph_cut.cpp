@@ -21,10 +21,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 LabelingProblem random_problem(gf::Rng& rng, std::size_t sites, std::size_t labels, double edge_chance,
                                bool label_costs) {
-  LabelingProblem pb;
-  pb.sites = sites;
-  pb.labels = labels;
-  for (std::size_t i = 0; i < sites * labels; ++i) pb.data.push_back(rng.uniform());
+  std::vector<double> data;
+  for (std::size_t i = 0; i < sites * labels; ++i) data.push_back(rng.uniform());
+  LabelingProblem pb = LabelingProblem::from_dense(sites, labels, data);
   for (std::uint32_t p = 0; p < sites; ++p)
     for (std::uint32_t q = p + 1; q < sites; ++q)
       if (rng.chance(edge_chance)) pb.edges.push_back({p, q, rng.uniform(0.0, 0.6)});
@@ -75,7 +74,7 @@ TEST(GraphCut, EnergyPartsAddUp) {
   double data = 0, smooth = 0, label = 0;
   const double e = gf::gestalt::energy(pb, f, &data, &smooth, &label);
   double want_data = 0, want_smooth = 0;
-  for (std::size_t p = 0; p < 6; ++p) want_data += pb.data[p * 3 + f[p]];
+  for (std::size_t p = 0; p < 6; ++p) want_data += pb.cost(p, f[p]);
   for (const auto& edge : pb.edges) want_smooth += f[edge.p] != f[edge.q] ? edge.weight : 0.0;
   EXPECT_DOUBLE_EQ(data, want_data);
   EXPECT_DOUBLE_EQ(smooth, want_smooth);
@@ -88,7 +87,9 @@ TEST(GraphCut, EnergyPartsAddUp) {
 }
 
 TEST(GraphCut, ForbiddenLabelHasInfiniteEnergy) {
-  LabelingProblem pb{2, 2, {0.0, kInf, 1.0, 2.0}, {{0, 1, 0.5}}, {}};
+  const LabelingProblem pb = LabelingProblem::from_dense(2, 2, {0.0, kInf, 1.0, 2.0}, {{0, 1, 0.5}});
+  EXPECT_EQ(pb.costs(), 3u);  // the forbidden one is not stored
+  EXPECT_EQ(pb.cost(0, 1), kInf);
   EXPECT_EQ(gf::gestalt::energy(pb, {1, 0}), kInf);
   EXPECT_DOUBLE_EQ(gf::gestalt::energy(pb, {0, 0}), 1.0);
   EXPECT_DOUBLE_EQ(gf::gestalt::energy(pb, {0, 1}), 2.5);
@@ -107,7 +108,7 @@ TEST(GraphCut, ExpansionMoveIsTheBestMove) {
     if (trial % 3 == 0)  // forbid some labels a site does not hold now
       for (std::size_t p = 0; p < sites; ++p)
         for (std::uint32_t l = 0; l < labels; ++l)
-          if (l != f[p] && rng.chance(0.2)) pb.data[p * labels + l] = kInf;
+          if (l != f[p] && rng.chance(0.2)) *pb.find_cost(p, l) = kInf;
     for (std::uint32_t alpha = 0; alpha < labels; ++alpha) {
       const Labels g = gf::gestalt::expansion_move(pb, f, alpha);
       const double before = gf::gestalt::energy(pb, f), after = gf::gestalt::energy(pb, g);
@@ -176,10 +177,10 @@ TEST(AlphaExpansion, LabelCostsLocalMinimumNearBruteForce) {
 
 TEST(AlphaExpansion, LabelCostsMakeSitesShareALabel) {
   constexpr std::size_t n = 6;
-  LabelingProblem pb;
-  pb.sites = pb.labels = n;
+  std::vector<double> data;
   for (std::size_t p = 0; p < n; ++p)
-    for (std::size_t l = 0; l < n; ++l) pb.data.push_back(p == l ? 0.0 : 1.0);
+    for (std::size_t l = 0; l < n; ++l) data.push_back(p == l ? 0.0 : 1.0);
+  LabelingProblem pb = LabelingProblem::from_dense(n, n, data);
   const auto free = gf::gestalt::alpha_expansion(pb);
   EXPECT_EQ(used_labels(free.label), n);
   EXPECT_DOUBLE_EQ(free.energy, 0.0);
@@ -202,12 +203,14 @@ TEST(AlphaExpansion, StrongSmoothnessChainGetsOneLabel) {
   double best_sum = kInf;
   for (std::uint32_t l = 0; l < labels; ++l) {
     double sum = 0;
-    for (std::size_t p = 0; p < n; ++p) sum += pb.data[p * labels + l];
+    for (std::size_t p = 0; p < n; ++p) sum += pb.cost(p, l);
     if (sum < best_sum) best_sum = sum, best = l;
   }
   EXPECT_EQ(r.label[0], best);
   EXPECT_NEAR(r.energy, best_sum, 1e-12);
-  EXPECT_GT(used_labels(gf::gestalt::alpha_expansion({pb.sites, pb.labels, pb.data, {}, {}}).label), 1u);
+  LabelingProblem no_edges = pb;
+  no_edges.edges.clear();
+  EXPECT_GT(used_labels(gf::gestalt::alpha_expansion(no_edges).label), 1u);
 }
 
 LabelingProblem grid_problem(std::uint64_t seed, std::size_t rows, std::size_t cols, std::size_t labels) {
@@ -239,13 +242,13 @@ TEST(AlphaExpansion, NeverPicksAForbiddenLabel) {
     for (std::size_t p = 0; p < pb.sites; ++p) {
       const auto keep = rng.below(pb.labels);  // one allowed label at least
       for (std::size_t l = 0; l < pb.labels; ++l)
-        if (l != keep && rng.chance(0.5)) pb.data[p * pb.labels + l] = kInf;
+        if (l != keep && rng.chance(0.5)) *pb.find_cost(p, static_cast<std::uint32_t>(l)) = kInf;
     }
     LabelingOptions options;
     if (trial % 3 == 0) options.initial.assign(pb.sites, 0);  // may start on forbidden labels
     const auto r = gf::gestalt::alpha_expansion(pb, options);
     EXPECT_TRUE(std::isfinite(r.energy)) << "trial " << trial;
-    for (std::size_t p = 0; p < pb.sites; ++p) EXPECT_NE(pb.data[p * pb.labels + r.label[p]], kInf);
+    for (std::size_t p = 0; p < pb.sites; ++p) EXPECT_NE(pb.cost(p, r.label[p]), kInf);
   }
 }
 
@@ -262,11 +265,24 @@ TEST(AlphaExpansion, HonoursInitialAndSweepLimit) {
 }
 
 TEST(AlphaExpansion, RejectsMalformedInput) {
-  LabelingProblem pb{2, 2, {0, 1, 1, 0}, {{0, 1, 1.0}}, {}};
+  const LabelingProblem pb = LabelingProblem::from_dense(2, 2, {0, 1, 1, 0}, {{0, 1, 1.0}});
   EXPECT_NO_THROW(gf::gestalt::alpha_expansion(pb));
+  EXPECT_THROW(LabelingProblem::from_dense(2, 2, {0, 1, 1}), gf::InputError);
   auto bad = pb;
-  bad.data.pop_back();
+  bad.row_costs.pop_back();
   EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
+  bad = pb;
+  bad.row_begin.pop_back();
+  EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
+  bad = pb;
+  bad.row_begin[1] = 5;  // row_begin not increasing
+  EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
+  bad = pb;
+  std::swap(bad.row_labels[0], bad.row_labels[1]);  // a row not increasing
+  EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
+  bad = pb;
+  bad.row_labels[3] = 2;  // no label 2
+  EXPECT_THROW(gf::gestalt::energy(bad, {0, 0}), gf::InputError);
   bad = pb;
   bad.edges[0].q = 5;
   EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
@@ -277,7 +293,10 @@ TEST(AlphaExpansion, RejectsMalformedInput) {
   bad.label_cost = {1.0};
   EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
   bad = pb;
-  bad.data[0] = std::nan("");
+  bad.row_costs[0] = std::nan("");
+  EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
+  bad = pb;
+  bad.row_costs[0] = -kInf;
   EXPECT_THROW(gf::gestalt::alpha_expansion(bad), gf::InputError);
   LabelingOptions options;
   options.initial = {0, 7};
@@ -292,14 +311,13 @@ TEST(AlphaExpansion, RejectsMalformedInput) {
 LabelingProblem fig37_problem(double a_front, double tau_front, double a_interior, double tau_interior) {
   constexpr std::size_t n = 6;
   constexpr double fit = 0.3, singleton_fit = 0.5, group_h = 1.0, singleton_h = 0.5, element_a = 0.5;
-  LabelingProblem pb;
-  pb.sites = n;
-  pb.labels = 2 + n;  // 0 interior group, 1 front group, 2 + p singleton of p
+  std::vector<double> data;  // labels: 0 interior group, 1 front group, 2 + p singleton of p
   for (std::size_t p = 0; p < n; ++p) {
-    pb.data.push_back((1 - a_interior) * fit);
-    pb.data.push_back((1 - a_front) * fit);
-    for (std::size_t s = 0; s < n; ++s) pb.data.push_back(s == p ? (1 - element_a) * singleton_fit : kInf);
+    data.push_back((1 - a_interior) * fit);
+    data.push_back((1 - a_front) * fit);
+    for (std::size_t s = 0; s < n; ++s) data.push_back(s == p ? (1 - element_a) * singleton_fit : kInf);
   }
+  LabelingProblem pb = LabelingProblem::from_dense(n, 2 + n, data);
   for (std::uint32_t p = 0; p + 1 < n; ++p) pb.edges.push_back({p, p + 1, 0.05});
   pb.label_cost = {(1 - tau_interior) * group_h, (1 - tau_front) * group_h};
   for (std::size_t s = 0; s < n; ++s) pb.label_cost.push_back((1 - element_a) * singleton_h);
