@@ -3,12 +3,12 @@
 # (lod.lod.png), then `make table`.
 #   make                         the bundled Ingolstadt building
 #   make -j4 MODELS=../../../shared/data/meshes/ingolstadt-lod3
-#   make MODELS=path/to/ifc-or-ac3d.obj UP=y     y-up OBJ files (IFC, AC3D exports)
+#   make MODELS=path/to/model.obj UP=y           force the up axis (default auto: gestalt-group decides)
 # One folder per model and pattern rules keep -j safe; a second make does nothing.
 BIN    ?= ../../build/tools
 MODELS ?= ../data/ingolstadt-4018257
 OUT    ?= out
-UP     ?= z
+UP     ?= auto
 LEVELS ?= 4
 export GF_CONFIG_DIR ?= $(abspath ../../configs)
 

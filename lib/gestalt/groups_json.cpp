@@ -355,6 +355,8 @@ GroupsFile parse_groups(std::string_view text, const std::string& where) {
   GroupsParameters& q = file.parameters;
   q.elements = c.string(c.field(p, "elements", "parameters"), "parameters.elements");
   q.up = c.string(c.field(p, "up", "parameters"), "parameters.up");
+  if (q.up != "y" && q.up != "z")
+    c.fail("parameters.up: expected \"y\" or \"z\" (the axis the model was read with), got \"" + q.up + "\"");
   q.k = static_cast<int>(c.integer(c.field(p, "k", "parameters"), "parameters.k", 1, 1 << 30));
   q.t_p = c.number(c.field(p, "t_p", "parameters"), "parameters.t_p", 0);
   q.t_s = c.number(c.field(p, "t_s", "parameters"), "parameters.t_s", 0, 1);

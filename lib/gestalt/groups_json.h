@@ -17,8 +17,9 @@
 // final groups, an element's `group` that disagrees with the groups' lists,
 // a regularity group whose `order` is not a permutation of its elements (an
 // empty order is fine for the other types), cells that do not match `order`
-// or lie outside rows x columns. Unknown fields are ignored (forward
-// compatible); `raw` keeps the whole document.
+// or lie outside rows x columns, a parameters.up other than "y" or "z".
+// Unknown fields are ignored (forward compatible); `raw` keeps the whole
+// document.
 #pragma once
 
 #include <array>
@@ -39,7 +40,7 @@ namespace gf::gestalt {
 // who wrote it (the `generator` object, which golden comparisons ignore).
 struct GroupsDocumentInfo {
   std::string elements = "auto";  // the --elements mode as given
-  std::string up = "z";           // the --up axis as given
+  std::string up = "z";           // the axis the model was read with, "y" or "z" (--up auto resolved)
   std::string tool = "gestalt-group";
   std::string version;
   std::string args;  // the command line, without the program name
@@ -79,7 +80,8 @@ struct GroupsEntry {  // a final group or a candidate
 };
 
 struct GroupsParameters {
-  std::string elements, up;  // as given to gestalt-group
+  std::string elements;  // as given to gestalt-group
+  std::string up;        // "y" or "z": the axis the model was read with
   int k = 0;
   double t_p = 0, t_s = 0, t_l = 0, t_angle = 0;  // t_p in metres, t_angle in radians
   bool visibility = true;

@@ -290,25 +290,41 @@ std::vector<Element> split_components(const Element& e, double tolerance) {
 }
 
 Model read_model(const std::string& path, ElementMode mode, Up up, double weld_tolerance) {
+  return read_model(path, mode, up == Up::y ? UpChoice::y : UpChoice::z, weld_tolerance);
+}
+
+Model read_model(const std::string& path, ElementMode mode, UpChoice up, double weld_tolerance,
+                 std::optional<UpGuess>* guess) {
+  if (guess) guess->reset();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "cannot read: no such file");
   const std::string ext = lower_extension(path);
+  const Up given = up == UpChoice::y ? Up::y : Up::z;  // automatic: the file's own coordinates first
   Model model;
-  bool split = mode == ElementMode::components;
+  bool split = mode == ElementMode::components, gltf = false;
   if (ext == ".obj") {
-    model = detail::parse_obj(read_file(path), path, up);
+    model = detail::parse_obj(read_file(path), path, given);
   } else if (ext == ".gltf" || ext == ".glb") {
     model = detail::read_gltf(path);
+    gltf = true;
   } else if (ext == ".ply" || ext == ".off") {
-    model = detail::read_openmesh(path, up);
+    model = detail::read_openmesh(path, given);
     split = split || mode == ElementMode::automatic;
   } else {
     throw InputError(path, "unknown mesh format '" + ext + "' (expected .obj, .gltf, .glb, .ply or .off)");
   }
   model.source = path;
+  for (Element& e : model.elements) model.dropped_degenerate += detail::check_and_clean(e, path);
+  if (up == UpChoice::automatic && !gltf) {
+    // The turn is exact (a permutation and a negation), and dropping
+    // degenerate faces does not depend on it: the model equals one read with
+    // the chosen axis given.
+    const UpGuess g = guess_up(model);
+    if (g.up == Up::y) turn_y_up(model);
+    if (guess) *guess = g;
+  }
   std::vector<Element> kept;
   for (Element& e : model.elements) {
-    model.dropped_degenerate += detail::check_and_clean(e, path);
     if (e.triangles.empty()) continue;
     if (split) {
       for (Element& c : split_components(e, weld_tolerance)) kept.push_back(std::move(c));
@@ -335,5 +351,14 @@ Up parse_up(const std::string& s) {
   if (s == "z") return Up::z;
   throw UsageError("--up", "expected y or z, got '" + s + "'");
 }
+
+UpChoice parse_up_choice(const std::string& s) {
+  if (s == "auto") return UpChoice::automatic;
+  if (s == "y") return UpChoice::y;
+  if (s == "z") return UpChoice::z;
+  throw UsageError("--up", "expected auto, y or z, got '" + s + "'");
+}
+
+const char* up_name(Up up) { return up == Up::y ? "y" : "z"; }
 
 }  // namespace gf::mesh

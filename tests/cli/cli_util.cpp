@@ -105,6 +105,21 @@ std::string facade_obj() {
   return out.str();
 }
 
+std::string facade_obj_y_up() {
+  std::ostringstream out;
+  int base = 1;
+  // A box [x, x+sx] x [y, y+sy] x [z, z+sz] turned is the box
+  // [x, x+sx] x [z, z+sz] x [-(y+sy), -y].
+  const auto box = [&](const std::string& name, double x, double y, double z, double sx, double sy, double sz) {
+    obj_box(out, base, name, x, z, -(y + sy), sx, sz, sy);
+  };
+  box("wall", 0, 0, 0, 12, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c)
+      box("window_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+  return out.str();
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream ss;

@@ -61,6 +61,9 @@ void obj_box(std::ostringstream& out, int& base, const std::string& name, double
 // A 12 x 10 m wall ("wall") with a 5 x 4 grid of 1 x 1.2 m windows
 // ("window_R_C") standing 5 cm proud of it, as OBJ text.
 std::string facade_obj();
+// The same facade as a y-up file holds it (IFC and AC3D exports): every
+// point (x, y, z) written as (x, z, -y), which a y-up reading turns back.
+std::string facade_obj_y_up();
 
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);

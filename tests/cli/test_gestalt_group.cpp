@@ -103,6 +103,93 @@ TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
                                                         tmp.file("g.json")));
 }
 
+// A y-up OBJ (the facade as IFC and AC3D exports hold it) without --up: read
+// y up (-v says so and why), recorded as "y", grouped as with --up y given,
+// and standing: the window rows step along z as in the z-up facade.
+TEST(GestaltGroup, YUpObjWithoutUpIsReadYUp) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade-y.obj"), cli::facade_obj_y_up());
+  const std::vector<std::string> common{"-i", tmp.file("facade-y.obj"), "--views", "16", "--rays", "64"};
+  auto run = [&](const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"-o", tmp.file(out)});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return cli::run_tool("gestalt-group", args, tmp);
+  };
+  const auto a = run("auto.json", {"-v"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.err.find("gestalt-group: up y (auto, score +"), std::string::npos) << a.err;
+  const auto y = run("y.json", {"--up", "y"});
+  ASSERT_EQ(y.code, 0) << y.err;
+  EXPECT_EQ(y.err.find("auto"), std::string::npos) << y.err;
+  const Json out = cli::read_json(tmp.file("auto.json"));
+  check_schema(out);
+  EXPECT_EQ(out["parameters"]["up"], "y");
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("auto.json"))),
+            cli::without_generator_line(cli::read_text(tmp.file("y.json"))));
+  int grids = 0;
+  for (const auto& g : out["groups"])
+    if (g["type"] == "regularity" && g["elements"].size() == 20u) {
+      ++grids;
+      EXPECT_NEAR(g["step_v"][2].get<double>(), 2.3, 1e-3) << g.dump();
+    }
+  EXPECT_EQ(grids, 1) << cli::read_text(tmp.file("auto.json"));
+  // abstract reads the model back with the recorded axis; a groups file
+  // that says "auto" is refused.
+  const auto ab = cli::run_tool("abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("auto.json"), "-o",
+                                             tmp.file("ab.obj")}, tmp);
+  EXPECT_EQ(ab.code, 0) << ab.err;
+  Json bad = out;
+  bad["parameters"]["up"] = "auto";
+  cli::write_text(tmp.file("bad.json"), bad.dump());
+  const auto refused = cli::run_tool("abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("bad.json"), "-o",
+                                                  tmp.file("bad.obj")}, tmp);
+  EXPECT_EQ(refused.code, 1) << refused.err;
+  EXPECT_NE(refused.err.find("parameters.up"), std::string::npos) << refused.err;
+  // Given, the axis is taken as it is, and recorded so.
+  const auto z = run("z.json", {"--up", "z"});
+  ASSERT_EQ(z.code, 0) << z.err;
+  EXPECT_EQ(cli::read_json(tmp.file("z.json"))["parameters"]["up"], "z");
+  // The z-up facade keeps the old default.
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const auto f = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("f.json"), "--views", "8",
+                                                 "--rays", "16", "-v"}, tmp);
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.err.find("gestalt-group: up z (auto"), std::string::npos) << f.err;
+  EXPECT_EQ(cli::read_json(tmp.file("f.json"))["parameters"]["up"], "z");
+}
+
+// The real y-up file of the issue: the IFC duplex (8.2 m tall along y).
+TEST(GestaltGroup, DuplexWithoutUpIsReadYUp) {
+  const std::string model = cli::shared_data("meshes/ifc-duplex/duplex.obj");
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << "no shared data at " << model;
+  cli::TempDir tmp;
+  const auto a = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("a.json"), "--views", "8", "--rays", "16"}, tmp);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto y = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("y.json"), "--views", "8", "--rays", "16",
+                                                 "--up", "y"}, tmp);
+  ASSERT_EQ(y.code, 0) << y.err;
+  EXPECT_EQ(cli::read_json(tmp.file("a.json"))["parameters"]["up"], "y");
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("a.json"))),
+            cli::without_generator_line(cli::read_text(tmp.file("y.json"))));
+}
+
+// glTF is y up whatever --up says; the groups file records the axis used.
+TEST(GestaltGroup, GltfIsAlwaysYUp) {
+  const std::string model = cli::shared_data("meshes/ingolstadt-lod3/4018257.glb");
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << "no shared data at " << model;
+  cli::TempDir tmp;
+  for (const char* up : {"auto", "y", "z"}) {
+    const auto r = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file(std::string(up) + ".json"), "--views", "8",
+                                                   "--rays", "16", "--up", up, "-v"}, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("(auto"), std::string::npos) << r.err;  // nothing guessed
+    EXPECT_EQ(cli::read_json(tmp.file(std::string(up) + ".json"))["parameters"]["up"], "y") << up;
+  }
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("auto.json"))),
+            cli::without_generator_line(cli::read_text(tmp.file("z.json"))));
+}
+
 // Twenty facades in a row: each grid stays its own regularity group. (With
 // t_p at 3 % of the street's diagonal, 9 m, each facade became one proximity
 // group of wall and windows.)
@@ -310,4 +397,5 @@ TEST(GestaltGroup, HelpExitsZero) {
   EXPECT_EQ(r.code, 0);
   for (const char* flag : {"--preview", "--elements", "--up", "--views", "--k", "--t-p", "--t-s", "--seed", "--no-visibility"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  EXPECT_NE(r.out.find("--up TEXT:{auto,y,z}=auto"), std::string::npos) << r.out;
 }

@@ -4,6 +4,7 @@
 // by alpha-expansion on the energy of eq. 3.8 (gestalt/energy.h). Writes the
 // groups as JSON (configs/gestalt-groups.schema.json) and optionally a
 // ray-traced preview with one colour per group.
+#include <optional>
 #include <string>
 
 #include "core/error.h"
@@ -24,7 +25,7 @@ struct Flags {
   std::string input, output, preview, config, camera;
   // Set when given on the command line: they win over --config.
   CLI::Option *k_opt = nullptr, *t_p_opt = nullptr, *t_s_opt = nullptr, *views_opt = nullptr, *rays_opt = nullptr;
-  std::string elements = "auto", up = "z";
+  std::string elements = "auto", up = "auto";
   int views = 64, rays = 256, k = 6;
   double t_p = 0, t_s = 0.9;
   bool no_visibility = false;
@@ -51,8 +52,11 @@ int main(int argc, char** argv) {
                        "What an element is: auto (the file's own parts: OBJ o/g, glTF node primitives; PLY/OFF "
                        "connected components), nodes, groups, components (every part split into connected components)")
             ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
-        app.add_option("--up", f.up, "Up axis of the file (glTF is always y up)")
-            ->check(CLI::IsMember({"y", "z"}))->capture_default_str()->group(io);
+        app.add_option("--up", f.up,
+                       "Up axis of an OBJ, PLY or OFF file: auto (decided from the model's floors, walls, roofs, ground "
+                       "and windows, see lib/mesh/up.h; -v prints the choice, parameters.up records it), y (IFC and "
+                       "AC3D exports) or z (CityGML, CityJSON); glTF is always y up")
+            ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
         const std::string m = "Method";
         f.k_opt = app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
             ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
@@ -83,7 +87,10 @@ int main(int argc, char** argv) {
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o GROUPS.json");
         if (f.output == "-") common.quiet = true;
         const auto mode = gf::mesh::parse_element_mode(f.elements == "auto" ? "automatic" : f.elements);
-        const gf::mesh::Model model = gf::mesh::read_model(f.input, mode, gf::mesh::parse_up(f.up));
+        std::optional<gf::mesh::UpGuess> up_guess;
+        const gf::mesh::Model model = gf::mesh::read_model(f.input, mode, gf::mesh::parse_up_choice(f.up),
+                                                           gf::mesh::default_weld_tolerance, &up_guess);
+        if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         const std::size_t n = model.elements.size();
         if (n < 2)
           throw gf::InputError(f.input, "has " + std::to_string(n) +
@@ -114,7 +121,7 @@ int main(int argc, char** argv) {
 
         gs::GroupsDocumentInfo info;
         info.elements = f.elements;
-        info.up = f.up;
+        info.up = gf::mesh::up_name(model.up);  // as read: never "auto"
         info.version = gf::version_string();
         info.args = common.command_line;
         info.seed = common.seed;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,7 @@ using Json = nlohmann::json;
 namespace ab = gf::abstraction;
 
 struct Flags {
-  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "z";
+  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
@@ -123,8 +124,10 @@ int main(int argc, char** argv) {
         app.add_option("--format", f.format, "Level files")->check(CLI::IsMember({"glb", "obj"}))->capture_default_str()->group(io);
         app.add_option("--elements", f.elements, "Without -g: what an element is (as gestalt-group)")
             ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
-        app.add_option("--up", f.up, "Without -g: up axis of the file (glTF is always y up)")
-            ->check(CLI::IsMember({"y", "z"}))->capture_default_str()->group(io);
+        app.add_option("--up", f.up,
+                       "Without -g: up axis of an OBJ, PLY or OFF file, as gestalt-group (auto: decided from the model, "
+                       "-v prints the choice); with -g the groups file's; glTF is always y up")
+            ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
         app.add_option("--labels", f.labels, "CSV with a class label per element (columns group and label, or ifc_class)")->group(io);
         const std::string c = "Chain";
         app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
@@ -161,8 +164,11 @@ int main(int argc, char** argv) {
           file = gf::gestalt::read_groups(f.groups);
           elements = file.parameters.elements, up = file.parameters.up;
         }
+        // A groups file holds the axis the model was grouped with, y or z.
+        std::optional<gf::mesh::UpGuess> up_guess;
         gf::mesh::Model model = gf::mesh::read_model(f.input, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
-                                                     gf::mesh::parse_up(up));
+                                                     gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
+        if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         if (model.elements.size() < 2)
           throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
                                             " element: nothing to abstract (try --elements components)");
