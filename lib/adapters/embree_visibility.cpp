@@ -22,6 +22,7 @@ struct BlockContext {
   std::uint32_t self;
   std::int32_t group;
   const std::vector<std::int32_t>* group_of;
+  const ElementScene::Layers* layers;  // may be null: every other element blocks
 };
 
 struct CollectContext {
@@ -32,13 +33,35 @@ struct CollectContext {
   std::int64_t nearest;
 };
 
-// Hits on p itself or its group do not block: reject them and traversal goes on.
+// The distance from the ray's origin to the plane of the triangle it hit.
+float plane_distance(const RTCFilterFunctionNArguments* args, unsigned i) {
+  const unsigned n = args->N;
+  const float nx = RTCHitN_Ng_x(args->hit, n, i), ny = RTCHitN_Ng_y(args->hit, n, i),
+              nz = RTCHitN_Ng_z(args->hit, n, i);
+  const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  if (!(len > 0.0f)) return std::numeric_limits<float>::infinity();
+  const float along = (RTCRayN_dir_x(args->ray, n, i) * nx + RTCRayN_dir_y(args->ray, n, i) * ny +
+                       RTCRayN_dir_z(args->ray, n, i) * nz) /
+                      len;
+  return RTCRayN_tfar(args->ray, n, i) * std::abs(along);
+}
+
+// Hits on p itself or its group do not block: reject them and traversal goes
+// on. With layers, neither does a larger part (a lower layer) whose surface
+// the ray's origin lies within the layer depth of: p lies on it or just
+// behind it.
 void block_filter(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const BlockContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     const unsigned g = RTCHitN_geomID(args->hit, args->N, i);
-    if (g == c->self || (c->group >= 0 && (*c->group_of)[g] == c->group)) args->valid[i] = 0;
+    if (g == c->self || (c->group >= 0 && (*c->group_of)[g] == c->group)) {
+      args->valid[i] = 0;
+    } else if (c->layers && c->self < c->layers->layer.size() && g < c->layers->layer.size() &&
+               c->layers->layer[g] < c->layers->layer[c->self] &&
+               plane_distance(args, i) < static_cast<float>(c->layers->depth)) {
+      args->valid[i] = 0;
+    }
   }
 }
 
@@ -134,8 +157,9 @@ ElementScene::ElementScene(const mesh::Model& model) : impl_(std::make_unique<Im
 ElementScene::~ElementScene() = default;
 
 bool ElementScene::blocked(const mesh::Vec3& origin, const mesh::Vec3& direction, std::uint32_t self,
-                           const std::vector<std::int32_t>& group_of) const {
+                           const std::vector<std::int32_t>& group_of, const Layers* layers) const {
   BlockContext c{};
+  c.layers = layers;
   rtcInitIntersectContext(&c.base);
   c.base.filter = block_filter;
   c.self = self;

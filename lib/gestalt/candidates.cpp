@@ -73,12 +73,32 @@ std::vector<std::uint32_t> spread(const std::vector<std::uint32_t>& v, std::size
   return out;
 }
 
+// Seen together (candidates.h): two flat parts, both seen from one side,
+// facing more than t_facing apart is the only way to fail.
+constexpr double kFlat = 0.3;  // least PCA spread / middle spread of a flat part
+
+struct CoFacing {
+  const std::vector<mesh::Descriptor>& d;
+  const std::vector<Vec3>& facing;
+  double min_length, cos_limit;
+  // A flat part seen from one side (false without facing vectors).
+  bool flat(std::uint32_t e) const {
+    return !facing.empty() && d[e].sigma[2] <= kFlat * d[e].sigma[1] && norm(facing[e]) >= min_length;
+  }
+  bool operator()(std::uint32_t a, std::uint32_t b) const {
+    if (!flat(a) || !flat(b)) return true;
+    return within_cosine(facing[a], facing[b], cos_limit);
+  }
+};
+
 std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<mesh::Descriptor>& d,
                                                               const std::vector<ProximityEdge>& edges,
                                                               const std::vector<bool>& usable,
-                                                              const CandidateOptions& o) {
+                                                              const CandidateOptions& o, const CoFacing& co_facing) {
   const std::size_t n = d.size();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> links;
+  // Two rounds: links to the nearest parts first, then to the nearest parts
+  // of about the same size (which only join what the first round left apart).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> links, like_links;
   for (const ProximityEdge& e : edges) links.push_back({e.a, e.b});
   if (o.similarity_k > 0) {
     std::vector<Vec3> centroids;
@@ -89,35 +109,73 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
     for (std::size_t p = 0; p < ids.size(); ++p)
       for (std::size_t q : grid.k_nearest(centroids[p], static_cast<std::size_t>(o.similarity_k), p))
         links.push_back({std::min(ids[p], ids[q]), std::max(ids[p], ids[q])});
+    // And, for flat parts on a surface seen from one side (co-facing), the
+    // nearest flat parts of about the same size (a quarter octave of box
+    // diagonal either way): two halves of a facade's row that a door parts
+    // are each other's nearest like parts, while the nearest parts of all
+    // are the storey above. Solid parts (frames, columns) are left to the
+    // first round: their like neighbours are near already.
+    std::map<int, std::vector<std::size_t>> by_band;
+    for (std::size_t p = 0; p < ids.size(); ++p) {
+      if (!co_facing.flat(ids[p])) continue;
+      const double size = norm(sub(d[ids[p]].aabb_max, d[ids[p]].aabb_min));
+      if (size > 0) by_band[static_cast<int>(std::floor(4.0 * std::log2(size)))].push_back(p);
+    }
+    for (const auto& [b, members] : by_band) {
+      std::vector<std::size_t> near;  // bands b - 1 .. b + 1
+      for (int k = b - 1; k <= b + 1; ++k)
+        if (const auto it = by_band.find(k); it != by_band.end())
+          near.insert(near.end(), it->second.begin(), it->second.end());
+      if (near.size() == ids.size()) continue;  // the grid of all above did it
+      std::vector<Vec3> pts;
+      std::map<std::size_t, std::size_t> where;  // position in `ids` -> in `near`
+      for (std::size_t i = 0; i < near.size(); ++i) pts.push_back(centroids[near[i]]), where[near[i]] = i;
+      const PointGrid like(pts);
+      for (std::size_t p : members)
+        for (std::size_t q : like.k_nearest(centroids[p], static_cast<std::size_t>(o.similarity_k), where.at(p)))
+          like_links.push_back({std::min(ids[p], ids[near[q]]), std::max(ids[p], ids[near[q]])});
+    }
   }
-  std::sort(links.begin(), links.end());
-  links.erase(std::unique(links.begin(), links.end()), links.end());
 
   struct Link {
     double s;
     std::uint32_t a, b;
   };
-  std::vector<Link> similar;
-  for (const auto& [a, b] : links) {
-    if (!usable[a] || !usable[b]) continue;
-    const double s = mesh::descriptor_similarity(d[a], d[b], o.weights);
-    if (s > o.t_s) similar.push_back({s, a, b});
-  }
-  std::sort(similar.begin(), similar.end(), [](const Link& x, const Link& y) {
-    return x.s != y.s ? x.s > y.s : x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  // The links above t_s, most similar first.
+  auto similar_links = [&](std::vector<std::pair<std::uint32_t, std::uint32_t>>& list) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    std::vector<Link> similar;
+    for (const auto& [a, b] : list) {
+      if (!usable[a] || !usable[b]) continue;
+      const double s = mesh::descriptor_similarity(d[a], d[b], o.weights);
+      if (s > o.t_s && co_facing(a, b)) similar.push_back({s, a, b});
+    }
+    std::sort(similar.begin(), similar.end(), [](const Link& x, const Link& y) {
+      return x.s != y.s ? x.s > y.s : x.a != y.a ? x.a < y.a : x.b < y.b;
+    });
+    return similar;
+  };
+  std::vector<Link> similar = similar_links(links);
+  const std::size_t first_round = similar.size();
+  const std::vector<Link> like = similar_links(like_links);
+  similar.insert(similar.end(), like.begin(), like.end());
 
   UnionFind uf(n);
   std::vector<std::vector<std::uint32_t>> members(n);
   for (std::uint32_t i = 0; i < n; ++i) members[i] = {i};
-  for (const Link& l : similar) {
+  for (std::size_t k = 0; k < similar.size(); ++k) {
+    const Link& l = similar[k];
     const std::uint32_t ra = uf.find(l.a), rb = uf.find(l.b);
     if (ra == rb) continue;
+    // The second round joins rows, not single parts or pairs: the halves of
+    // a row that a door parts have at least three parts each.
+    if (k >= first_round && (members[ra].size() < 3 || members[rb].size() < 3)) continue;
     bool all = true;
     const std::vector<std::uint32_t> sa = spread(members[ra], 64), sb = spread(members[rb], 64);
     for (std::size_t x = 0; x < sa.size() && all; ++x)
       for (std::size_t y = 0; y < sb.size() && all; ++y)
-        all = mesh::descriptor_similarity(d[sa[x]], d[sb[y]], o.weights) > o.t_s;
+        all = mesh::descriptor_similarity(d[sa[x]], d[sb[y]], o.weights) > o.t_s && co_facing(sa[x], sb[y]);
     if (!all) continue;
     uf.unite(ra, rb);
     const std::uint32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
@@ -319,20 +377,32 @@ struct Regularity {
     std::sort(in.begin(), in.end());
     const double uu = dot(u, u), uv = dot(u, v), vv = dot(v, v), det = uu * vv - uv * uv;
     const double tol = o.t_l * (two_d ? std::min(norm(u), norm(v)) : norm(u));
-    for (std::uint32_t id : remaining) {
-      if (std::binary_search(in.begin(), in.end(), id) || !same_frame(id, m[0].id)) continue;
-      const Vec3 r = sub(d[id].centroid, origin);
-      double a = dot(r, u) / uu, b = 0;
-      if (two_d) {
-        if (!(std::abs(det) > 0)) break;
-        a = (vv * dot(r, u) - uv * dot(r, v)) / det;
-        b = (uu * dot(r, v) - uv * dot(r, u)) / det;
+    // Then, round by round, members up to max_gap missing cells beyond the
+    // grid (the range grows with each round, so a row broken twice joins).
+    for (int reach = 0; !two_d || std::abs(det) > 0;) {
+      int added = 0;
+      for (std::uint32_t id : remaining) {
+        if (std::binary_search(in.begin(), in.end(), id) || !same_frame(id, m[0].id)) continue;
+        const Vec3 r = sub(d[id].centroid, origin);
+        double a = dot(r, u) / uu, b = 0;
+        if (two_d) {
+          a = (vv * dot(r, u) - uv * dot(r, v)) / det;
+          b = (uu * dot(r, v) - uv * dot(r, u)) / det;
+        }
+        const int i = static_cast<int>(std::lround(a)), j = two_d ? static_cast<int>(std::lround(b)) : m[0].j;
+        if (i < imin - reach || i > imax + reach || j < jmin - reach || j > jmax + reach || used.count({i, j}))
+          continue;
+        if (norm(sub(r, add(scale(u, i), scale(v, j)))) > tol) continue;
+        used[{i, j}] = true;
+        m.push_back({id, i, j, d[id].centroid});
+        in.insert(std::lower_bound(in.begin(), in.end(), id), id);
+        ++added;
       }
-      const int i = static_cast<int>(std::lround(a)), j = two_d ? static_cast<int>(std::lround(b)) : m[0].j;
-      if (i < imin || i > imax || j < jmin || j > jmax || used.count({i, j})) continue;
-      if (norm(sub(r, add(scale(u, i), scale(v, j)))) > tol) continue;
-      used[{i, j}] = true;
-      m.push_back({id, i, j, d[id].centroid});
+      range(imin, imax, jmin, jmax);
+      if (reach == 0 && o.max_gap > 0)
+        reach = o.max_gap + 1;
+      else if (added == 0 || reach == 0)
+        break;
     }
 
     // Orientation: u the more horizontal basis vector, v pointing up.
@@ -437,7 +507,8 @@ double proximity_threshold(const std::vector<mesh::Descriptor>& descriptors, con
 }
 
 std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std::vector<mesh::Descriptor>& descriptors,
-                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options) {
+                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options,
+                                             const std::vector<Vec3>& facing) {
   const std::size_t n = model.elements.size();
   if (descriptors.size() != n)
     throw InputError("candidate_groups", std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) +
@@ -465,7 +536,11 @@ std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std
   // Similarity groups, and regularity inside each.
   std::vector<bool> usable(n);
   for (std::size_t i = 0; i < n; ++i) usable[i] = !model.elements[i].positions.empty();
-  const auto similar = similarity_components(descriptors, edges, usable, options);
+  if (!facing.empty() && facing.size() != n)
+    throw InputError("candidate_groups",
+                     std::to_string(facing.size()) + " facings for " + std::to_string(n) + " elements");
+  const CoFacing co_facing{descriptors, facing, options.facing_min, std::cos(options.t_facing)};
+  const auto similar = similarity_components(descriptors, edges, usable, options, co_facing);
   const Regularity regularity{descriptors, options};
   // Regular paths run along G (eq. 3.2-3.3), so the lattice search runs on
   // each part of a similarity group that G connects: identical windows of

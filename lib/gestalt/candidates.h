@@ -8,6 +8,16 @@
 //   pair across them (up to 64 x 64 spread members for very large ones) has
 //   descriptor_similarity > t_s ("a similarity between all their elements that
 //   is larger than ts"), so chains window ~ big window ~ wall never form.
+//   Every pair must also be seen together (co-facing): where both elements
+//   are flat parts on a surface (least PCA spread <= 0.3 x the middle one)
+//   seen from its one side (the facing vector of element_visibility at least
+//   facing_min long), their facing directions are at most t_facing apart. A
+//   person sees the windows of a facade as one group and those of the back
+//   facade, never in view with them, or of a gable 90 degrees round the
+//   corner, as others, however alike they are (thesis 3.4: what is grouped
+//   is what is perceived together). Parts that are not flat (columns,
+//   houses) are seen from many sides and constrain nothing; without facing
+//   vectors (no visibility) the test is off.
 // - regularity: inside each similarity group, a lattice o + i u + j v of the
 //   centroids (eqs. 3.2, 3.3): u and v are the most common neighbour offsets
 //   (v not parallel to u), elements are joined along +-u, +-v when the offset's
@@ -16,10 +26,16 @@
 //   elements is the identity; an axis is checked only where PCA defines it).
 //   o, u, v are then refit by least squares and further members of the
 //   similarity group that lie within t_l min(|u|,|v|) of a free lattice point
-//   inside the grid are taken in. A 2D lattice is ONE group (rows x columns of
-//   its bounding lattice, holes allowed); a 1D one is a path. Repeats on the
-//   rest of the similarity group (another facade) until nothing regular is
-//   left. Regularity groups have at least max(3, min_size) elements.
+//   inside the grid are taken in. Missing cells: so is a member at a lattice
+//   point up to max_gap cells beyond the grid along u or v, the cells
+//   between being empty or held by elements of another kind (a door in a row
+//   of shop windows breaks the neighbour relation, not the row: Wertheimer's
+//   good continuation; eq. 3.2 is checked on neighbouring cells only, so the
+//   gap does not count as a spacing). A 2D lattice is ONE group (rows x
+//   columns of its bounding lattice, holes allowed); a 1D one is a path.
+//   Repeats on the rest of the similarity group (another facade) until
+//   nothing regular is left. Regularity groups have at least
+//   max(3, min_size) elements.
 //
 // Output is sorted by type (proximity, similarity, regularity), then by the
 // smallest element id, then by size (larger first). `elements` is sorted;
@@ -71,14 +87,20 @@ struct CandidateOptions {
   double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance
   int min_size = 2;             // smallest proximity/similarity group
   int similarity_k = 8;         // nearest centroids linked for similarity besides G's edges
+  double t_facing = 0.7853981633974483;  // radians: most angle between the facings of one similarity group
+  double facing_min = 0.35;     // facing length from which an element counts as seen from one side
+  int max_gap = 1;              // missing lattice cells bridged beyond a regular grid (0: none)
   mesh::SimilarityWeights weights{};
 };
 
 // The t_p actually used for `model` (resolves the relative default).
 double proximity_threshold(const std::vector<mesh::Descriptor>& descriptors, const CandidateOptions& options);
 
+// `facing`: per element where it is seen from (element_visibility's facing
+// vectors), or empty: no co-facing test.
 std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std::vector<mesh::Descriptor>& descriptors,
-                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options);
+                                             const std::vector<ProximityEdge>& edges, const CandidateOptions& options,
+                                             const std::vector<Vec3>& facing = {});
 
 const char* group_type_name(GroupType t);  // "proximity", "similarity", "regularity"
 

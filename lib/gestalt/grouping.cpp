@@ -46,24 +46,37 @@ Grouping group_model(const mesh::Model& model, const GroupingOptions& options, P
   g.visibility = options.visibility;
   g.seed = options.seed;
 
+  const auto done = [&](const char* stage) {
+    if (options.stage_done) options.stage_done(stage);
+  };
+
   Rng rng(options.seed);
   progress.begin("descriptors", n);
   g.descriptors = mesh::describe_all(model, rng, {}, [&] { progress.advance(); });
   progress.finish();
+  done("descriptors");
   g.edges = proximity_graph(model, g.descriptors, g.settings.proximity, rng);
+  done("proximity graph");
   g.t_p = proximity_threshold(g.descriptors, g.settings.candidates);
   g.settings.candidates.t_p = g.t_p;
-  g.candidates = candidate_groups(model, g.descriptors, g.edges, g.settings.candidates);
-
   VisibilityOptions& vo = g.settings.visibility;
   vo.seed = derive_seed(options.seed, "visibility");
+  // A(p) alone first: its rays also say where each element is seen from,
+  // which the similarity groups need (co-facing, candidates.h).
   if (g.visibility) {
-    g.visibility_alone = element_visibility(model, std::vector<std::int32_t>(n, -1), vo, progress);
+    g.visibility_alone = element_visibility(model, std::vector<std::int32_t>(n, -1), vo, progress, &g.facing);
+    done("element visibility");
+  }
+  g.candidates = candidate_groups(model, g.descriptors, g.edges, g.settings.candidates, g.facing);
+  done("candidates");
+
+  if (g.visibility) {
     g.visibility_in_group = visibility_in_groups(model, g.candidates, vo, progress);
     std::vector<std::vector<std::uint32_t>> lists;
     for (const auto& c : g.candidates) lists.push_back(c.elements);
     g.candidate_dominance = gestalt::group_dominance(model, lists, vo, progress);
   }
+  done("visibility");
 
   std::vector<std::vector<Vec3>> points;
   points.reserve(n);
@@ -72,7 +85,9 @@ Grouping group_model(const mesh::Model& model, const GroupingOptions& options, P
   const EnergyInput ei{
       points, g.descriptors, g.edges, g.candidates, g.visibility_alone, g.visibility_in_group, g.candidate_dominance};
   g.energy = grouping_energy(ei, g.settings.energy);
+  done("energy");
   g.labeling = alpha_expansion(g.energy.problem);
+  done("alpha-expansion");
   g.groups = final_groups(g.energy, g.labeling.label);
 
   // A group that kept only some of its candidate's members is measured again.
@@ -107,6 +122,7 @@ Grouping group_model(const mesh::Model& model, const GroupingOptions& options, P
     }
     g.element_visibility[e] = a;
   }
+  done("final groups");
   return g;
 }
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/progress.h"
@@ -32,6 +33,11 @@ struct GroupingOptions {
   GroupingSettings settings;  // method settings (settings.h); candidates.t_p <= 0: the relative default
   bool visibility = true;     // false: no ray casting, every A and tau-bar 0
   std::uint64_t seed = 1;     // the run's seed (--seed)
+  // Called as each stage ends ("descriptors", "proximity graph", "element
+  // visibility" (with visibility), "candidates", "visibility", "energy",
+  // "alpha-expansion", "final groups"): a hook for timing and memory figures;
+  // empty = none. It cannot change the result.
+  std::function<void(const char* stage)> stage_done;
 };
 
 struct Grouping {
@@ -49,6 +55,7 @@ struct Grouping {
   // Empty without visibility. A(p) with p alone, per element; A(p, g) per
   // candidate, per member in `elements` order; tau-bar per candidate.
   std::vector<double> visibility_alone;
+  std::vector<Vec3> facing;  // per element, where it is seen from (element_visibility); empty without visibility
   std::vector<std::vector<double>> visibility_in_group;
   std::vector<double> candidate_dominance;
 

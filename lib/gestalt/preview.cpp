@@ -28,12 +28,9 @@ using mesh::scale;
 }  // namespace
 
 std::vector<int> element_layers(const std::vector<mesh::Descriptor>& descriptors) {
-  double max_area = 0.0;
-  for (const auto& d : descriptors) max_area = std::max(max_area, d.area);
-  std::vector<int> layers;
-  for (const auto& d : descriptors)
-    layers.push_back(d.area > 0.0 ? std::clamp(static_cast<int>(std::log2(max_area / d.area) / 2.0), 0, 31) : 31);
-  return layers;
+  std::vector<double> areas;
+  for (const auto& d : descriptors) areas.push_back(d.area);
+  return element_layers(areas);
 }
 
 double preview_azimuth(const mesh::Model& model, const std::vector<std::int32_t>& group_of,

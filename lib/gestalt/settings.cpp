@@ -77,7 +77,10 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
            {"t_l", num(c.t_l, 0, 1)},
            {"t_angle", num(c.t_angle, 0, M_PI)},
            {"min_size", whole(c.min_size, 2, 1 << 30)},
-           {"similarity_k", whole(c.similarity_k, 0, 64)}});
+           {"similarity_k", whole(c.similarity_k, 0, 64)},
+           {"t_facing", num(c.t_facing, 0, M_PI)},
+           {"facing_min", num(c.facing_min, 0, 1)},
+           {"max_gap", whole(c.max_gap, 0, 64)}});
   mesh::SimilarityWeights& w = c.weights;
   section(doc, where, "similarity", {{"d2", num(w.d2, 0, 1e6)}, {"ratios", num(w.ratios, 0, 1e6)}, {"size", num(w.size, 0, 1e6)}});
   if (!(w.d2 + w.ratios + w.size > 0)) throw InputError(where, "similarity weights must not all be 0");
@@ -100,7 +103,8 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
   section(doc, where, "visibility",
           {{"views", whole(v.views, 1, 4096)},
            {"resolution", whole(v.resolution, 8, 4096)},
-           {"rays_per_element", whole(v.rays_per_element, 1, 65536)}});
+           {"rays_per_element", whole(v.rays_per_element, 1, 65536)},
+           {"layer_depth", num(v.layer_depth, 0, 1e6)}});
 }
 
 void apply_camera(const Json& doc, const std::string& where, VisibilityOptions& v) {

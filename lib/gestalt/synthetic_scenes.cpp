@@ -41,6 +41,37 @@ void add_gable_roof(mesh::Element& e, const Vec3& lo, const Vec3& size) {
   add_triangle(e, base, 1, 2, 5);                                  // gable at x1
 }
 
+// A box of half sizes `half` around `centre`, turned by `yaw` radians about z.
+void add_turned_box(mesh::Element& e, const Vec3& centre, const Vec3& half, double yaw) {
+  const auto base = static_cast<std::uint32_t>(e.positions.size());
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  for (int k = 0; k < 8; ++k) {
+    const double x = (k & 1 ? 1 : -1) * half[0], y = (k >> 1 & 1 ? 1 : -1) * half[1],
+                 z = (k >> 2 & 1 ? 1 : -1) * half[2];
+    e.positions.push_back({centre[0] + c * x - s * y, centre[1] + s * x + c * y, centre[2] + z});
+  }
+  for (const auto& q : kBoxQuads) add_triangle(e, base, q[0], q[1], q[2]), add_triangle(e, base, q[0], q[2], q[3]);
+}
+
+// An upright prism of `sides` sides (a column shaft), radius r, from z0 to z1.
+void add_prism(mesh::Element& e, double x, double y, double r, double z0, double z1, int sides) {
+  const auto base = static_cast<std::uint32_t>(e.positions.size());
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2.0 * M_PI * k / sides;
+    e.positions.push_back({x + r * std::cos(a), y + r * std::sin(a), z0});
+    e.positions.push_back({x + r * std::cos(a), y + r * std::sin(a), z1});
+  }
+  const auto n = static_cast<std::uint32_t>(sides);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t a = 2 * k, b = 2 * ((k + 1) % n);
+    e.triangles.insert(e.triangles.end(), {base + a, base + b, base + b + 1, base + a, base + b + 1, base + a + 1});
+  }
+  for (std::uint32_t k = 1; k + 1 < n; ++k) {
+    e.triangles.insert(e.triangles.end(), {base, base + 2 * (k + 1), base + 2 * k});              // bottom, down
+    e.triangles.insert(e.triangles.end(), {base + 1, base + 2 * k + 1, base + 2 * (k + 1) + 1});  // top, up
+  }
+}
+
 // The noise of one repeated element, from the noise stream.
 struct Noise {
   Rng& rng;
@@ -143,6 +174,205 @@ Draft house_row(Rng& shape, Noise& noise) {
   return d;
 }
 
+// A wall box along x at y in [0, 0.3] (the front face at y = 0).
+mesh::Element wall_box(double length, double height) {
+  mesh::Element wall;
+  add_box(wall, {0, 0, 0}, {length, 0.3, height});
+  return wall;
+}
+
+// A window (a thin box standing on a wall face): on the front (y < 0) or on
+// the back face of a body `depth` deep.
+mesh::Element window(Noise& noise, double x, double z, double w, double h, double spacing_x, double spacing_z,
+                     bool back = false, double depth = 0.3) {
+  mesh::Element win;
+  const double ww = w * noise.scale(), wh = h * noise.scale(), t = 0.1 * noise.scale();
+  add_box(win, {x + noise.offset(spacing_x), back ? depth : -t, z + noise.offset(spacing_z)}, {ww, t, wh});
+  return win;
+}
+
+// A box building with a row (or two) of windows on its front and the same
+// on its back: no view shows both, so they are two groups.
+Draft front_back(Rng& shape, Noise& noise) {
+  const int rows = 1 + static_cast<int>(shape.below(2)), cols = 5 + static_cast<int>(shape.below(4));
+  const double w = shape.uniform(0.9, 1.3), h = shape.uniform(1.1, 1.5), sx = w + shape.uniform(0.9, 1.5);
+  const double storey = h + shape.uniform(1.2, 1.8), depth = shape.uniform(8.0, 12.0), margin = 1.2;
+  Draft d;
+  mesh::Element body;
+  add_box(body, {0, 0, 0}, {2 * margin + (cols - 1) * sx + w, depth, rows * storey + 1.0});
+  d.add(std::move(body), -1);
+  for (int side = 0; side < 2; ++side)
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        d.add(window(noise, margin + c * sx, 0.9 + r * storey, w, h, sx, storey, side == 1, depth), side);
+  return d;
+}
+
+// A row of shop windows with a door in the middle cell, windows above: the
+// door interrupts the row, it does not split it.
+Draft shop_door(Rng& shape, Noise& noise) {
+  const int shops = 2 * (2 + static_cast<int>(shape.below(3))) + 1;  // odd: 5, 7, 9 cells, the middle one the door
+  const double shop_w = shape.uniform(1.6, 2.4), shop_h = shape.uniform(1.8, 2.4),
+               pitch = shop_w + shape.uniform(0.6, 1.0);
+  const int rows = 2 + static_cast<int>(shape.below(2)), cols = shops;
+  const double w = shape.uniform(0.8, 1.1), h = shape.uniform(1.1, 1.4), storey = h + shape.uniform(1.2, 1.6);
+  const double margin = 1.0, ground = shop_h + 1.6;
+  Draft d;
+  d.add(wall_box(2 * margin + (shops - 1) * pitch + shop_w, ground + rows * storey + 1.0), -1);
+  for (int k = 0; k < shops; ++k) {
+    if (k == shops / 2) {
+      mesh::Element door;
+      add_box(door, {margin + k * pitch + 0.5 * (shop_w - 1.0), -0.12, 0.0}, {1.0, 0.12, shop_h + 0.5});
+      d.add(std::move(door), -1);
+    } else {
+      d.add(window(noise, margin + k * pitch, 0.5, shop_w, shop_h, pitch, 0.5), 0);
+    }
+  }
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      d.add(window(noise, margin + c * pitch + 0.5 * (shop_w - w), ground + r * storey, w, h, pitch, storey), 1);
+  return d;
+}
+
+// Two stacks of 2-4 balconies of different widths on a wall: small groups
+// with strong evidence (exact repetition, one spacing).
+Draft balconies(Rng& shape, Noise& noise) {
+  const int na = 2 + static_cast<int>(shape.below(3)), nb = 2 + static_cast<int>(shape.below(3));
+  const double storey = shape.uniform(2.8, 3.3), wa = shape.uniform(1.6, 2.2), wb = wa * shape.uniform(1.7, 2.1);
+  const double length = 4.0 + wa + wb + shape.uniform(2.0, 4.0);
+  Draft d;
+  d.add(wall_box(length, (std::max(na, nb) + 1) * storey), -1);
+  auto stack = [&](int n, double x, double w, int group) {
+    for (int k = 0; k < n; ++k) {
+      mesh::Element b;
+      const double ww = w * noise.scale(), deep = 1.1 * noise.scale();
+      const double bx = x + noise.offset(storey), bz = (k + 1) * storey + noise.offset(storey);
+      add_box(b, {bx, -deep, bz}, {ww, deep, 0.25});        // the slab
+      add_box(b, {bx, -deep, bz + 0.25}, {ww, 0.08, 1.0});  // the parapet
+      d.add(std::move(b), group);
+    }
+  };
+  stack(na, 1.5, wa, 0);
+  stack(nb, length - 1.5 - wb, wb, 1);
+  return d;
+}
+
+// Two or three window grids side by side on one wall, each of its own
+// window size: like neighbours that must not merge.
+Draft twin_grids(Rng& shape, Noise& noise) {
+  const int grids = 2 + static_cast<int>(shape.below(2));
+  const int rows = 3 + static_cast<int>(shape.below(2));
+  const double storey = shape.uniform(2.8, 3.4);
+  double x = 1.0;
+  Draft d;
+  d.add(mesh::Element{}, -1);  // the wall, sized below
+  double w = shape.uniform(0.7, 0.9);
+  for (int g = 0; g < grids; ++g) {
+    const int cols = 3 + static_cast<int>(shape.below(3));
+    const double h = g % 2 == 0 ? 1.3 : 1.9, sx = w + shape.uniform(0.8, 1.1);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) d.add(window(noise, x + c * sx, 0.8 + r * storey, w, h, sx, storey), g);
+    x += (cols - 1) * sx + w + 2.5;
+    w *= 1.6;
+  }
+  d.elements[0] = wall_box(x - 1.5, rows * storey + 1.0);
+  return d;
+}
+
+// One facade whose ground-floor windows are a little taller than the
+// others: one group, not one per size or per column.
+Draft two_sizes(Rng& shape, Noise& noise) {
+  const int rows = 3 + static_cast<int>(shape.below(3)), cols = 4 + static_cast<int>(shape.below(4));
+  const double w = shape.uniform(0.9, 1.3), h = shape.uniform(1.2, 1.5), sx = w + shape.uniform(0.9, 1.4);
+  const double storey = h + shape.uniform(1.3, 1.7), taller = shape.uniform(1.05, 1.1), margin = 1.0;
+  Draft d;
+  d.add(wall_box(2 * margin + (cols - 1) * sx + w, rows * storey + 1.5), -1);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      d.add(window(noise, margin + c * sx, 0.8 + r * storey, w, r == 0 ? h * taller : h, sx, storey), 0);
+  return d;
+}
+
+// A spiral stair: steps turned about a central post, one rise each.
+Draft spiral(Rng& shape, Noise& noise) {
+  const int n = 10 + static_cast<int>(shape.below(7));
+  const double turn = shape.uniform(0.35, 0.5), rise = shape.uniform(0.17, 0.2), radius = shape.uniform(0.9, 1.3);
+  Draft d;
+  mesh::Element post;
+  add_prism(post, 0, 0, 0.12, 0, (n + 1) * rise + 1.0, 8);
+  d.add(std::move(post), -1);
+  for (int i = 0; i < n; ++i) {
+    mesh::Element step;
+    const double a = i * turn + noise.offset(turn), r = 0.5 * (radius + 0.12);
+    const double hw = 0.5 * (radius - 0.12) * noise.scale(), hd = 0.5 * radius * std::sin(turn) * noise.scale();
+    add_turned_box(step, {r * std::cos(a), r * std::sin(a), (i + 0.5) * rise + noise.offset(rise)},
+                   {hw, hd, 0.5 * rise}, a);
+    d.add(std::move(step), 0);
+  }
+  return d;
+}
+
+// A portico: a flight of steps up to a row of round columns under a
+// pediment, a wall with a door behind.
+Draft portico(Rng& shape, Noise& noise) {
+  const int n = 4 + 2 * static_cast<int>(shape.below(3)), steps = 3 + static_cast<int>(shape.below(3));
+  const double r = shape.uniform(0.3, 0.45), s = shape.uniform(2.2, 3.0), height = shape.uniform(4.5, 6.5);
+  const double run = 0.35, rise = 0.17, length = (n - 1) * s + 4 * r + 2.0, deep = 4.0, base = steps * rise;
+  Draft d;
+  for (int i = 0; i < steps; ++i) {  // steps[0] lowest, in front
+    mesh::Element step;
+    add_box(step, {0, -(steps - i) * run + noise.offset(run), i * rise}, {length, (steps - i) * run + deep, rise});
+    d.add(std::move(step), 1);
+  }
+  for (int i = 0; i < n; ++i) {
+    mesh::Element column;
+    const double x = 1.0 + 2 * r + i * s + noise.offset(s);
+    add_prism(column, x, 0.6 + noise.offset(0.2), r * noise.scale(), base, base + height, 12);
+    d.add(std::move(column), 0);
+  }
+  mesh::Element roof;
+  add_box(roof, {0, 0, base + height}, {length, deep, 0.8});
+  add_gable_roof(roof, {0, 0, base + height + 0.8}, {length, deep, 1.5});
+  d.add(std::move(roof), -1);
+  mesh::Element wall;
+  add_box(wall, {0, deep - 0.4, base}, {length, 0.4, height});
+  d.add(std::move(wall), -1);
+  mesh::Element door;
+  add_box(door, {0.5 * length - 0.8, deep - 0.52, base}, {1.6, 0.12, 3.0});
+  d.add(std::move(door), -1);
+  return d;
+}
+
+// A gently curved facade (an arc of 25-40 degrees) with windows turned to
+// follow it: one group, though no two windows face exactly the same way.
+Draft curved(Rng& shape, Noise& noise) {
+  const int rows = 2 + static_cast<int>(shape.below(3)), cols = 6 + static_cast<int>(shape.below(4));
+  const double arc = shape.uniform(25.0, 40.0) * M_PI / 180.0, w = shape.uniform(0.9, 1.2), h = shape.uniform(1.2, 1.5);
+  const double storey = h + shape.uniform(1.3, 1.7), pitch = w + shape.uniform(1.0, 1.4);
+  const double radius = (cols + 1) * pitch / arc;
+  Draft d;
+  mesh::Element wall;
+  const int segments = 2 * cols + 2;
+  for (int k = 0; k < segments; ++k) {  // the wall as slabs along the arc, the front face at `radius`
+    const double a = -0.5 * arc + (k + 0.5) * arc / segments;
+    add_turned_box(
+        wall, {(radius + 0.15) * std::sin(a), -(radius + 0.15) * std::cos(a) + radius, 0.5 * (rows * storey + 1.0)},
+        {0.5 * arc / segments * radius + 0.02, 0.15, 0.5 * (rows * storey + 1.0)}, a);
+  }
+  d.add(std::move(wall), -1);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      mesh::Element win;
+      const double a = -0.5 * arc + (c + 1) * pitch / radius + noise.offset(pitch) / radius;
+      const double t = 0.05, rho = radius + 0.3 + t;  // on the wall's outer (convex) face
+      add_turned_box(
+          win, {rho * std::sin(a), -rho * std::cos(a) + radius, 0.8 + r * storey + 0.5 * h + noise.offset(storey)},
+          {0.5 * w * noise.scale(), t, 0.5 * h * noise.scale()}, a);
+      d.add(std::move(win), 0);
+    }
+  return d;
+}
+
 }  // namespace
 
 const char* scene_kind_name(SceneKind kind) {
@@ -155,6 +385,22 @@ const char* scene_kind_name(SceneKind kind) {
       return "stairs";
     case SceneKind::house_row:
       return "house_row";
+    case SceneKind::front_back:
+      return "front_back";
+    case SceneKind::shop_door:
+      return "shop_door";
+    case SceneKind::balconies:
+      return "balconies";
+    case SceneKind::twin_grids:
+      return "twin_grids";
+    case SceneKind::two_sizes:
+      return "two_sizes";
+    case SceneKind::spiral:
+      return "spiral";
+    case SceneKind::portico:
+      return "portico";
+    case SceneKind::curved:
+      return "curved";
   }
   return "?";
 }
@@ -181,6 +427,30 @@ SyntheticScene synthetic_scene(SceneKind kind, std::uint64_t seed, const SceneOp
       break;
     case SceneKind::house_row:
       d = house_row(shape, noise);
+      break;
+    case SceneKind::front_back:
+      d = front_back(shape, noise);
+      break;
+    case SceneKind::shop_door:
+      d = shop_door(shape, noise);
+      break;
+    case SceneKind::balconies:
+      d = balconies(shape, noise);
+      break;
+    case SceneKind::twin_grids:
+      d = twin_grids(shape, noise);
+      break;
+    case SceneKind::two_sizes:
+      d = two_sizes(shape, noise);
+      break;
+    case SceneKind::spiral:
+      d = spiral(shape, noise);
+      break;
+    case SceneKind::portico:
+      d = portico(shape, noise);
+      break;
+    case SceneKind::curved:
+      d = curved(shape, noise);
       break;
   }
 

@@ -15,6 +15,25 @@
 //   on the back edge of the one below; truth: the steps.
 // - house_row: m houses in a row along x, each ONE element of a body box and
 //   a gable-roof prism on it; truth: the houses.
+// The harder kinds, each a failure mode seen on real models; truth is what
+// a person sees from one side:
+// - front_back: a box building with 1-2 rows of windows on its front and
+//   the same on its back; truth: the front windows, the back windows.
+// - shop_door: a row of 5-9 shop-window cells whose middle cell is a door
+//   (no group), 2-3 rows of windows above; truth: the shop windows, the
+//   upper windows.
+// - balconies: two stacks of 2-4 balconies (slab and parapet, one element
+//   each) of clearly different widths; truth: each stack.
+// - twin_grids: 2-3 window grids side by side on one wall, each of its own
+//   window size; truth: each grid.
+// - two_sizes: one facade grid whose ground-floor windows are 5-10 %
+//   taller; truth: all its windows.
+// - spiral: 10-16 steps turned about a central post (no group); truth: the
+//   steps.
+// - portico: a flight of 3-5 steps, 4-8 round columns on it, a roof with a
+//   pediment, a wall with a door behind; truth: the columns, the steps.
+// - curved: a facade on an arc of 25-40 degrees, windows turned with it;
+//   truth: the windows.
 // Counts and sizes are drawn from `seed` (gf::Rng), so a seed fixes a scene
 // on every platform. Noise, both zero by default:
 // - jitter: each repeated element's position moves by a uniform offset in
@@ -36,9 +55,24 @@
 
 namespace gf::gestalt {
 
-enum class SceneKind { facade, colonnade, stairs, house_row };
-inline constexpr SceneKind kSceneKinds[] = {SceneKind::facade, SceneKind::colonnade, SceneKind::stairs,
-                                            SceneKind::house_row};
+enum class SceneKind {
+  facade,
+  colonnade,
+  stairs,
+  house_row,
+  front_back,
+  shop_door,
+  balconies,
+  twin_grids,
+  two_sizes,
+  spiral,
+  portico,
+  curved
+};
+inline constexpr SceneKind kSceneKinds[] = {SceneKind::facade,    SceneKind::colonnade,  SceneKind::stairs,
+                                            SceneKind::house_row, SceneKind::front_back, SceneKind::shop_door,
+                                            SceneKind::balconies, SceneKind::twin_grids, SceneKind::two_sizes,
+                                            SceneKind::spiral,    SceneKind::portico,    SceneKind::curved};
 
 struct SceneOptions {
   double jitter = 0.0;   // position noise, fraction of the spacing (also half of it as size noise)

@@ -95,7 +95,41 @@ void check_ids(const mesh::Model& model) {
 
 bool has_area(const mesh::Element& e) { return e.triangle_count() > 0 && !e.positions.empty(); }
 
+double surface_area(const mesh::Element& e) {
+  double a = 0.0;
+  const std::size_t nv = e.positions.size();
+  for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3) {
+    if (e.triangles[t] >= nv || e.triangles[t + 1] >= nv || e.triangles[t + 2] >= nv) continue;
+    const Vec3 &p = e.positions[e.triangles[t]], &q = e.positions[e.triangles[t + 1]],
+               &r = e.positions[e.triangles[t + 2]];
+    a += 0.5 * mesh::norm(cross(mesh::sub(q, p), mesh::sub(r, p)));
+  }
+  return a;
+}
+
+detail::ElementScene::Layers scene_layers(const mesh::Model& model, const VisibilityOptions& o) {
+  std::vector<double> areas;
+  areas.reserve(model.elements.size());
+  for (const mesh::Element& e : model.elements) areas.push_back(surface_area(e));
+  return {element_layers(areas), layer_depth(model, o)};
+}
+
 }  // namespace
+
+std::vector<int> element_layers(const std::vector<double>& areas) {
+  double max_area = 0.0;
+  for (double a : areas) max_area = std::max(max_area, a);
+  std::vector<int> layers;
+  layers.reserve(areas.size());
+  for (double a : areas)
+    layers.push_back(a > 0.0 ? std::clamp(static_cast<int>(std::log2(max_area / a) / 2.0), 0, 31) : 31);
+  return layers;
+}
+
+double layer_depth(const mesh::Model& model, const VisibilityOptions& o) {
+  if (o.layer_depth > 0.0) return o.layer_depth;
+  return std::min(0.01 * model_bounds(model).radius, 0.3);
+}
 
 std::vector<Vec3> view_directions(const VisibilityOptions& o) {
   if (o.has_camera) return {normalised({o.camera_direction[0], o.camera_direction[1], o.camera_direction[2]})};
@@ -132,18 +166,20 @@ std::vector<Vec3> view_directions(const VisibilityOptions& o) {
 // sphere, but not the same set for every element). The thesis writes 1/2pi
 // over the sphere; we normalise by the sphere, so A is in [0, 1] as 3.4.2 says.
 std::vector<double> element_visibility(const mesh::Model& model, const std::vector<std::int32_t>& group_of,
-                                       const VisibilityOptions& o, Progress& progress) {
+                                       const VisibilityOptions& o, Progress& progress, std::vector<Vec3>* facing) {
   const std::size_t n = model.elements.size();
   if (group_of.size() != n)
     throw InputError("visibility", "group_of has " + std::to_string(group_of.size()) + " entries for " +
                                        std::to_string(n) + " elements");
   check_ids(model);
   std::vector<double> visibility(n, 1.0);
+  if (facing) facing->assign(n, Vec3{0, 0, 0});
   if (n == 0) return visibility;
   const Bounds bounds = model_bounds(model);
   const double offset = 1e-4 * bounds.diagonal;  // off the own surface: touching neighbours still block
   const std::size_t rays = static_cast<std::size_t>(std::max(1, o.rays_per_element));
   const detail::ElementScene scene(model);
+  const detail::ElementScene::Layers layers = scene_layers(model, o);
   const std::uint64_t seed = derive_seed(o.seed, "element-visibility");
 
   progress.begin("element visibility", n);
@@ -155,12 +191,17 @@ std::vector<double> element_visibility(const mesh::Model& model, const std::vect
       const std::vector<Vec3> points = mesh::surface_samples(e, rays, rng);
       if (!points.empty()) {
         std::size_t open = 0;
+        Vec3 seen_from{0, 0, 0};
         for (std::size_t i = 0; i < points.size(); ++i) {
           const Vec3 f = fibonacci_direction(i, points.size());
           const Vec3 d{dot(rot[0], f), dot(rot[1], f), dot(rot[2], f)};
-          if (!scene.blocked(add(points[i], scale(d, offset)), d, static_cast<std::uint32_t>(p), group_of)) ++open;
+          if (!scene.blocked(add(points[i], scale(d, offset)), d, static_cast<std::uint32_t>(p), group_of, &layers)) {
+            ++open;
+            seen_from = add(seen_from, d);
+          }
         }
         visibility[p] = static_cast<double>(open) / static_cast<double>(points.size());
+        if (facing && open > 0) (*facing)[p] = scale(seen_from, 1.0 / static_cast<double>(open));
       }
     }
     progress.advance();
@@ -169,13 +210,35 @@ std::vector<double> element_visibility(const mesh::Model& model, const std::vect
   return visibility;
 }
 
+namespace {
+
+// The hit a pixel shows: the highest layer within the layer depth of the
+// nearest hit; among equal layers the nearer, then the lower id.
+std::size_t seen_hit(const std::vector<std::uint32_t>& hits, const std::vector<double>& t,
+                     const detail::ElementScene::Layers& layers) {
+  const double nearest = *std::min_element(t.begin(), t.end());
+  std::size_t best = hits.size();
+  for (std::size_t i = 0; i < hits.size(); ++i) {
+    if (t[i] > nearest + layers.depth) continue;
+    if (best == hits.size()) {
+      best = i;
+      continue;
+    }
+    const int li = layers.layer[hits[i]], lb = layers.layer[hits[best]];
+    if (li > lb || (li == lb && (t[i] < t[best] || (t[i] == t[best] && hits[i] < hits[best])))) best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
 // eq. 3.4-3.6. Per view direction one orthographic ID buffer of
 // resolution^2 pixels over the square that holds the bounding sphere's
 // projection. Each pixel's ray collects every element it meets (not only the
 // nearest), so one pass gives, for every group K at once:
 //   area(K)      pixels where the ray meets some element of K  (K alone)
 //   sum area(ki) sum over K's elements of the pixels that meet them (each alone)
-//   area_T(K)    pixels whose nearest element is in K           (whole scene)
+//   area_T(K)    pixels that show an element of K (seen_hit)    (whole scene)
 // rho = area(K) / sum area(ki), sigma = area_T(K) / area(K), tau = rho sigma.
 // tau-bar = mean of tau over the directions where area(K) > 0 (a group too
 // small for any pixel is no evidence either way). Counts are integers, so
@@ -200,11 +263,13 @@ std::vector<double> group_dominance(const mesh::Model& model, const std::vector<
   const int res = std::max(1, o.resolution);
   if (n == 0 || ng == 0 || dirs.empty() || bounds.radius <= 0.0) return std::vector<double>(ng, 0.0);
   const detail::ElementScene scene(model);
+  const detail::ElementScene::Layers layers = scene_layers(model, o);
 
   struct Counts {
     std::vector<std::int64_t> alone, elements, visible;
     std::vector<std::int64_t> stamp;  // last pixel that counted a group: area(K) once per pixel
     std::vector<std::uint32_t> hits;
+    std::vector<double> t;
   };
   progress.begin("group dominance", dirs.size());
   for (const Vec3& v : dirs) {
@@ -219,6 +284,7 @@ std::vector<double> group_dominance(const mesh::Model& model, const std::vector<
                     std::vector<std::int64_t>(ng, 0),
                     std::vector<std::int64_t>(ng, 0),
                     std::vector<std::int64_t>(ng, -1),
+                    {},
                     {}};
     });
     tbb::parallel_for(0, res, [&](int row) {
@@ -226,8 +292,8 @@ std::vector<double> group_dominance(const mesh::Model& model, const std::vector<
       for (int col = 0; col < res; ++col) {
         const double x = -bounds.radius + (col + 0.5) * pixel, y = -bounds.radius + (row + 0.5) * pixel;
         const std::int64_t id = static_cast<std::int64_t>(row) * res + col;
-        const std::int64_t nearest = scene.all_hits(add(start, add(scale(u, x), scale(w, y))), v, c.hits);
-        if (nearest < 0) continue;
+        if (scene.all_hits(add(start, add(scale(u, x), scale(w, y))), v, c.hits, c.t) < 0) continue;
+        const std::size_t seen = seen_hit(c.hits, c.t, layers);
         for (std::uint32_t e : c.hits)
           for (std::uint32_t g : groups_of[e]) {
             ++c.elements[g];
@@ -236,7 +302,7 @@ std::vector<double> group_dominance(const mesh::Model& model, const std::vector<
               ++c.alone[g];
             }
           }
-        for (std::uint32_t g : groups_of[static_cast<std::size_t>(nearest)]) ++c.visible[g];
+        for (std::uint32_t g : groups_of[c.hits[seen]]) ++c.visible[g];
       }
     });
     std::vector<std::int64_t> alone(ng, 0), elements(ng, 0), visible(ng, 0);

@@ -5,7 +5,8 @@
 //                             element p's surface, over the sphere of
 //                             directions, that leave the scene without
 //                             hitting another element (elements of p's own
-//                             group do not block).
+//                             group do not block, nor does a larger part
+//                             within the layer depth, see layer_depth).
 //   group dominance tau(g)    eq. 3.4-3.6, averaged over view directions D
 //                             (Poisson-disk on the sphere): per direction an
 //                             orthographic ID buffer; rho = projected area of
@@ -13,7 +14,9 @@
 //                             areas (self-occlusion), sigma = visible
 //                             projected area of the group with the rest of
 //                             the scene present / its area alone (occlusion
-//                             by others), tau = rho * sigma.
+//                             by others), tau = rho * sigma. A pixel is
+//                             seen on the highest layer met within the
+//                             layer depth of its nearest hit.
 // Deterministic: directions and sample points come from the seed; results do
 // not depend on the thread count. Metres, z up.
 //
@@ -42,12 +45,35 @@ struct VisibilityOptions {
   // direction (from the camera towards the model) is used.
   bool has_camera = false;
   double camera_direction[3] = {0.0, 0.0, -1.0};
+  // Coplanar layers: LoD3 windows and doors lie in, or a few centimetres
+  // behind, the plane of their wall, which would hide them from every view.
+  // Where a ray meets a smaller part (a higher layer, element_layers) within
+  // this depth of a larger one, the smaller part is the one seen: it wins the
+  // pixel in group dominance, and the larger part does not block its rays in
+  // element visibility. Metres; <= 0: min(0.01 x the bounding sphere's
+  // radius, 0.3 m), the depth of a window reveal.
+  double layer_depth = 0.0;
 };
 
+// One layer per factor 4 of surface area below the largest element (0 for
+// the largest, 31 for an element without area), so that a window is a layer
+// above its wall and a wall's parts of similar size share one.
+std::vector<int> element_layers(const std::vector<double>& areas);
+
+// The layer depth used for `model` (resolves the default of layer_depth).
+double layer_depth(const mesh::Model& model, const VisibilityOptions& options);
+
 // A(p) for every element; `group_of[p]` names p's group (elements of one
-// group do not occlude each other); -1 = p is alone.
+// group do not occlude each other); -1 = p is alone. With `facing`, also per
+// element the mean of the unit directions of its rays that leave the scene:
+// where the element is seen from. Its length is (1 + cos b) / 2 for a part
+// seen from a cap of directions of half-angle b: 1/2 for a flat part seen
+// from one half-space (a window in a wall), near 0 for one seen evenly from
+// all around (a free-standing column); the zero vector for one seen from
+// nowhere.
 std::vector<double> element_visibility(const mesh::Model& model, const std::vector<std::int32_t>& group_of,
-                                       const VisibilityOptions& options, Progress& progress);
+                                       const VisibilityOptions& options, Progress& progress,
+                                       std::vector<mesh::Vec3>* facing = nullptr);
 
 // tau-bar(g) for every group (lists of element ids).
 std::vector<double> group_dominance(const mesh::Model& model, const std::vector<std::vector<std::uint32_t>>& groups,
@@ -72,10 +98,22 @@ class ElementScene {
   ElementScene(const ElementScene&) = delete;
   ElementScene& operator=(const ElementScene&) = delete;
 
+  // The coplanar-layer rule for `blocked`: per element its layer
+  // (element_layers), and the depth in metres within which a larger part
+  // (a lower layer) does not block: measured from the ray's origin to the
+  // plane of the triangle hit, so that grazing rays pass as well.
+  struct Layers {
+    std::vector<int> layer;
+    double depth = 0.0;
+  };
+
   // True when the ray origin + t direction, t > 0, meets an element that is
-  // not `self` and not in `self`'s group (group_of[self] >= 0).
+  // not `self` and not in `self`'s group (group_of[self] >= 0); with
+  // `layers`, hits on a lower layer than self's whose triangle's plane is
+  // within layers->depth of `origin` do not count either. `direction` must
+  // be a unit vector.
   bool blocked(const mesh::Vec3& origin, const mesh::Vec3& direction, std::uint32_t self,
-               const std::vector<std::int32_t>& group_of) const;
+               const std::vector<std::int32_t>& group_of, const Layers* layers = nullptr) const;
 
   // Every element the ray meets (each once, unordered) into `hits`; returns
   // the nearest one, or -1 when it meets none.

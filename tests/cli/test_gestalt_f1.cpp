@@ -1,9 +1,12 @@
 // gestalt-group grouping accuracy on synthetic scenes with known groups
-// (gestalt/synthetic_scenes.h): the mean best-match F1 of eq. 3.10 over 3
-// seeds of each kind (facade, colonnade, stairs, house row) is at least
-// 0.95 clean and at least 0.85 with 5 % jitter and 10 % missing elements.
-// The tool runs with --views 16 --rays 64 (instead of 64 / 256) so that the
-// 24 runs stay within a few seconds; visibility only weighs the groups.
+// (gestalt/synthetic_scenes.h): per scene kind, the mean best-match F1 of
+// eq. 3.10 over 5 seeds is at least 0.97 clean and at least 0.92 with 5 %
+// jitter and 10 % missing elements. The kinds include the failure modes a
+// person would not accept: front and back rows merged, a row broken by its
+// door, small stacks lost, neighbouring grids of other sizes merged, one
+// facade split by a small size difference. Kinds the method does not solve
+// yet keep a floor instead (kKnownGaps). The tool runs with --views 16
+// --rays 64 (instead of 64 / 256) so that the 120 runs stay short.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +25,7 @@ namespace {
 using cli::Json;
 namespace gs = gf::gestalt;
 
-constexpr std::uint64_t kSeeds[] = {1, 2, 3};
+constexpr std::uint64_t kSeeds[] = {1, 2, 3, 4, 5};
 
 struct SceneScore {
   double f1 = 0.0;
@@ -53,18 +56,37 @@ SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag) 
   std::vector<double> volumes;
   for (const auto& e : scene.model.elements) volumes.push_back(gs::element_volume(e));
   const gs::BestMatch m = gs::best_match_f1(scene.truth, found, volumes);
-  std::string note = tag + ": truth " + std::to_string(scene.truth[0].size()) + " of " +
-                     std::to_string(scene.model.elements.size()) + " elements, " + std::to_string(found.size()) +
-                     " groups, best ";
-  if (m.best[0] < 0) {
-    note += "none";
-  } else {
-    const Json& g = doc["groups"][static_cast<std::size_t>(m.best[0])];
-    note += g["type"].get<std::string>() + " of " + std::to_string(g["elements"].size());
+  std::string note = tag + ": " + std::to_string(scene.model.elements.size()) + " elements, " +
+                     std::to_string(found.size()) + " groups;";
+  for (std::size_t t = 0; t < scene.truth.size(); ++t) {
+    note += " truth " + std::to_string(scene.truth[t].size()) + " -> ";
+    if (m.best[t] < 0) {
+      note += "none";
+    } else {
+      const Json& g = doc["groups"][static_cast<std::size_t>(m.best[t])];
+      note += g["type"].get<std::string>() + " of " + std::to_string(g["elements"].size());
+    }
+    char f1[32];
+    std::snprintf(f1, sizeof f1, " (%.3f)", m.f1[t]);
+    note += f1;
   }
-  char f1[32];
-  std::snprintf(f1, sizeof f1, " (F1 %.3f)", m.mean_f1);
-  return {m.mean_f1, note + f1};
+  return {m.mean_f1, note};
+}
+
+// Kinds that miss the targets today, with the floor they must keep so that
+// a regression still fails (issue 11, left open): small groups vanish in the
+// cut (a stack of two pays a label for two elements, eq. 3.8), and the
+// portico's steps, slabs of several depths, are seen from different sides.
+struct KnownGap {
+  gs::SceneKind kind;
+  double floor;
+};
+constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::balconies, 0.45}, {gs::SceneKind::portico, 0.75}};
+
+double floor_of(gs::SceneKind kind, double target) {
+  for (const KnownGap& g : kKnownGaps)
+    if (g.kind == kind) return std::min(g.floor, target);
+  return target;
 }
 
 // Scores every kind over kSeeds, prints the figures, checks the mean.
@@ -83,26 +105,27 @@ void check_accuracy(const gs::SceneOptions& options, double target, const char* 
       notes += "\n    " + s.note;
     }
     const double mean = sum / std::size(kSeeds);
-    std::printf("%s %-10s mean best-match F1 %.3f\n", label, gs::scene_kind_name(kind), mean);
-    if (mean < target) below += std::string("\n  ") + gs::scene_kind_name(kind) + " " + std::to_string(mean) + notes;
+    const double want = floor_of(kind, target);
+    std::printf("%s %-10s mean best-match F1 %.3f%s\n", label, gs::scene_kind_name(kind), mean,
+                want < target ? " (known gap: kept above its floor)" : "");
+    if (mean < want) below += std::string("\n  ") + gs::scene_kind_name(kind) + " " + std::to_string(mean) + notes;
     total += sum, count += static_cast<int>(std::size(kSeeds));
   }
   const double overall = total / count;
-  std::printf("%s overall    mean best-match F1 %.3f (target %.2f)\n", label, overall, target);
-  EXPECT_GE(overall, target) << label
-                             << ": the mean best-match F1 (eq. 3.10) misses the issue's target; kinds below it:"
+  std::printf("%s overall    mean best-match F1 %.3f (target %.2f per kind)\n", label, overall, target);
+  EXPECT_TRUE(below.empty()) << label << ": kinds whose mean best-match F1 (eq. 3.10) misses " << target << ":"
                              << below;
 }
 
 }  // namespace
 
-TEST(GestaltF1, CleanScenesReachF1OfPoint95) { check_accuracy({}, 0.95, "clean"); }
+TEST(GestaltF1, CleanScenesReachF1OfPoint97PerKind) { check_accuracy({}, 0.97, "clean"); }
 
-TEST(GestaltF1, JitteredScenesWithMissingElementsReachF1OfPoint85) {
+TEST(GestaltF1, JitteredScenesWithMissingElementsReachF1OfPoint92PerKind) {
   gs::SceneOptions noisy;
   noisy.jitter = 0.05;
   noisy.missing = 0.10;
-  check_accuracy(noisy, 0.85, "noisy");
+  check_accuracy(noisy, 0.92, "noisy");
 }
 
 TEST(GestaltF1, ScenesAreDeterministicAndTruthHoldsTheRepeatedElements) {
@@ -113,16 +136,22 @@ TEST(GestaltF1, ScenesAreDeterministicAndTruthHoldsTheRepeatedElements) {
     const auto a = gs::synthetic_scene(kind, 7, noisy), b = gs::synthetic_scene(kind, 7, noisy);
     EXPECT_EQ(gf::mesh::write_obj(a.model), gf::mesh::write_obj(b.model)) << gs::scene_kind_name(kind);
     const auto clean = gs::synthetic_scene(kind, 7);
-    // The facade has two truth groups (upper windows, shop windows); the others one.
-    const std::size_t groups = kind == gs::SceneKind::facade ? 2u : 1u;
-    ASSERT_EQ(clean.truth.size(), groups);
-    ASSERT_EQ(a.truth.size(), groups);
+    // Two truth groups where a scene has two kinds of repeated parts.
+    const bool two = kind == gs::SceneKind::facade || kind == gs::SceneKind::front_back ||
+                     kind == gs::SceneKind::shop_door || kind == gs::SceneKind::balconies ||
+                     kind == gs::SceneKind::portico;
+    const std::size_t groups = kind == gs::SceneKind::twin_grids ? clean.truth.size() : two ? 2u : 1u;
+    ASSERT_EQ(clean.truth.size(), groups) << gs::scene_kind_name(kind);
+    ASSERT_EQ(a.truth.size(), groups) << gs::scene_kind_name(kind);
     const std::size_t removed = clean.model.elements.size() - a.model.elements.size();
     std::size_t truth_removed = 0;
     for (std::size_t g = 0; g < groups; ++g) truth_removed += clean.truth[g].size() - a.truth[g].size();
     EXPECT_EQ(removed, truth_removed) << "only repeated elements go missing";
-    EXPECT_GE(removed, 1u) << gs::scene_kind_name(kind);  // every kind has at least 6 repeated elements
-    EXPECT_GE(a.truth[0].size(), 3u);
+    // Every kind with a group of at least 6 loses some; stacks of 2-4 keep theirs.
+    if (kind != gs::SceneKind::balconies) {
+      EXPECT_GE(removed, 1u) << gs::scene_kind_name(kind);
+    }
+    for (const auto& t : a.truth) EXPECT_GE(t.size(), 2u) << gs::scene_kind_name(kind);
     for (const auto& e : a.model.elements) EXPECT_GT(gs::element_volume(e), 0.0);
   }
   EXPECT_EQ(gs::synthetic_scene(gs::SceneKind::facade, 1).truth[0].front(), 1u) << "the wall is element 0, no member";

@@ -424,3 +424,35 @@ TEST(CandidateGroupsReal, DelftTiming) {
   print_counts("delft (" + std::to_string(model.elements.size()) + " elements)", a);
   EXPECT_GE(a.edges.size(), model.elements.size());
 }
+
+// A row of six shop windows whose middle cell is a door: the door breaks the
+// neighbour relation, not the row (candidates.h, missing cells). Without
+// bridging (max_gap 0) the row falls into two groups of three.
+TEST(Candidates, RowBrokenByADoorIsOneRegularGroup) {
+  for (int gap : {1, 0}) {
+    mesh::Model model;
+    model.elements.push_back(make_box({0, 0, 0}, {22, 0.3, 8}, "wall"));
+    const double pitch = 3.0;
+    for (int k = 0; k < 7; ++k) {
+      if (k == 3) {
+        model.elements.push_back(make_box({1 + k * pitch + 0.5, -0.12, 0}, {1.0, 0.12, 2.6}, "door"));
+      } else {
+        model.elements.push_back(make_box({1 + k * pitch, -0.1, 0.5}, {2.0, 0.1, 2.0}, "shop" + std::to_string(k)));
+      }
+    }
+    CandidateOptions options;
+    options.max_gap = gap;
+    const Analysis a = analyse(model, options);
+    std::vector<std::size_t> sizes;
+    for (const auto* g : of_type(a, GroupType::regularity)) sizes.push_back(g->elements.size());
+    std::sort(sizes.begin(), sizes.end());
+    if (gap == 1) {
+      ASSERT_EQ(sizes, (std::vector<std::size_t>{6})) << "one row of six with the door's cell empty";
+      const auto* row = of_type(a, GroupType::regularity)[0];
+      EXPECT_EQ(row->columns, 7);
+      EXPECT_EQ(row->rows, 1);
+    } else {
+      EXPECT_EQ(sizes, (std::vector<std::size_t>{3, 3}));
+    }
+  }
+}

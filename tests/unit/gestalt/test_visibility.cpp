@@ -9,6 +9,7 @@
 
 #include "boxes.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "gestalt/visibility.h"
 
 namespace {
@@ -218,3 +219,33 @@ TEST(VisibilityDeterminism, SameSeedSameResultsAnyThreadCount) {
 }
 
 }  // namespace
+
+// Coplanar layers and facing: a window 3 cm behind the front face of its
+// wall is seen (the wall does not hide a smaller part within the layer
+// depth), from the front; a window on the back face is seen from behind.
+TEST(Visibility, WindowsJustBehindTheirWallAreSeenAndFaceTheirSide) {
+  Model m;
+  add(m, box({0, 0, 0}, {10, 0.3, 6}));        // the wall, front face at y = 0
+  add(m, box({2, 0.03, 2}, {1.2, 0.1, 1.5}));  // in the wall, its face 3 cm behind the wall's
+  add(m, box({6, 0.3, 2}, {1.2, 0.1, 1.5}));   // on the back face
+  VisibilityOptions o;
+  o.rays_per_element = 512;
+  gf::Progress quiet;
+  std::vector<Vec3> facing;
+  const auto a = gf::gestalt::element_visibility(m, {-1, -1, -1}, o, quiet, &facing);
+  ASSERT_EQ(facing.size(), 3u);
+  EXPECT_GT(a[1], 0.15) << "the wall must not hide the window set into it (its front face sees a half-space)";
+  EXPECT_LT(facing[1][1], -0.35) << "seen from the front (-y)";
+  EXPECT_GT(facing[2][1], 0.35) << "seen from behind (+y)";
+  EXPECT_LT(std::abs(facing[0][1]), 0.2) << "the wall is seen from both sides";
+  // Without the layer rule (a depth of a micrometre) the wall hides it.
+  o.layer_depth = 1e-6;
+  EXPECT_LT(gf::gestalt::element_visibility(m, {-1, -1, -1}, o, quiet)[1], 0.05);
+  // Dominance from the front: the set-in window is what the pixels show.
+  o.layer_depth = 0;
+  o.has_camera = true;
+  o.camera_direction[0] = 0, o.camera_direction[1] = 1, o.camera_direction[2] = 0;
+  EXPECT_GT(gf::gestalt::group_dominance(m, {{1}}, o, quiet)[0], 0.95);
+  o.layer_depth = 1e-6;
+  EXPECT_LT(gf::gestalt::group_dominance(m, {{1}}, o, quiet)[0], 0.05);
+}
