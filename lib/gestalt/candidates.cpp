@@ -109,14 +109,10 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
     for (std::size_t p = 0; p < ids.size(); ++p)
       for (std::size_t q : grid.k_nearest(centroids[p], static_cast<std::size_t>(o.similarity_k), p))
         links.push_back({std::min(ids[p], ids[q]), std::max(ids[p], ids[q])});
-    // And, for flat parts on a surface seen from one side (co-facing), the
-    // nearest flat parts of about the same size (a quarter octave of box
-    // diagonal either way): two halves of a facade's row that a door parts
-    // are each other's nearest like parts, while the nearest parts of all
-    // are the storey above. Solid parts (frames, columns) are left to the
-    // first round: their like neighbours are near already.
+    // The second round (candidates.h), for flat parts only: solid parts
+    // (frames, columns) have their like neighbours near already.
     std::map<int, std::vector<std::size_t>> by_band;
-    for (std::size_t p = 0; p < ids.size(); ++p) {
+    for (std::size_t p = 0; p < ids.size() && o.like_k > 0; ++p) {
       if (!co_facing.flat(ids[p])) continue;
       const double size = norm(sub(d[ids[p]].aabb_max, d[ids[p]].aabb_min));
       if (size > 0) by_band[static_cast<int>(std::floor(4.0 * std::log2(size)))].push_back(p);
@@ -132,7 +128,7 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
       for (std::size_t i = 0; i < near.size(); ++i) pts.push_back(centroids[near[i]]), where[near[i]] = i;
       const PointGrid like(pts);
       for (std::size_t p : members)
-        for (std::size_t q : like.k_nearest(centroids[p], static_cast<std::size_t>(o.similarity_k), where.at(p)))
+        for (std::size_t q : like.k_nearest(centroids[p], static_cast<std::size_t>(o.like_k), where.at(p)))
           like_links.push_back({std::min(ids[p], ids[near[q]]), std::max(ids[p], ids[near[q]])});
     }
   }

@@ -18,6 +18,11 @@
 //   is what is perceived together). Parts that are not flat (columns,
 //   houses) are seen from many sides and constrain nothing; without facing
 //   vectors (no visibility) the test is off.
+//   A second round then links each flat part to its `like_k` nearest flat
+//   parts of about the same size (box diagonals within a quarter octave) and
+//   joins, by the same complete linkage, components of at least three each:
+//   the halves of a facade's row that a door parts are each other's nearest
+//   like parts, while the nearest parts of all are the storey above.
 // - regularity: inside each similarity group, a lattice o + i u + j v of the
 //   centroids (eqs. 3.2, 3.3): u and v are the most common neighbour offsets
 //   (v not parallel to u), elements are joined along +-u, +-v when the offset's
@@ -87,6 +92,7 @@ struct CandidateOptions {
   double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance
   int min_size = 2;             // smallest proximity/similarity group
   int similarity_k = 8;         // nearest centroids linked for similarity besides G's edges
+  int like_k = 8;               // nearest like flat parts linked in the second round (0: no second round)
   double t_facing = 0.7853981633974483;  // radians: most angle between the facings of one similarity group
   double facing_min = 0.35;     // facing length from which an element counts as seen from one side
   int max_gap = 1;              // missing lattice cells bridged beyond a regular grid (0: none)

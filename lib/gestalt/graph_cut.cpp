@@ -423,18 +423,21 @@ std::vector<std::uint32_t> argmin_data(const LabelingProblem& pb) {
 
 }  // namespace
 
-double LabelingProblem::cost(std::size_t site, std::uint32_t label) const {
+std::size_t LabelingProblem::entry(std::size_t site, std::uint32_t label) const {
   const auto first = row_labels.begin() + static_cast<std::ptrdiff_t>(row_begin[site]);
   const auto last = row_labels.begin() + static_cast<std::ptrdiff_t>(row_begin[site + 1]);
   const auto it = std::lower_bound(first, last, label);
-  return it != last && *it == label ? row_costs[static_cast<std::size_t>(it - row_labels.begin())] : kInf;
+  return it != last && *it == label ? static_cast<std::size_t>(it - row_labels.begin()) : row_labels.size();
+}
+
+double LabelingProblem::cost(std::size_t site, std::uint32_t label) const {
+  const std::size_t i = entry(site, label);
+  return i < row_costs.size() ? row_costs[i] : kInf;
 }
 
 double* LabelingProblem::find_cost(std::size_t site, std::uint32_t label) {
-  const auto first = row_labels.begin() + static_cast<std::ptrdiff_t>(row_begin[site]);
-  const auto last = row_labels.begin() + static_cast<std::ptrdiff_t>(row_begin[site + 1]);
-  const auto it = std::lower_bound(first, last, label);
-  return it != last && *it == label ? &row_costs[static_cast<std::size_t>(it - row_labels.begin())] : nullptr;
+  const std::size_t i = entry(site, label);
+  return i < row_costs.size() ? &row_costs[i] : nullptr;
 }
 
 LabelingProblem LabelingProblem::from_dense(std::size_t sites, std::size_t labels, const std::vector<double>& data,

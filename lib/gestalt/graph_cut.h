@@ -42,6 +42,8 @@ struct LabelingProblem {
   // The stored cost of a listed label, to change it in place; nullptr if not listed.
   double* find_cost(std::size_t site, std::uint32_t label);
   std::size_t costs() const { return row_costs.size(); }  // listed costs
+  // The index of (site, label) in row_labels / row_costs; costs() if not listed.
+  std::size_t entry(std::size_t site, std::uint32_t label) const;
 
   // From a dense sites x labels table, row-major (data[p * labels + l] =
   // D(p, l)); +infinity entries are left out. Throws gf::InputError if

@@ -78,6 +78,7 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
            {"t_angle", num(c.t_angle, 0, M_PI)},
            {"min_size", whole(c.min_size, 2, 1 << 30)},
            {"similarity_k", whole(c.similarity_k, 0, 64)},
+           {"like_k", whole(c.like_k, 0, 64)},
            {"t_facing", num(c.t_facing, 0, M_PI)},
            {"facing_min", num(c.facing_min, 0, 1)},
            {"max_gap", whole(c.max_gap, 0, 64)}});

@@ -5,7 +5,7 @@
 // values out of range are errors (InputError naming the key):
 //   {"proximity":  {"k": 6, "samples": 256},
 //    "candidates": {"t_p": 0, "t_p_relative": 0.03, "t_p_element": 1.0, "t_s": 0.9,
-//                   "t_l": 0.15, "t_angle": 0.15, "min_size": 2, "similarity_k": 8,
+//                   "t_l": 0.15, "t_angle": 0.15, "min_size": 2, "similarity_k": 8, "like_k": 8,
 //                   "t_facing": 0.785398, "facing_min": 0.35, "max_gap": 1},
 //    "similarity": {"d2": 0.5, "ratios": 0.3, "size": 0.2},
 //    "energy":     {"singleton_cost": 0.5, "visibility_floor": 0.25,

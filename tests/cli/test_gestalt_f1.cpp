@@ -33,12 +33,17 @@ struct SceneScore {
 };
 
 // Writes the scene, runs the real binary, maps the groups back to scene ids.
-SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag) {
+// `config`: a --config document for the run, or empty.
+SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag, const std::string& config = "") {
   cli::TempDir tmp;
   const std::string obj = tmp.file(tag + ".obj"), out = tmp.file(tag + ".json");
   cli::write_text(obj, gf::mesh::write_obj(scene.model));
-  const auto r =
-      cli::run_tool("gestalt-group", {"-i", obj, "-o", out, "--up", "z", "--views", "16", "--rays", "64"}, tmp);
+  std::vector<std::string> args{"-i", obj, "-o", out, "--up", "z", "--views", "16", "--rays", "64"};
+  if (!config.empty()) {
+    cli::write_text(tmp.file("config.json"), config);
+    args.insert(args.end(), {"--config", tmp.file("config.json")});
+  }
+  const auto r = cli::run_tool("gestalt-group", args, tmp);
   EXPECT_EQ(r.code, 0) << tag << ": " << r.err;
   if (r.code != 0) return {0.0, "tool failed"};
   const Json doc = cli::read_json(out);
@@ -126,6 +131,31 @@ TEST(GestaltF1, JitteredScenesWithMissingElementsReachF1OfPoint92PerKind) {
   noisy.jitter = 0.05;
   noisy.missing = 0.10;
   check_accuracy(noisy, 0.92, "noisy");
+}
+
+// Each rule is what its hard kind stands on: with the rule off (a config
+// that sets it aside), the kind's mean F1 over the seeds falls clearly.
+TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
+  struct Case {
+    gs::SceneKind kind;
+    const char* rule_off;
+  };
+  const Case cases[] = {
+      {gs::SceneKind::front_back, R"({"candidates": {"t_facing": 3.14159}})"},       // co-facing
+      {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0}})"},  // rows a door parts
+  };
+  for (const Case& c : cases) {
+    double with = 0, without = 0;
+    for (std::uint64_t seed : kSeeds) {
+      const gs::SyntheticScene scene = gs::synthetic_scene(c.kind, seed);
+      const std::string tag = std::string(gs::scene_kind_name(c.kind)) + "-" + std::to_string(seed);
+      with += score_scene(scene, tag).f1 / std::size(kSeeds);
+      without += score_scene(scene, tag, c.rule_off).f1 / std::size(kSeeds);
+    }
+    std::printf("%-10s %s: F1 %.3f with the rule, %.3f without\n", gs::scene_kind_name(c.kind), c.rule_off, with,
+                without);
+    EXPECT_GT(with, without + 0.05) << gs::scene_kind_name(c.kind) << " " << c.rule_off;
+  }
 }
 
 TEST(GestaltF1, ScenesAreDeterministicAndTruthHoldsTheRepeatedElements) {

@@ -1,4 +1,5 @@
-// Small helpers shared by the unit tests: scratch folders and files.
+// Small helpers shared by the unit tests: scratch folders and files, and
+// where the shared real data lies.
 #pragma once
 
 #include <filesystem>
@@ -22,6 +23,17 @@ inline fs::path temp_dir(const std::string& name) {
 inline void write_bytes(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary);
   out << bytes;
+}
+
+// ../shared/data/meshes beside the checkout; it may be missing (a user's
+// clone), and the tests that read it skip then.
+inline fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../shared/data/meshes"; }
+
+// The up axis of a shared OBJ, by its folder: the CityGML (Ingolstadt) and
+// CityJSON exports are z up, the IFC and AC3D ones y up.
+inline bool shared_obj_is_z_up(const fs::path& obj) {
+  const std::string folder = obj.parent_path().filename().string();
+  return folder.rfind("ingolstadt", 0) == 0 || folder.rfind("cityjson", 0) == 0;
 }
 
 }  // namespace gf_test

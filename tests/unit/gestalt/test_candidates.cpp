@@ -16,6 +16,7 @@
 #include "gestalt/proximity.h"
 #include "mesh/descriptors.h"
 #include "mesh/read.h"
+#include "../test_util.h"
 
 namespace fs = std::filesystem;
 using namespace gf;
@@ -84,7 +85,7 @@ void print_counts(const std::string& what, const Analysis& a) {
               a.seconds_candidates);
 }
 
-fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../../shared/data/meshes"; }
+using gf_test::shared_meshes;
 
 // group name -> value of `column` in a labels CSV.
 std::map<std::string, std::string> read_labels(const fs::path& csv, const std::string& column) {

@@ -47,7 +47,7 @@ std::string error_of(const std::string& csv, const std::vector<std::string>& nam
   return "";
 }
 
-fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../../shared/data/meshes"; }
+using gf_test::shared_meshes;
 
 }  // namespace
 

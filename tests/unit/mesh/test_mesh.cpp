@@ -13,6 +13,7 @@
 #include "mesh/descriptors.h"
 #include "mesh/read.h"
 #include "mesh/write.h"
+#include "../test_util.h"
 
 namespace fs = std::filesystem;
 using namespace gf::mesh;
@@ -52,7 +53,7 @@ std::string obj_box_vertices(Vec3 lo, double s) {
   return o.str();
 }
 
-fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../../shared/data/meshes"; }
+using gf_test::shared_meshes;
 
 struct CsvRow {
   std::string group, label;
@@ -368,8 +369,7 @@ TEST(MeshRealData, EverySharedObjReads) {
   std::size_t files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
     if (entry.path().extension() != ".obj") continue;
-    const std::string sub = entry.path().parent_path().filename().string();
-    const Up up = sub.rfind("ingolstadt", 0) == 0 || sub.rfind("cityjson", 0) == 0 ? Up::z : Up::y;
+    const Up up = gf_test::shared_obj_is_z_up(entry.path()) ? Up::z : Up::y;
     const Model m = read_model(entry.path().string(), ElementMode::automatic, up);
     EXPECT_GT(m.elements.size(), 0u) << entry.path();
     ++files;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "../test_util.h"
 #include "core/error.h"
 #include "mesh/read.h"
 #include "mesh/up.h"
@@ -19,7 +20,7 @@ using namespace gf::mesh;
 
 namespace {
 
-fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../../shared/data/meshes"; }
+using gf_test::shared_meshes;
 
 fs::path write_text(const std::string& name, const std::string& text) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -121,17 +122,22 @@ Model slab_tower(Up file_up) {
   return s.model();
 }
 
+// A pyramid roof over a W x W square at height H, its apex at T.
+void pyramid_roof(Scene& s, double W, double H, double T) {
+  const Vec3 apex{W / 2, W / 2, T};
+  s.polygon("roof_s", {{0, 0, H}, {W, 0, H}, apex});
+  s.polygon("roof_e", {{W, 0, H}, {W, W, H}, apex});
+  s.polygon("roof_n", {{W, W, H}, {0, W, H}, apex});
+  s.polygon("roof_w", {{0, W, H}, {0, 0, H}, apex});
+}
+
 // The same tower as a city model gives it: ground, walls, a pyramid roof
 // up to 60 m and thirteen storeys of windows on two faces.
 Model city_tower(Up file_up) {
   Scene s(file_up);
   const double W = 12, H = 48, T = 60;
   walls_and_ground(s, W, W, H);
-  const Vec3 apex{W / 2, W / 2, T};
-  s.polygon("roof_s", {{0, 0, H}, {W, 0, H}, apex});
-  s.polygon("roof_e", {{W, 0, H}, {W, W, H}, apex});
-  s.polygon("roof_n", {{W, W, H}, {0, W, H}, apex});
-  s.polygon("roof_w", {{0, W, H}, {0, 0, H}, apex});
+  pyramid_roof(s, W, H, T);
   for (int row = 0; row < 13; ++row)
     for (int col = 0; col < 4; ++col) {
       s.box("window_s" + std::to_string(row) + "_" + std::to_string(col), {1.0 + 3 * col, -0.1, 1.0 + 3.5 * row},
@@ -148,11 +154,7 @@ Model pyramid_tower(Up file_up) {
   Scene s(file_up);
   const double W = 12, H = 48, T = 60;
   walls_and_ground(s, W, W, H);
-  const Vec3 apex{W / 2, W / 2, T};
-  s.polygon("roof_s", {{0, 0, H}, {W, 0, H}, apex});
-  s.polygon("roof_e", {{W, 0, H}, {W, W, H}, apex});
-  s.polygon("roof_n", {{W, W, H}, {0, W, H}, apex});
-  s.polygon("roof_w", {{0, W, H}, {0, 0, H}, apex});
+  pyramid_roof(s, W, H, T);
   return s.model();
 }
 
@@ -318,8 +320,7 @@ TEST(GuessUpRealData, EverySharedObj) {
   std::size_t files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
     if (entry.path().extension() != ".obj") continue;
-    const std::string sub = entry.path().parent_path().filename().string();
-    const Up expected = sub.rfind("ingolstadt", 0) == 0 || sub.rfind("cityjson", 0) == 0 ? Up::z : Up::y;
+    const Up expected = gf_test::shared_obj_is_z_up(entry.path()) ? Up::z : Up::y;
     const UpGuess g = guess_up(read_model(entry.path().string(), ElementMode::automatic, Up::z));
     EXPECT_EQ(g.up, expected) << entry.path() << ": " << describe_up_guess(g);
     std::printf("%-32s %s\n", entry.path().filename().string().c_str(), describe_up_guess(g).c_str());
