@@ -1,9 +1,30 @@
 // Atomic output: every file a tool writes is first written to a temporary
-// name in the same folder and renamed into place only when all outputs of the
-// run are complete, so a failed run leaves no half-written or partial set of
-// files. The path "-" means standard output.
+// name in the same folder, flushed to the disk (fsync), and renamed into
+// place only when all outputs of the run are complete, so a failed run
+// leaves no half-written or partial set of files. The path "-" means
+// standard output.
+//
+// What a path names decides how it is written:
+//   - a regular file or nothing: temporary + rename, as above;
+//   - a symbolic link: the file it points to is replaced, the link stays;
+//   - a character or block device, a FIFO or a socket (/dev/null, a pipe):
+//     written through in place, never replaced by a regular file;
+//   - a folder: WriteError.
+// Every write, flush, fsync and close is checked; a failure is WriteError
+// (exit 3) naming the path, and every temporary of the set is removed.
+//
+// Temporaries are named ".NAME.gf-tmp-PID" (NAME shortened with a hash where
+// the whole would pass the file system's name limit). Temporaries of the
+// same output left by a run that was killed (its PID gone) are removed by
+// the next commit of that output.
+//
+// A set of several files is consistent for a reader that trusts its last
+// file (the manifest, e.g. lod-chain's PREFIX.lod.json): the manifest's old
+// version is removed before the first rename and the new one renamed last,
+// so a run killed between renames leaves no manifest naming a mixed set.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,7 +42,33 @@ class OutputSet {
   std::vector<std::pair<std::string, std::string>> files_;
 };
 
-// Reads a whole file; throws InputError naming the path when it cannot.
-std::string read_file(const std::string& path);
+// The largest input read whole into memory, bytes.
+constexpr std::uint64_t max_input_bytes = std::uint64_t{4} << 30;
+
+// Throws InputError naming `path` unless it is a regular file (or a link to
+// one) of at most `max_bytes`: a folder, a FIFO, a device (/dev/zero) or a
+// socket is refused before anything is read from it. Returns the size.
+std::uint64_t check_input_file(const std::string& path, std::uint64_t max_bytes = max_input_bytes);
+
+// Reads a whole file after check_input_file; throws InputError naming the
+// path when it cannot, or when fewer bytes come than the file's size.
+std::string read_file(const std::string& path, std::uint64_t max_bytes = max_input_bytes);
+
+// Checked before any work (core/tool.h does it for the flags the tools
+// mark): every output is distinct from every other output and from every
+// input (the same path, or the same file by device and inode, through links
+// and relative paths) -> UsageError (exit 2); an output that is a folder, or
+// whose folder is missing or not writable -> WriteError (exit 3). "-" is
+// standard output, which only one output may use; devices (/dev/null) may
+// be named more than once. `names` are the flags, for the messages.
+struct PathUse {
+  std::string flag;  // "-o", "--preview"
+  std::string path;
+};
+void check_paths(const std::vector<PathUse>& inputs, const std::vector<PathUse>& outputs);
+
+// Flushes standard output and reports whether everything written to it
+// arrived (false on a full disk, a closed descriptor or a broken pipe).
+bool flush_stdout();
 
 }  // namespace gf

@@ -38,7 +38,25 @@ struct CommonOptions {
 
 const char* version_string();
 
+// `text` with control characters and DEL escaped as \xNN, for messages.
+std::string printable(const std::string& text);
+
+// Marks a flag's value as a path the tool reads or writes:
+//   app.add_option("-i,--input", f.input, "...")->check(gf::InputPath);
+//   app.add_option("-o,--output", f.output, "...")->check(gf::OutputPath);
+// After parsing, before `work`, run_tool checks the marked paths with
+// core/output.h check_paths: no output overwrites an input or another
+// output, every output's folder is writable (exit 2 or 3 before any work).
+// --config is an input.
+extern const CLI::Validator InputPath;
+extern const CLI::Validator OutputPath;
+
 // Parses the command line, runs `work`, and maps errors to exit codes.
+// Before `work`: the marked paths are checked (above), and every value of a
+// numeric flag must be a finite number (exit 2 naming the flag). After it,
+// standard output must have taken everything written to it (else exit 3).
+// Messages escape control characters (a lot id with terminal codes prints
+// as \x1b[...).
 // `presets`: whether the tool reads presets, i.e. offers --config and --set.
 int run_tool(const std::string& tool, const std::string& description, int argc, char** argv,
              const std::function<void(CLI::App&, CommonOptions&)>& add_flags,

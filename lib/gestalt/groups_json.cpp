@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/output.h"
 #include "io/geojson.h"
+#include "io/json.h"
 #include "mesh/vec3.h"
 
 namespace gf::gestalt {
@@ -282,14 +283,7 @@ std::string dump_groups(const Json& doc) {
 
 GroupsFile parse_groups(std::string_view text, const std::string& where) {
   GroupsFile file;
-  try {
-    file.raw = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
-    std::string what = e.what();
-    if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
-      what = what.substr(p + 2);
-    throw InputError(where, "not JSON: byte " + std::to_string(e.byte) + ": " + what);
-  }
+  file.raw = io::parse_json(text, where);
   const Checker c{where};
   const Json& doc = file.raw;
   if (!doc.is_object()) c.fail("expected a JSON object with elements, groups, candidates, parameters, generator");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -62,6 +63,7 @@ PointGrid::PointGrid(const std::vector<Vec3>& points) : points_(points) {
   // About two points per cell whether the set is a volume, a sheet or a line.
   cell_ = 1.26 * std::max({std::cbrt(s[0] * s[1] * s[2] / n), std::sqrt(s[0] * s[1] / n), s[0] / n});
   if (!(cell_ > 0) || !std::isfinite(cell_)) cell_ = 1;
+  if (!std::isfinite(e[0] + e[1] + e[2])) throw std::invalid_argument("point grid: the points' extent is not finite");
   const double max_cells = 4 * n + 64;
   for (;;) {
     double total = 1;

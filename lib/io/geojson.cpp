@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/output.h"
+#include "io/json.h"
 
 namespace gf::io {
 
@@ -60,14 +61,7 @@ void for_each_geometry(const GeoJsonDocument& doc, F&& f) {
 GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) {
   GeoJsonDocument doc;
   doc.path = path;
-  try {
-    doc.root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's message carries the byte offset; keep only its explanation.
-    std::string what = e.what();
-    const auto colon = what.find("] ");
-    throw InputError(path, "invalid JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
-  }
+  doc.root = parse_json(text, path);
   if (!doc.root.is_object() || !doc.root.contains("type") || !doc.root["type"].is_string())
     throw InputError(path, "not GeoJSON: the top level must be an object with a \"type\"");
   const std::string type = doc.root["type"];
@@ -88,13 +82,7 @@ GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) 
   return doc;
 }
 
-Json read_json_file(const std::string& path) {
-  try {
-    return Json::parse(read_file(path));
-  } catch (const Json::parse_error& e) {
-    throw InputError(path, std::string("invalid JSON: ") + e.what());
-  }
-}
+Json read_json_file(const std::string& path) { return parse_json(read_file(path), path); }
 
 GeoJsonDocument load_geojson(const std::string& path) { return parse_geojson(read_file(path), path); }
 

@@ -139,7 +139,7 @@ TEST(Abstract, BadInputExitsWithoutWritingAnything) {
   auto r = run({"-i", g.model, "-g", tmp.file("broken.json"), "-o", out});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("byte"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 1, column 20"), std::string::npos) << r.err;
 
   // Groups of another model: the windows moved by 1 mm.
   std::string moved = cli::facade_obj();

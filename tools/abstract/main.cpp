@@ -282,16 +282,25 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "The model gestalt-group grouped (.obj, .gltf, .glb, .ply, .off)")->group(io);
-        app.add_option("-g,--groups", f.groups, "Its groups file (gestalt-group -o); says how the model is read")->group(io);
-        app.add_option("-o,--output", f.output, "The abstracted model: .glb or .obj")->group(io);
-        app.add_option("--report", f.report, "Also write a JSON report: every operation, why, and triangles before and after")
+        app.add_option("-i,--input", f.input, "The model gestalt-group grouped (.obj, .gltf, .glb, .ply, .off)")
+            ->check(gf::InputPath)
             ->group(io);
-        app.add_option("--preview", f.preview, "Also write a PNG: the model before (groups coloured) and after, side by side")
+        app.add_option("-g,--groups", f.groups, "Its groups file (gestalt-group -o); says how the model is read")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("-o,--output", f.output, "The abstracted model: .glb or .obj")->check(gf::OutputPath)->group(io);
+        app.add_option("--report", f.report,
+                       "Also write a JSON report: every operation, why, and triangles before and after")
+            ->check(gf::OutputPath)
+            ->group(io);
+        app.add_option("--preview", f.preview,
+                       "Also write a PNG: the model before (groups coloured) and after, side by side")
+            ->check(gf::OutputPath)
             ->group(io);
         app.add_option("--labels", f.labels,
                        "CSV with a class label per element (columns group and label, or ifc_class); glTF extras.label "
                        "is read anyway. New parts take their members' most common label")
+            ->check(gf::InputPath)
             ->group(io);
         const std::string m = "Intent";
         app.add_option("--strength", f.strength,
@@ -307,10 +316,12 @@ int main(int argc, char** argv) {
                      "Also give each --op's operation to every configuration like its group elsewhere in the model "
                      "(subgraph matching on the proximity graph, confirmed by a rigid fit; thesis 3.5.2)")
             ->group(m);
-        app.add_option("--strokes", f.strokes,
-                       "JSON sketch: a camera and 2D strokes over its image ({\"camera\": {...}, \"strokes\": [{\"points\": "
-                       "[[x,y],...], \"t\": [s,...]}]}): the group they mean (best F1 of projected areas) and the operation "
-                       "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
+        app.add_option(
+               "--strokes", f.strokes,
+               "JSON sketch: a camera and 2D strokes over its image ({\"camera\": {...}, \"strokes\": [{\"points\": "
+               "[[x,y],...], \"t\": [s,...]}]}): the group they mean (best F1 of projected areas) and the operation "
+               "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
+            ->check(gf::InputPath)
             ->group(m);
         app.add_option("--alternatives", f.alternatives,
                        "With --strokes: also abstract those of the N runners-up that are final groups (Fig. 3.9's gallery) "

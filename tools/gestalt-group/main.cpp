@@ -29,6 +29,7 @@ struct Flags {
   int views = 64, rays = 256, k = 6;
   double t_p = 0, t_s = 0.9;
   bool no_visibility = false;
+  std::size_t max_elements = 50000;
 };
 
 }  // namespace
@@ -43,10 +44,13 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")->group(io);
-        app.add_option("-o,--output", f.output, "Groups as JSON ('-' = stdout)")->group(io);
+        app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("-o,--output", f.output, "Groups as JSON ('-' = stdout)")->check(gf::OutputPath)->group(io);
         app.add_option("--preview", f.preview,
                        "Also write a PNG: the model ray-traced, each final group in its own colour, the rest grey")
+            ->check(gf::OutputPath)
             ->group(io);
         app.add_option("--elements", f.elements,
                        "What an element is: auto (the file's own parts: OBJ o/g, glTF node primitives; PLY/OFF "
@@ -74,10 +78,18 @@ int main(int argc, char** argv) {
         app.add_option("--config", f.config,
                        "JSON file with method settings (proximity, candidates, similarity, energy, visibility; see "
                        "lib/gestalt/settings.h); the flags above win over it")
+            ->check(gf::InputPath)
             ->group(m);
         app.add_option("--camera", f.camera,
                        "JSON file with a camera ({\"position\": [x,y,z], \"target\": [x,y,z]} or {\"direction\": "
                        "[x,y,z]}, the output's frame): dominance from that view only (thesis 3.7.3)")
+            ->check(gf::InputPath)
+            ->group(m);
+        app.add_option("--max-elements", f.max_elements,
+                       "Refuse models with more elements (grouping time grows faster than the count: 50,000 take "
+                       "about a minute on one core)")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str()
             ->group(m);
         app.add_flag("--no-visibility", f.no_visibility,
                      "Skip ray casting: every A = 0 and every dominance = 0 (geometry and similarity alone decide)")
@@ -92,6 +104,9 @@ int main(int argc, char** argv) {
                                                            gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         const std::size_t n = model.elements.size();
+        if (n > f.max_elements)
+          throw gf::InputError(f.input, "has " + std::to_string(n) + " elements, more than --max-elements " +
+                                            std::to_string(f.max_elements) + " (raise it for a big job)");
         if (n < 2)
           throw gf::InputError(f.input, "has " + std::to_string(n) +
                                             " element: nothing to group (try --elements components to split it)");

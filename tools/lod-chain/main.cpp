@@ -40,7 +40,7 @@ struct Flags {
   std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
-  std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
+  std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
   bool no_metrics = false, preview = false;
 };
 
@@ -113,8 +113,12 @@ int main(int argc, char** argv) {
         summary = app.add_subcommand("summary", "Print one line per model and level of lod-chain manifests (PREFIX.lod.json)");
         summary->add_option("manifests", manifests, "Manifests to tabulate")->required();
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")->group(io);
-        app.add_option("-g,--groups", f.groups, "Level 0's groups (gestalt-group -o); without it level 0 is grouped here")
+        app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("-g,--groups", f.groups,
+                       "Level 0's groups (gestalt-group -o); without it level 0 is grouped here")
+            ->check(gf::InputPath)
             ->group(io);
         app.add_option("-o,--output", f.output, "Prefix: writes PREFIX-lod0.., PREFIX.lod.json")->group(io);
         app.add_flag("--preview", f.preview,
@@ -128,7 +132,14 @@ int main(int argc, char** argv) {
                        "Without -g: up axis of an OBJ, PLY or OFF file, as gestalt-group (auto: decided from the model, "
                        "-v prints the choice); with -g the groups file's; glTF is always y up")
             ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
-        app.add_option("--labels", f.labels, "CSV with a class label per element (columns group and label, or ifc_class)")->group(io);
+        app.add_option("--max-elements", f.max_elements, "Refuse models with more elements (as gestalt-group)")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str()
+            ->group(io);
+        app.add_option("--labels", f.labels,
+                       "CSV with a class label per element (columns group and label, or ifc_class)")
+            ->check(gf::InputPath)
+            ->group(io);
         const std::string c = "Chain";
         app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
         app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
@@ -155,6 +166,12 @@ int main(int argc, char** argv) {
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o PREFIX");
         if (!(f.step > 0 && f.step <= 0.9)) throw gf::UsageError("--step", "must lie in (0, 0.9]");
         if (f.output == "-") throw gf::UsageError("-o", "a level set cannot go to standard output: give a prefix");
+        // Before any work: no file the set may write (any level up to --levels) overwrites an input.
+        std::vector<gf::PathUse> set = {{"-o", f.output + ".lod.json"}};
+        if (f.preview) set.push_back({"-o", f.output + ".lod.png"});
+        for (int k = 0; k <= (f.levels > 0 ? f.levels : 64); ++k)
+          set.push_back({"-o", f.output + "-lod" + std::to_string(k) + "." + f.format});
+        gf::check_paths({{"-i", f.input}, {"-g", f.groups}, {"--labels", f.labels}}, set);
 
         // Level 0 as the groups file says it was read, or as the flags say.
         gf::gestalt::GroupsFile file;
@@ -169,6 +186,10 @@ int main(int argc, char** argv) {
         gf::mesh::Model model = gf::mesh::read_model(f.input, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
                                                      gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
+        if (model.elements.size() > f.max_elements)
+          throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
+                                            " elements, more than --max-elements " + std::to_string(f.max_elements) +
+                                            " (raise it for a big job)");
         if (model.elements.size() < 2)
           throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
                                             " element: nothing to abstract (try --elements components)");

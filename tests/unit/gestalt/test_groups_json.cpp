@@ -135,9 +135,11 @@ TEST(GroupsJson, RoundTripGivesTheSameGroups) {
   EXPECT_FALSE(file.parameters.has_camera);
 }
 
-TEST(GroupsJson, NotJsonNamesTheByte) {
+TEST(GroupsJson, NotJsonNamesThePlace) {
   const std::string e = parse_error(std::string("{\"elements\": [1,,"));
-  EXPECT_NE(e.find("g.json: not JSON: byte 17"), std::string::npos) << e;
+  EXPECT_NE(e.find("g.json: invalid JSON: parse error at line 1, column 17"), std::string::npos) << e;
+  const std::string deep = parse_error(std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_NE(deep.find("g.json: JSON nested deeper than 256 levels"), std::string::npos) << deep;
   EXPECT_NE(parse_error(std::string("[]")).find("expected a JSON object"), std::string::npos);
 }
 

@@ -1,0 +1,194 @@
+// The hostile corpus (tests/data/hostile/*.json): malformed and crafted
+// inputs, conflicting paths and unwritable outputs, each run through a tool
+// with its expected exit code. For every case: no signal, no time-out, the
+// expected code and message, nothing left in the output folder after a
+// failure (and the expected outputs after a success), no temporary left
+// anywhere, inputs unchanged, and (where strace exists) no attempt to open
+// the file the case names as forbidden.
+//
+// A manifest is a JSON array of cases:
+//   {"name": "...", "tool": "gestalt-group", "args": ["-i", "{hostile}/...", "-o", "{out}/g.json"],
+//    "exit": 1, "stderr": "substring", "outputs": ["g.json"], "copy": [["{hostile}/a.obj", "{out}/a.obj"]],
+//    "forbidden": "/etc/passwd"}
+// with {hostile} = tests/data/hostile, {generated} = big files made here at
+// run time, {data} = examples/data, {test_data} = tests/data, {out} = a
+// fresh folder per case. "copy" puts inputs into {out} first (they must
+// come out unchanged); "outputs" lists what a successful run leaves there.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "cli_util.h"
+
+namespace {
+
+using cli::Json;
+namespace fs = std::filesystem;
+
+const std::string kHostile = std::string(GF_TEST_DATA) + "/hostile";
+
+// Big hostile files, written once per process into a temporary folder.
+const std::string& generated() {
+  static const std::string dir = [] {
+    char tmpl[] = "/tmp/gf-hostile-XXXXXX";
+    const std::string d = mkdtemp(tmpl);
+    const int n = 100000;
+    auto nest = [](int levels, const std::string& open, const std::string& inner, const std::string& close) {
+      std::string s;
+      s.reserve(levels * (open.size() + close.size()) + inner.size());
+      for (int i = 0; i < levels; ++i) s += open;
+      s += inner;
+      for (int i = 0; i < levels; ++i) s += close;
+      return s;
+    };
+    const std::string lot =
+        R"({"type": "Feature", "id": "a", "properties": {"zone": "residential", "deep": DEEP}, "geometry": {"type": "Polygon", "coordinates": [[[0,0],[40,0],[40,30],[0,30],[0,0]]]}})";
+    std::string deep_property = lot;
+    deep_property.replace(deep_property.find("DEEP"), 4, nest(n, "[", "", "]"));
+    cli::write_text(d + "/deep-property.geojson",
+                    R"({"type": "FeatureCollection", "features": [)" + deep_property + "]}");
+    cli::write_text(d + "/deep-top.geojson",
+                    nest(n, R"({"type": "FeatureCollection", "features": [], "x": )", "0", "}"));
+    cli::write_text(d + "/deep-config.json", nest(n, R"({"defaults": )", "{}", "}"));
+    cli::write_text(d + "/deep-groups.json", nest(n, "[", "", "]"));
+    std::atexit([] { fs::remove_all(generated()); });
+    return d;
+  }();
+  return dir;
+}
+
+struct Case {
+  std::string manifest;
+  Json spec;
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.manifest << ": " << c.spec.value("name", "?"); }
+
+std::vector<Case> load_cases() {
+  std::vector<Case> cases;
+  std::vector<fs::path> manifests;
+  for (const auto& e : fs::directory_iterator(kHostile))
+    if (e.path().extension() == ".json") manifests.push_back(e.path());
+  std::sort(manifests.begin(), manifests.end());
+  for (const fs::path& m : manifests)
+    for (const Json& c : cli::read_json(m.string())) cases.push_back({m.filename().string(), c});
+  return cases;
+}
+
+std::string substitute(std::string s, const std::string& out) {
+  const std::pair<std::string, std::string> keys[] = {{"{hostile}", kHostile},
+                                                      {"{generated}", generated()},
+                                                      {"{data}", std::string(GF_SOURCE_DIR) + "/examples/data"},
+                                                      {"{test_data}", GF_TEST_DATA},
+                                                      {"{out}", out}};
+  for (const auto& [key, value] : keys)
+    for (std::size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size()))
+      s.replace(p, key.size(), value);
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool have_strace() { return std::system("command -v strace >/dev/null 2>&1") == 0; }
+
+// Every temporary output file under `dir` (OutputSet names them .NAME.gf-tmp-PID).
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->path().filename().string().find(".gf-tmp-") != std::string::npos) found.push_back(it->path().string());
+  return found;
+}
+
+class Hostile : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Hostile, GivesItsExitCodeAndLeavesNothingBehind) {
+  const Json& c = GetParam().spec;
+  SCOPED_TRACE(GetParam().manifest + ": " + c.value("name", "?"));
+  cli::TempDir scratch;
+  const fs::path out = scratch.path() / "out";
+  fs::create_directory(out);
+  std::map<std::string, std::string> copies;  // path in {out} -> its bytes
+  for (const Json& pair : c.value("copy", Json::array())) {
+    const std::string from = substitute(pair[0], out.string()), to = substitute(pair[1], out.string());
+    fs::copy_file(from, to);
+    copies[fs::path(to).filename().string()] = cli::read_text(to);
+  }
+  const std::string log = scratch.file("strace.log"), err = scratch.file("stderr.txt");
+  const bool trace = c.contains("forbidden") && have_strace();
+  std::string cmd = "GF_CONFIG_DIR=" + quote(cli::config_dir()) + " timeout -k 5 120 ";
+  if (trace) cmd += "strace -f -qq -e trace=open,openat,openat2 -o " + quote(log) + " ";
+  cmd += quote(std::string(GF_BIN_DIR) + "/" + c.at("tool").get<std::string>());
+  for (const Json& a : c.at("args")) cmd += " " + quote(substitute(a, out.string()));
+  cmd += " </dev/null >" + quote(scratch.file("stdout.txt")) + " 2>" + quote(err);
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << cmd;
+  const int code = WEXITSTATUS(status);
+  const std::string stderr_text = cli::read_text(err);
+  ASSERT_NE(code, 124) << "timed out: " << cmd;
+  ASSERT_LT(code, 128) << "killed by signal " << code - 128 << ": " << cmd << "\n" << stderr_text;
+  EXPECT_EQ(code, c.at("exit").get<int>()) << cmd << "\n" << stderr_text;
+  if (c.contains("stderr")) {
+    EXPECT_NE(stderr_text.find(c["stderr"].get<std::string>()), std::string::npos) << stderr_text;
+  }
+  if (code != 0) {
+    EXPECT_NE(stderr_text.find(": error: "), std::string::npos) << "a failure must say why: " << stderr_text;
+  }
+
+  std::set<std::string> expected;
+  for (const auto& [name, bytes] : copies) expected.insert(name);
+  if (code == 0)
+    for (const Json& o : c.value("outputs", Json::array())) expected.insert(substitute(o, out.string()));
+  std::set<std::string> present;
+  for (const auto& e : fs::directory_iterator(out)) present.insert(e.path().filename().string());
+  EXPECT_EQ(present, expected) << "the output folder after exit " << code;
+  for (const auto& [name, bytes] : copies)
+    EXPECT_EQ(cli::read_text((out / name).string()), bytes) << name << " changed";
+  EXPECT_EQ(temporaries(scratch.path()), std::vector<std::string>{});
+  EXPECT_EQ(temporaries(kHostile), std::vector<std::string>{});
+  if (trace) {
+    const std::string opened = cli::read_text(log);
+    const std::string forbidden = substitute(c["forbidden"], out.string());
+    EXPECT_EQ(opened.find(forbidden), std::string::npos) << "tried to open " << forbidden;
+  }
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string n = fs::path(info.param.manifest).stem().string() + "_" + info.param.spec.value("name", "case");
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, Hostile, ::testing::ValuesIn(load_cases()), case_name);
+
+// Standard output that is closed or full is an error, not a success.
+TEST(HostileOutput, ClosedOrFullStandardOutputIsExitThree) {
+  cli::TempDir scratch;
+  const std::string tool = quote(std::string(GF_BIN_DIR) + "/ppm-place");
+  const std::string lots = quote(std::string(GF_SOURCE_DIR) + "/examples/data/lots-metres.geojson");
+  const std::string env = "GF_CONFIG_DIR=" + quote(cli::config_dir()) + " ";
+  for (const std::string& redirect : {std::string(">&-"), std::string(">/dev/full")}) {
+    const std::string cmd =
+        env + tool + " -i " + lots + " --units metres -o - " + redirect + " 2>" + quote(scratch.file("err"));
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(status), 3) << cmd << "\n" << cli::read_text(scratch.file("err"));
+    EXPECT_NE(cli::read_text(scratch.file("err")).find("standard output"), std::string::npos);
+  }
+  struct stat st {};
+  ASSERT_EQ(stat("/dev/full", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/full was replaced by a file";
+}
+
+}  // namespace
