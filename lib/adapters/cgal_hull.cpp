@@ -17,6 +17,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -169,14 +170,45 @@ std::vector<Point3> to_points(const std::vector<Vec3>& points) {
   return out;
 }
 
-// Hull vertices and outward triangles, in CGAL's numbering.
+// Hull vertices and outward triangles.
 struct IndexedHull {
   std::vector<Point3> vertices;
   std::vector<std::array<std::size_t, 3>> faces;
 };
 
+// Triangulates a convex facet polygon (outward order, possibly with
+// vertices on its sides) by clipping ears at strict corners: the lowest
+// numbered corner whose clipping leaves a polygon that is not flat. Every
+// boundary vertex stays in use, so neighbouring facets meet without
+// T-junctions, and the result depends only on the polygon and the numbers.
+void triangulate_facet(std::vector<std::size_t> poly, const std::vector<Point3>& p,
+                       std::vector<std::array<std::size_t, 3>>& out) {
+  auto corner = [&](std::size_t i) {
+    const std::size_t n = poly.size();
+    return !CGAL::collinear(p[poly[(i + n - 1) % n]], p[poly[i]], p[poly[(i + 1) % n]]);
+  };
+  auto flat_without = [&](std::size_t skip) {  // are all vertices but poly[skip] on one line?
+    std::vector<std::size_t> rest;
+    for (std::size_t k = 0; k < poly.size(); ++k)
+      if (k != skip) rest.push_back(poly[k]);
+    for (std::size_t k = 2; k < rest.size(); ++k)
+      if (!CGAL::collinear(p[rest[0]], p[rest[1]], p[rest[k]])) return false;
+    return true;
+  };
+  while (poly.size() > 3) {
+    std::size_t best = poly.size();
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      if (corner(i) && !flat_without(i) && (best == poly.size() || poly[i] < poly[best])) best = i;
+    if (best == poly.size()) break;  // cannot happen for a convex polygon that is not flat
+    const std::size_t n = poly.size();
+    out.push_back({poly[(best + n - 1) % n], poly[best], poly[(best + 1) % n]});
+    poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  if (poly.size() == 3 && !CGAL::collinear(p[poly[0]], p[poly[1]], p[poly[2]]))
+    out.push_back({poly[0], poly[1], poly[2]});
+}
+
 IndexedHull hull_3(const std::vector<Point3>& points) {
-  IndexedHull h;
   // Into a Surface_mesh, whose overload tests points against faces exactly
   // (Convex_hull_traits_3); the vertices-and-faces overload builds face
   // planes with the plain kernel's inexact constructions and fails CGAL's
@@ -184,14 +216,76 @@ IndexedHull hull_3(const std::vector<Point3>& points) {
   // boxes).
   CGAL::Surface_mesh<Point3> sm;
   CGAL::convex_hull_3(points.begin(), points.end(), sm);
-  for (const auto v : sm.vertices()) h.vertices.push_back(sm.point(v));
-  for (const auto f : sm.faces()) {
-    std::array<std::size_t, 3> tri{};
-    std::size_t k = 0;
-    for (const auto v : CGAL::vertices_around_face(sm.halfedge(f), sm))
-      if (k < 3) tri[k++] = static_cast<std::size_t>(v.idx());
-    h.faces.push_back(tri);
+  using Mesh = CGAL::Surface_mesh<Point3>;
+
+  // CGAL's quickhull starts each step at the first entry of a map keyed by
+  // vertex addresses, so how it splits a facet of several coplanar points
+  // into triangles changes from run to run. Its triangles are merged back
+  // into facets (neighbours on one plane, exactly) and every facet is
+  // triangulated again from the vertices in coordinate order.
+  std::vector<Mesh::Vertex_index> by_point(sm.vertices().begin(), sm.vertices().end());
+  std::sort(by_point.begin(), by_point.end(), [&](auto a, auto b) { return sm.point(a) < sm.point(b); });
+  std::vector<std::size_t> number(sm.num_vertices() + sm.number_of_removed_vertices(), 0);
+  IndexedHull h;
+  for (std::size_t k = 0; k < by_point.size(); ++k) {
+    number[by_point[k].idx()] = k;
+    h.vertices.push_back(sm.point(by_point[k]));
   }
+  const std::size_t face_slots = sm.num_faces() + sm.number_of_removed_faces();
+  std::vector<std::size_t> root(face_slots);
+  std::iota(root.begin(), root.end(), std::size_t{0});
+  auto find = [&](std::size_t f) {
+    while (root[f] != f) f = root[f] = root[root[f]];
+    return f;
+  };
+  for (const auto f : sm.faces())
+    for (const auto hf : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      const auto g = sm.face(sm.opposite(hf));
+      if (g == Mesh::null_face()) continue;
+      const Point3 &a = sm.point(sm.source(hf)), &b = sm.point(sm.target(hf)), &c = sm.point(sm.target(sm.next(hf))),
+                   &d = sm.point(sm.target(sm.next(sm.opposite(hf))));
+      if (CGAL::coplanar(a, b, c, d)) root[find(f.idx())] = find(g.idx());
+    }
+  // Each facet's boundary: the directed edges whose opposite face lies on
+  // another facet, chained into one outward loop.
+  std::map<std::size_t, std::map<std::size_t, std::size_t>> next_of;  // facet -> (from -> to)
+  for (const auto f : sm.faces())
+    for (const auto hf : CGAL::halfedges_around_face(sm.halfedge(f), sm)) {
+      const auto g = sm.face(sm.opposite(hf));
+      if (g != Mesh::null_face() && find(g.idx()) == find(f.idx())) continue;
+      next_of[find(f.idx())][number[sm.source(hf).idx()]] = number[sm.target(hf).idx()];
+    }
+  std::vector<std::vector<std::size_t>> facets;
+  for (auto& [facet, next] : next_of) {
+    std::vector<std::size_t> loop;
+    std::size_t v = next.begin()->first;
+    for (std::size_t guard = 0; guard <= next.size(); ++guard) {
+      loop.push_back(v);
+      const auto it = next.find(v);
+      if (it == next.end()) throw InputError("", "convex_hull: a hull facet's boundary is not one loop");
+      v = it->second;
+      if (v == loop.front()) break;
+    }
+    if (loop.size() != next.size()) throw InputError("", "convex_hull: a hull facet's boundary is not one loop");
+    facets.push_back(std::move(loop));
+  }
+  for (const auto& loop : facets) triangulate_facet(loop, h.vertices, h.faces);
+  // Points inside a facet (CGAL keeps some) are no corner of it: dropped.
+  std::vector<std::size_t> kept(h.vertices.size(), SIZE_MAX);
+  std::vector<Point3> used;
+  for (auto& f : h.faces)
+    for (std::size_t& v : f) {
+      if (kept[v] == SIZE_MAX) kept[v] = 0;
+    }
+  for (std::size_t v = 0; v < h.vertices.size(); ++v)
+    if (kept[v] != SIZE_MAX) kept[v] = used.size(), used.push_back(h.vertices[v]);
+  for (auto& f : h.faces)
+    for (std::size_t& v : f) v = kept[v];
+  h.vertices = std::move(used);
+  // Each triangle from its lowest vertex (winding kept), the list sorted.
+  for (auto& f : h.faces) std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+  std::sort(h.faces.begin(), h.faces.end());
+
   // CGAL winds hull faces outward; make sure of it at no real cost.
   const Vec3 o = to_vec(h.vertices[0]);
   double six_volume = 0;

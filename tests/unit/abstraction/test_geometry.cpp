@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "core/error.h"
@@ -106,6 +107,59 @@ TEST(GeometryKernels, HullIsDeterministicAndIgnoresInteriorPoints) {
   EXPECT_EQ(a.triangles, b.triangles);
   EXPECT_EQ(a.positions.size(), 8u);
   EXPECT_NEAR(signed_volume(a), 2.0, 1e-12);
+}
+
+// Facets holding many coplanar points (a grid of boxes, the sides of a
+// building): CGAL splits them into triangles in an order that follows memory
+// addresses; the hull must not, whatever the input order.
+TEST(GeometryKernels, HullOfCoplanarGridsIsTheSameInAnyOrderAndClosed) {
+  std::vector<Vec3> grid;
+  for (int i = 0; i <= 3; ++i)
+    for (int j = 0; j <= 2; ++j)
+      for (int k = 0; k <= 2; ++k) grid.push_back({1.5 * i, 1.0 * j, 0.7 * k});
+  using Triangle = std::array<Vec3, 3>;
+  auto triangles_of = [](const TriangleMesh& m) {
+    std::vector<Triangle> out;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      Triangle tri{m.positions[m.triangles[3 * t]], m.positions[m.triangles[3 * t + 1]],
+                   m.positions[m.triangles[3 * t + 2]]};
+      std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
+      out.push_back(tri);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const TriangleMesh first = convex_hull(grid);
+  const std::vector<Triangle> expected = triangles_of(first);
+  // Closed and clean: every directed edge once, its reverse once, no sliver.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (std::size_t t = 0; t < first.triangle_count(); ++t)
+    for (int k = 0; k < 3; ++k) ++edges[{first.triangles[3 * t + k], first.triangles[3 * t + (k + 1) % 3]}];
+  for (const auto& [e, n] : edges) {
+    EXPECT_EQ(n, 1);
+    EXPECT_EQ(edges.count({e.second, e.first}), 1u) << "edge " << e.first << "-" << e.second << " is open";
+  }
+  double area = 0;
+  for (std::size_t t = 0; t < first.triangle_count(); ++t) {
+    const Vec3 &a = first.positions[first.triangles[3 * t]], &b = first.positions[first.triangles[3 * t + 1]],
+               &c = first.positions[first.triangles[3 * t + 2]];
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double twice = std::hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
+    EXPECT_GT(twice, 1e-9) << "a sliver in the hull";
+    area += twice / 2;
+  }
+  EXPECT_NEAR(area, 2 * (4.5 * 2 + 4.5 * 1.4 + 2 * 1.4), 1e-9);
+  EXPECT_NEAR(signed_volume(first), 4.5 * 2 * 1.4, 1e-9);
+  // Shuffled inputs give the same triangles.
+  std::uint32_t state = 12345;
+  for (int round = 0; round < 8; ++round) {
+    std::vector<Vec3> shuffled = grid;
+    for (std::size_t i = shuffled.size(); i > 1; --i) {
+      state = state * 1664525u + 1013904223u;
+      std::swap(shuffled[i - 1], shuffled[state % i]);
+    }
+    EXPECT_EQ(triangles_of(convex_hull(shuffled)), expected) << "round " << round;
+  }
 }
 
 TEST(GeometryKernels, HullOfFlatOrTooFewPointsThrows) {
