@@ -191,4 +191,40 @@ TEST(HostileOutput, ClosedOrFullStandardOutputIsExitThree) {
   EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/full was replaced by a file";
 }
 
+// Each tool on its largest bundled input under a 2 GiB address-space limit
+// (ulimit -v): a success, or exit 1 with a message, never a signal.
+TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  cli::TempDir scratch;
+  const std::string bin = std::string(GF_BIN_DIR) + "/", data = std::string(GF_SOURCE_DIR) + "/examples/data/";
+  const std::string berlin = data + "berlin-neukoelln/", model = data + "ingolstadt-4018257/4018257.obj";
+  auto out = [&](const std::string& name) { return quote(scratch.file(name)); };
+  const std::vector<std::string> commands = {
+      "ppm-place --osm-highways " + quote(berlin + "highways.geojson") + " --osm-areas " + quote(berlin + "areas.geojson") +
+          " --osm-buildings " + quote(berlin + "buildings.geojson") + " -o " + out("plants.geojson") + " --lots-output " +
+          out("lots.geojson") + " --preview " + out("plants.png"),
+      "coverage-infer stats -i " + quote(berlin + "trees.geojson") + " --lots " + out("lots.geojson") + " --compare " +
+          out("plants.geojson") + " --uniform --by-zone -o " + out("stats.json") + " --plot " + out("stats.png"),
+      "coverage-infer fit -i " + quote(berlin + "trees.geojson") + " --lots " + out("lots.geojson") + " -o " +
+          out("fitted.geojson"),
+      "grow-trees -i " + out("plants.geojson") + " --lots " + out("lots.geojson") + " --only block-0 -o " +
+          out("trees.glb") + " --preview " + out("trees.png"),
+      "gestalt-group -i " + quote(model) + " -o " + out("groups.json") + " --preview " + out("groups.png"),
+      "abstract -i " + quote(model) + " -g " + out("groups.json") + " -o " + out("abstract.glb") + " --preview " +
+          out("abstract.png"),
+      "lod-chain -i " + quote(model) + " -g " + out("groups.json") + " -o " + out("set") + " --levels 2 --views 8"};
+  for (const std::string& c : commands) {
+    const std::string cmd = "ulimit -v 2097152; GF_CONFIG_DIR=" + quote(cli::config_dir()) + " " + quote(bin) + c +
+                            " >/dev/null 2>" + out("err");
+    const int status = std::system(("bash -c " + quote(cmd)).c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << c;
+    const int code = WEXITSTATUS(status);
+    EXPECT_TRUE(code == 0 || (code == 1 && cli::read_text(scratch.file("err")).find("error:") != std::string::npos))
+        << c << ": exit " << code << "\n"
+        << cli::read_text(scratch.file("err"));
+  }
+}
+
 }  // namespace
