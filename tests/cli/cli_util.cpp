@@ -19,7 +19,10 @@ using gf::geo::Vec2;
 
 std::string ppm_place_binary() { return std::string(GF_BIN_DIR) + "/ppm-place"; }
 std::string fixture(const std::string& name) { return std::string(GF_TEST_DATA) + "/ppm/" + name; }
-std::string shared_data(const std::string& rel) { return std::string(GF_SHARED_DATA) + "/" + rel; }
+std::string shared_data(const std::string& rel) {
+  const char* env = std::getenv("GF_SHARED_DATA");  // at run time first, then the build's
+  return std::string(env && *env ? env : GF_SHARED_DATA) + "/" + rel;
+}
 std::string config_dir() { return GF_CONFIG_DIR; }
 
 TempDir::TempDir() {

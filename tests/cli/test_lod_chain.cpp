@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -125,6 +126,59 @@ TEST(LodChain, ByteStableAcrossRunsAndThreads) {
     for (std::size_t at; (at = s->find("\"s1-lod")) != std::string::npos || (at = s->find("\"s2-lod")) != std::string::npos;)
       s->replace(at, 3, "\"sX");
   EXPECT_EQ(a, b);
+}
+
+// --camera (thesis 3.7.3): a wall with a 4 x 5 window grid on each side.
+// Seen from the front, the back grid is hidden and its summary keeps fewer
+// exemplars than the front one's; from the back the other way round;
+// without a camera both sides are alike.
+TEST(LodChain, CameraKeepsWhatItSeesAndAbstractsTheHiddenSide) {
+  cli::TempDir tmp;
+  std::ostringstream obj;
+  int base = 1;
+  cli::obj_box(obj, base, "wall", 0, 0, 0, 12, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c) {
+      cli::obj_box(obj, base, "front_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05,
+                   1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+      cli::obj_box(obj, base, "back_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, 0.25, 1.0 + 2.3 * r,
+                   1.0, 0.1, 1.2);
+    }
+  cli::write_text(tmp.file("walls.obj"), obj.str());
+  cli::write_text(tmp.file("from-front.json"), R"({"direction": [0, 1, 0]})");
+  cli::write_text(tmp.file("from-back.json"), R"({"direction": [0, -1, 0]})");
+  // Level 1's parts made from windows, by the side they stand on (y < 0.15: front).
+  auto sides = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"-i", tmp.file("walls.obj"), "-o",       tmp.file(name), "--levels",
+                                  "1",  "--no-metrics",        "--format", "obj",          "--up",
+                                  "z"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = cli::run_tool("lod-chain", args, tmp);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::map<std::string, std::pair<double, int>> parts;  // name -> (sum of y, vertices)
+    std::string current;
+    std::istringstream in(cli::read_text(tmp.file(name + "-lod1.obj")));
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g ", 0) == 0) current = line.substr(2);
+      if (line.rfind("v ", 0) != 0 || current == "wall") continue;
+      std::istringstream v(line.substr(2));
+      double x = 0, y = 0;
+      v >> x >> y;
+      parts[current].first += y, ++parts[current].second;
+    }
+    int front = 0, back = 0;
+    for (const auto& [part, sum] : parts) (sum.first / sum.second < 0.15 ? front : back) += 1;
+    return std::make_pair(front, back);
+  };
+  const auto [front_f, back_f] = sides("front", {"--camera", tmp.file("from-front.json")});
+  const auto [front_b, back_b] = sides("back", {"--camera", tmp.file("from-back.json")});
+  const auto [front_n, back_n] = sides("none", {});
+  EXPECT_GT(front_f, back_f + 2) << "seen from the front";
+  EXPECT_GT(back_b, front_b + 2) << "seen from the back";
+  EXPECT_EQ(front_n, back_n) << "no camera";
+  EXPECT_LT(front_n, front_f);
+  const Json manifest = cli::read_json(tmp.file("front.lod.json"));
+  EXPECT_EQ(manifest["parameters"]["camera"], Json::array({0.0, 1.0, 0.0}));
 }
 
 // Without -g, a y-up OBJ is read y up as gestalt-group reads it, and OBJ

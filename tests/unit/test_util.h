@@ -2,6 +2,7 @@
 // where the shared real data lies.
 #pragma once
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -25,9 +26,12 @@ inline void write_bytes(const fs::path& p, const std::string& bytes) {
   out << bytes;
 }
 
-// ../shared/data/meshes beside the checkout; it may be missing (a user's
+// $GF_SHARED_DATA/meshes, else ../shared/data/meshes beside the checkout; it may be missing (a user's
 // clone), and the tests that read it skip then.
-inline fs::path shared_meshes() { return fs::path(__FILE__).parent_path() / "../../../shared/data/meshes"; }
+inline fs::path shared_meshes() {
+  if (const char* env = std::getenv("GF_SHARED_DATA"); env && *env) return fs::path(env) / "meshes";
+  return fs::path(__FILE__).parent_path() / "../../../shared/data/meshes";
+}
 
 // The up axis of a shared OBJ, by its folder: the CityGML (Ingolstadt) and
 // CityJSON exports are z up, the IFC and AC3D ones y up.

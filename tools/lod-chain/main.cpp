@@ -22,6 +22,7 @@
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/intent.h"
+#include "gestalt/settings.h"
 #include "io/geojson.h"
 #include "lod/baseline.h"
 #include "lod/chain.h"
@@ -37,7 +38,8 @@ using Json = nlohmann::json;
 namespace ab = gf::abstraction;
 
 struct Flags {
-  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto";
+  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto",
+                                     camera;
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
@@ -140,6 +142,12 @@ int main(int argc, char** argv) {
                        "CSV with a class label per element (columns group and label, or ifc_class)")
             ->check(gf::InputPath)
             ->group(io);
+        app.add_option("--camera", f.camera,
+                       "JSON camera ({\"position\": [x,y,z], \"target\": [x,y,z]} or {\"direction\": [x,y,z]}, the "
+                       "model's frame): every level's dominance from that view only (thesis 3.7.3), so the parts it "
+                       "cannot see are abstracted first; level 0 is grouped again unless -g was made with a camera")
+            ->check(gf::InputPath)
+            ->group(io);
         const std::string c = "Chain";
         app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
         app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
@@ -171,7 +179,7 @@ int main(int argc, char** argv) {
         if (f.preview) set.push_back({"-o", f.output + ".lod.png"});
         for (int k = 0; k <= (f.levels > 0 ? f.levels : 64); ++k)
           set.push_back({"-o", f.output + "-lod" + std::to_string(k) + "." + f.format});
-        gf::check_paths({{"-i", f.input}, {"-g", f.groups}, {"--labels", f.labels}}, set);
+        gf::check_paths({{"-i", f.input}, {"-g", f.groups}, {"--labels", f.labels}, {"--camera", f.camera}}, set);
 
         // Level 0 as the groups file says it was read, or as the flags say.
         gf::gestalt::GroupsFile file;
@@ -204,6 +212,21 @@ int main(int argc, char** argv) {
         if (f.target_triangles > 0 && f.target_triangles >= t0)
           throw gf::UsageError("--target-triangles", std::to_string(f.target_triangles) + " is not below level 0's " + std::to_string(t0) + " triangles");
 
+        // View-dependent (3.7.3): the camera decides dominance on every level it groups.
+        bool first_grouped = !f.groups.empty();
+        gf::gestalt::VisibilityOptions camera;
+        if (!f.camera.empty()) {
+          gf::gestalt::apply_camera(gf::io::read_json_file(f.camera), f.camera, camera);
+          bool same = file.parameters.has_camera;
+          for (int k = 0; k < 3; ++k)
+            same = same && std::abs(file.parameters.camera[k] - camera.camera_direction[k]) < 1e-6;
+          if (first_grouped && !same) {
+            common.warn(f.groups, std::string(file.parameters.has_camera ? "grouped from another camera"
+                                                                         : "grouped without a camera") +
+                                      ": level 0 is grouped again from " + f.camera);
+            first_grouped = false;
+          }
+        }
         gf::lod::ChainOptions o;
         o.step = f.step;
         o.levels = f.levels;
@@ -212,8 +235,12 @@ int main(int argc, char** argv) {
         o.strength = f.strength;
         o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
         o.grouping.seed = f.groups.empty() ? common.seed : o.grouping.seed;
+        if (!f.camera.empty()) {
+          o.grouping.settings.visibility.has_camera = true;
+          for (int k = 0; k < 3; ++k) o.grouping.settings.visibility.camera_direction[k] = camera.camera_direction[k];
+        }
         gf::Progress progress(common.progress_mode());
-        const gf::lod::Chain chain = gf::lod::build_chain(model, first, !f.groups.empty(), o, progress);
+        const gf::lod::Chain chain = gf::lod::build_chain(model, first, first_grouped, o, progress);
 
         // Metrics against level 0, ours and the baseline's at the same triangle count.
         const gf::mesh::Model& level0 = chain.levels.front().model;
@@ -292,10 +319,25 @@ int main(int argc, char** argv) {
             {"stop", chain.stop},
             {"diagonal_m", r6(diagonal)},
             {"parameters",
-             {{"step", f.step}, {"levels", f.levels}, {"target_elements", f.target_elements}, {"target_triangles", f.target_triangles},
-              {"strength", f.strength}, {"baseline", f.no_metrics ? "none" : f.baseline}, {"views", f.views},
-              {"resolution", f.resolution}, {"samples", f.samples}, {"metrics", !f.no_metrics}, {"groups", f.groups}}},
-            {"generator", {{"tool", "lod-chain"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
+             {{"step", f.step},
+              {"levels", f.levels},
+              {"target_elements", f.target_elements},
+              {"target_triangles", f.target_triangles},
+              {"strength", f.strength},
+              {"baseline", f.no_metrics ? "none" : f.baseline},
+              {"views", f.views},
+              {"resolution", f.resolution},
+              {"samples", f.samples},
+              {"metrics", !f.no_metrics},
+              {"groups", f.groups},
+              {"camera", f.camera.empty() ? Json(nullptr)
+                                          : Json::array({r6(camera.camera_direction[0]), r6(camera.camera_direction[1]),
+                                                         r6(camera.camera_direction[2])})}}},
+            {"generator",
+             {{"tool", "lod-chain"},
+              {"version", gf::version_string()},
+              {"args", common.command_line},
+              {"seed", common.seed}}}};
         // Indented, sorted keys, the generator (the command line) alone on one line.
         Json body = manifest;
         body.erase("generator");
