@@ -128,6 +128,21 @@ class Abstracter {
       else
         rec.sources.push_back(id);
     const std::vector<std::uint32_t>& sources = rec.sources;
+    auto frozen = [&](std::uint32_t id) { return id < options_.frozen.size() && options_.frozen[id]; };
+    std::uint32_t outside = UINT32_MAX;
+    for (const std::uint32_t id : g.elements)
+      if (frozen(id)) outside = id;
+    for (const std::uint32_t id : sources)
+      for (const std::size_t h : openings_.holes_of(current_[id], g.elements))
+        if (!openings_.filled(h) && frozen(openings_.holes()[h].host)) outside = openings_.holes()[h].host;
+    if (outside != UINT32_MAX) {
+      rec.reason += "; left out: element " + std::to_string(outside) + " ('" + current_[outside].name +
+                    "') lies outside the region and would change";
+      rec.op = "none";
+      rec.sources.clear();
+      records_.push_back(std::move(rec));
+      return;
+    }
 
     // Holes the members sat in: fill them, and keep what replaces the members
     // in front of those hosts' surfaces.

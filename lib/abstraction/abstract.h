@@ -83,6 +83,10 @@ struct AbstractOptions {
   // (3.5.1 gives 20; lod-chain summarizes smaller grids again level after
   // level, so windows stay countable while they shrink in number).
   int summary_above = 20;
+  // Per input element (empty = none): elements no operation may change
+  // (lod-chain's region). An operation with a frozen member, or one that
+  // would fill holes in a frozen host, is left out ("none", with the reason).
+  std::vector<bool> frozen;
 };
 
 struct OperationRecord {

@@ -3,6 +3,7 @@
 #include "lod/chain.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 
 #include "abstraction/geometry.h"
@@ -29,6 +30,33 @@ void set_costs(const mesh::Model& m, std::vector<abstraction::Group>& groups) {
   }
 }
 
+// A group's members inside the region (a lattice keeps their cells, moved
+// to start at row and column 0); false when fewer than two are left.
+bool cut_to_region(abstraction::Group& g, const std::vector<bool>& region) {
+  std::vector<std::uint32_t> kept;
+  for (const std::uint32_t id : g.elements)
+    if (region.at(id)) kept.push_back(id);
+  if (kept.size() == g.elements.size()) return true;
+  if (kept.size() < 2) return false;
+  g.elements = kept;
+  if (!g.lattice.order.empty()) {
+    abstraction::Lattice cut = g.lattice;
+    cut.order.clear(), cut.cells.clear();
+    int r0 = INT32_MAX, c0 = INT32_MAX, r1 = INT32_MIN, c1 = INT32_MIN;
+    for (std::size_t i = 0; i < g.lattice.order.size(); ++i)
+      if (region.at(g.lattice.order[i])) {
+        cut.order.push_back(g.lattice.order[i]);
+        cut.cells.push_back(g.lattice.cells[i]);
+        r0 = std::min(r0, g.lattice.cells[i][0]), r1 = std::max(r1, g.lattice.cells[i][0]);
+        c0 = std::min(c0, g.lattice.cells[i][1]), c1 = std::max(c1, g.lattice.cells[i][1]);
+      }
+    for (auto& c : cut.cells) c = {c[0] - r0, c[1] - c0};
+    cut.rows = r1 - r0 + 1, cut.columns = c1 - c0 + 1;
+    g.lattice = std::move(cut);
+  }
+  return true;
+}
+
 mesh::Model renumbered(mesh::Model m) {
   for (std::uint32_t i = 0; i < m.elements.size(); ++i) m.elements[i].id = i;
   return m;
@@ -51,6 +79,7 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
   zero.extras.assign(zero.model.elements.size(), nullptr);
   chain.levels.push_back(std::move(zero));
   const int bound = o.levels > 0 ? o.levels : o.max_levels;
+  std::vector<bool> region = o.region;  // of the current level's elements
   for (int k = 0;; ++k) {
     const mesh::Model& current = chain.levels.back().model;
     const std::size_t n = current.elements.size();
@@ -66,14 +95,30 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
       groups = abstraction::groups_of(grouping);
     }
-    set_costs(current, groups);
     abstraction::AbstractOptions ao;
+    if (!region.empty()) {
+      // Groups cut to their members inside the region; what lies outside is frozen.
+      std::vector<abstraction::Group> inside;
+      for (auto& g : groups)
+        if (cut_to_region(g, region)) inside.push_back(std::move(g));
+      groups = std::move(inside);
+      ao.frozen.resize(region.size());
+      for (std::size_t i = 0; i < region.size(); ++i) ao.frozen[i] = !region[i];
+    }
+    set_costs(current, groups);
     ao.strength = o.strength;
     ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
     ao.keep_triangles = true;
     ao.summary_above = o.summary_above;
     abstraction::AbstractResult r = abstraction::abstract_model(current, groups, ao);
     if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;
+    if (!region.empty()) {
+      // Untouched elements keep their ids (the level before's indices); new parts come from the region.
+      std::vector<bool> next_region(r.model.elements.size(), true);
+      for (std::size_t j = 0; j < r.model.elements.size(); ++j)
+        if (r.made_by[j] < 0) next_region[j] = region.at(r.model.elements[j].id);
+      region = std::move(next_region);
+    }
     Level next;
     next.groups = groups.size();
     next.model = renumbered(std::move(r.model));

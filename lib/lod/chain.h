@@ -40,6 +40,11 @@ struct ChainOptions {
   double strength = 0.5;           // abstract's strength (summary counts)
   int summary_above = 3;           // regular groups of more members are summarized again (abstract: 20)
   int max_levels = 32;             // a bound when no target is given
+  // Per level-0 element (empty = all): the region the chain may change.
+  // Elements outside it stay as they are in every level (a group is taken
+  // only when all its members lie inside, and only if it fills no hole of an
+  // element outside); parts made from the region belong to it.
+  std::vector<bool> region;
 };
 
 struct Level {

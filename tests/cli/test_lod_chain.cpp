@@ -181,6 +181,89 @@ TEST(LodChain, CameraKeepsWhatItSeesAndAbstractsTheHiddenSide) {
   EXPECT_EQ(manifest["parameters"]["camera"], Json::array({0.0, 1.0, 0.0}));
 }
 
+// A region: two window grids on one wall, one regular group over both; only
+// the left grid lies in the box. Every level keeps the wall and the right
+// grid vertex for vertex, and the parts it makes lie in the box.
+TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
+  cli::TempDir tmp;
+  std::ostringstream obj;
+  int base = 1;
+  cli::obj_box(obj, base, "wall", 0, 0, 0, 26, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c) {
+      cli::obj_box(obj, base, "left_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05,
+                   1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+      cli::obj_box(obj, base, "right_" + std::to_string(r) + "_" + std::to_string(c), 14.0 + 2.2 * c, -0.05,
+                   1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+    }
+  cli::write_text(tmp.file("walls.obj"), obj.str());
+  // Each part's vertex lines, by name.
+  auto parts = [&](const std::string& file) {
+    std::map<std::string, std::string> out;
+    std::string current;
+    std::istringstream in(cli::read_text(file));
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g ", 0) == 0) current = line.substr(2);
+      if (line.rfind("v ", 0) == 0) out[current] += line + "\n";
+    }
+    return out;
+  };
+  for (const std::vector<std::string> region :
+       {std::vector<std::string>{"--region-box", "0,-1,0,12.5,1,10"},
+        std::vector<std::string>{"--region-elements",
+                                 "left_0_0,left_0_1,left_0_2,left_0_3,left_0_4,left_1_0,left_1_1,"
+                                 "left_1_2,left_1_3,left_1_4,left_2_0,left_2_1,left_2_2,left_2_3,"
+                                 "left_2_4,left_3_0,left_3_1,left_3_2,left_3_3,left_3_4"}}) {
+    SCOPED_TRACE(region[0]);
+    std::vector<std::string> args{"-i", tmp.file("walls.obj"), "--up",     "z",  "-o", tmp.file("set"), "--levels",
+                                  "3",  "--no-metrics",        "--format", "obj"};
+    args.insert(args.end(), region.begin(), region.end());
+    const auto r = cli::run_tool("lod-chain", args, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto level0 = parts(tmp.file("set-lod0.obj"));
+    const Json manifest = cli::read_json(tmp.file("set.lod.json"));
+    ASSERT_GE(manifest["levels"].size(), 2u);
+    EXPECT_LT(manifest["levels"][1]["elements"].get<int>(), 41);
+    for (std::size_t k = 1; k < manifest["levels"].size(); ++k) {
+      const auto level = parts(tmp.file("set-lod" + std::to_string(k) + ".obj"));
+      int left = 0;
+      for (const auto& [name, vertices] : level0) {
+        if (name.rfind("left", 0) == 0) continue;
+        ASSERT_TRUE(level.count(name)) << name << " is gone from level " << k;
+        EXPECT_EQ(level.at(name), vertices) << name << " changed in level " << k;
+      }
+      for (const auto& [name, vertices] : level) {
+        left += name.rfind("left", 0) == 0;
+        if (level0.count(name)) continue;
+        std::istringstream in(vertices);
+        for (std::string v; std::getline(in, v);) {
+          double x = 0;
+          std::istringstream(v.substr(2)) >> x;
+          EXPECT_LE(x, 12.5) << name << " of level " << k << " lies outside the region";
+        }
+      }
+      EXPECT_LT(left, 20) << "level " << k << " left the region's windows as they were";
+    }
+  }
+  // Two regions, a region that selects nothing, a name that is not there, a malformed box.
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("bad"), "--levels",
+                                  "1",  "--no-metrics"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return cli::run_tool("lod-chain", args, tmp);
+  };
+  EXPECT_EQ(run({"--region-box", "0,-1,0,12.5,1,10", "--region-elements", "wall"}).code, 2);
+  const auto none = run({"--region-box", "100,100,100,101,101,101"});
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.err.find("selects no element"), std::string::npos) << none.err;
+  const auto unknown = run({"--region-elements", "left_9_9"});
+  EXPECT_EQ(unknown.code, 1);
+  EXPECT_NE(unknown.err.find("no element is named 'left_9_9'"), std::string::npos) << unknown.err;
+  EXPECT_EQ(run({"--region-box", "1,2,3"}).code, 2);
+  EXPECT_EQ(run({"--region-box", "0,0,0,nan,1,1"}).code, 2);
+  EXPECT_FALSE(fs::exists(tmp.file("bad.lod.json")));
+}
+
 // Without -g, a y-up OBJ is read y up as gestalt-group reads it, and OBJ
 // levels are written back in the file's own axes.
 TEST(LodChain, YUpObjWithoutUpIsReadYUp) {

@@ -5,11 +5,14 @@
 // count (lib/lod/baseline.h). Writes PREFIX-lod0..N and PREFIX.lod.json as
 // one set, nothing on failure.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,7 +42,7 @@ namespace ab = gf::abstraction;
 
 struct Flags {
   std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto",
-                                     camera;
+                                     camera, region_box, region_elements;
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
@@ -48,6 +51,65 @@ struct Flags {
 
 double r6(double v) { return gf::io::round_to(v, 6); }
 
+// --region-box: level 0's elements whose box centre, in the file's
+// coordinates (a y-up file was turned (x, y, z) -> (x, -z, y) when read), lies
+// inside the box.
+std::vector<bool> region_of_box(const gf::mesh::Model& model, const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x))
+      throw gf::UsageError("--region-box", "expected six finite numbers x0,y0,z0,x1,y1,z1, got '" + text + "'");
+    v.push_back(x);
+  }
+  if (v.size() != 6 || v[0] > v[3] || v[1] > v[4] || v[2] > v[5])
+    throw gf::UsageError("--region-box",
+                         "expected x0,y0,z0,x1,y1,z1 with x0 <= x1, y0 <= y1, z0 <= z1, got '" + text + "'");
+  std::vector<bool> region(model.elements.size(), false);
+  for (std::size_t i = 0; i < model.elements.size(); ++i) {
+    const auto& p = model.elements[i].positions;
+    if (p.empty()) continue;
+    gf::mesh::Vec3 lo = p[0], hi = p[0];
+    for (const auto& q : p)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+    gf::mesh::Vec3 c{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+    if (model.up == gf::mesh::Up::y) c = {c[0], c[2], -c[1]};
+    region[i] = c[0] >= v[0] && c[0] <= v[3] && c[1] >= v[1] && c[1] <= v[4] && c[2] >= v[2] && c[2] <= v[5];
+  }
+  return region;
+}
+
+// --region-elements: ids or names, comma-separated, or a file of them (one per line).
+std::vector<bool> region_of_elements(const gf::mesh::Model& model, const std::string& arg) {
+  std::vector<std::string> tokens;
+  std::error_code ec;
+  const bool is_file = std::filesystem::exists(arg, ec);
+  std::stringstream in(is_file ? gf::read_file(arg) : arg);
+  for (std::string t; std::getline(in, t, is_file ? '\n' : ',');) {
+    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
+    while (!t.empty() && t.front() == ' ') t.erase(t.begin());
+    if (!t.empty()) tokens.push_back(t);
+  }
+  const std::string where = is_file ? arg : "--region-elements";
+  std::vector<bool> region(model.elements.size(), false);
+  for (const std::string& t : tokens) {
+    if (t.find_first_not_of("0123456789") == std::string::npos && t.size() < 10) {
+      const std::size_t id = std::stoul(t);
+      if (id >= model.elements.size())
+        throw gf::InputError(where, "element " + t + " does not exist (the model has " +
+                                        std::to_string(model.elements.size()) + " elements)");
+      region[id] = true;
+      continue;
+    }
+    bool found = false;
+    for (std::size_t i = 0; i < model.elements.size(); ++i)
+      if (model.elements[i].name == t) region[i] = found = true;
+    if (!found) throw gf::InputError(where, "no element is named '" + t + "'");
+  }
+  return region;
+}
 
 Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal, const gf::lod::ViewSet& views,
                   const std::vector<gf::lod::ViewBuffers>& buffers0, std::size_t samples) {
@@ -148,6 +210,16 @@ int main(int argc, char** argv) {
                        "cannot see are abstracted first; level 0 is grouped again unless -g was made with a camera")
             ->check(gf::InputPath)
             ->group(io);
+        const std::string rg = "Region (at most one)";
+        auto* box = app.add_option("--region-box", f.region_box,
+                                   "x0,y0,z0,x1,y1,z1 in the file's coordinates: only elements whose box centre lies "
+                                   "inside are abstracted; the rest stays as it is in every level")
+                        ->group(rg);
+        app.add_option("--region-elements", f.region_elements,
+                       "Level 0's elements to abstract: ids or names, comma-separated, or a file with one per line; "
+                       "the rest stays as it is in every level")
+            ->excludes(box)
+            ->group(rg);
         const std::string c = "Chain";
         app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
         app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
@@ -212,6 +284,24 @@ int main(int argc, char** argv) {
         if (f.target_triangles > 0 && f.target_triangles >= t0)
           throw gf::UsageError("--target-triangles", std::to_string(f.target_triangles) + " is not below level 0's " + std::to_string(t0) + " triangles");
 
+        // The region the chain may change, on level 0's elements.
+        std::vector<bool> region;
+        Json region_json = nullptr;
+        if (!f.region_box.empty()) {
+          region = region_of_box(model, f.region_box);
+          region_json = {{"box", f.region_box}};
+        } else if (!f.region_elements.empty()) {
+          region = region_of_elements(model, f.region_elements);
+          region_json = {{"elements", f.region_elements}};
+        }
+        if (!region.empty()) {
+          const auto inside = std::count(region.begin(), region.end(), true);
+          if (inside == 0)
+            throw gf::InputError(f.region_box.empty() ? f.region_elements : "--region-box",
+                                 "the region selects no element of " + f.input);
+          common.info("region: " + std::to_string(inside) + " of " + std::to_string(region.size()) + " elements");
+        }
+
         // View-dependent (3.7.3): the camera decides dominance on every level it groups.
         bool first_grouped = !f.groups.empty();
         gf::gestalt::VisibilityOptions camera;
@@ -234,6 +324,7 @@ int main(int argc, char** argv) {
         o.target_triangles = f.target_triangles;
         o.strength = f.strength;
         o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
+        o.region = region;
         o.grouping.seed = f.groups.empty() ? common.seed : o.grouping.seed;
         if (!f.camera.empty()) {
           o.grouping.settings.visibility.has_camera = true;
@@ -330,6 +421,7 @@ int main(int argc, char** argv) {
               {"samples", f.samples},
               {"metrics", !f.no_metrics},
               {"groups", f.groups},
+              {"region", region_json},
               {"camera", f.camera.empty() ? Json(nullptr)
                                           : Json::array({r6(camera.camera_direction[0]), r6(camera.camera_direction[1]),
                                                          r6(camera.camera_direction[2])})}}},
