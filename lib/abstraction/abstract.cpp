@@ -463,9 +463,35 @@ class Abstracter {
     return {};
   }
 
+  // The direction options_.summary_direction asks of this lattice.
+  SummaryDirection preferred_direction(const Lattice& l) const {
+    using D = AbstractOptions::Direction;
+    switch (options_.summary_direction) {
+      case D::automatic:
+        return SummaryDirection::automatic;
+      case D::rows:
+        return SummaryDirection::rows;
+      case D::columns:
+        return SummaryDirection::columns;
+      case D::horizontal:
+      case D::vertical: {
+        // Columns go along step_u, rows along step_v: the share of each step that rises.
+        auto rise = [](const Vec3& s) {
+          const double n = norm(s);
+          return n > 0 ? std::abs(s[2]) / n : 1.0;
+        };
+        if (norm(l.step_v) == 0) return SummaryDirection::automatic;
+        const bool columns_flatter = rise(l.step_u) <= rise(l.step_v);
+        const bool horizontal = options_.summary_direction == D::horizontal;
+        return columns_flatter == horizontal ? SummaryDirection::columns : SummaryDirection::rows;
+      }
+    }
+    return SummaryDirection::automatic;
+  }
+
   Made automatic(const mesh::Model& now, const Group& g, const Members& m) {
     if (g.type == "regularity" && !g.lattice.cells.empty()) {
-      const LatticeAxis axis = lattice_axis(g.lattice, SummaryDirection::automatic);
+      const LatticeAxis axis = lattice_axis(g.lattice, preferred_direction(g.lattice));
       const SummaryDirection dir = axis.direction;
       const double spacing = norm(axis.step);
       const double width = spacing > 0 ? mean_width(now, g.elements, normalised(axis.step, Vec3{1, 0, 0})) : 0.0;
@@ -570,6 +596,16 @@ const char* operator_name(Operator op) {
     case Operator::relief: return "relief";
   }
   return "embrace";
+}
+
+bool parse_summary_preference(const std::string& s, AbstractOptions::Direction& d) {
+  using D = AbstractOptions::Direction;
+  if (s == "auto") return d = D::automatic, true;
+  if (s == "rows") return d = D::rows, true;
+  if (s == "columns") return d = D::columns, true;
+  if (s == "horizontal") return d = D::horizontal, true;
+  if (s == "vertical") return d = D::vertical, true;
+  return false;
 }
 
 AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options) {

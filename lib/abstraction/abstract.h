@@ -87,7 +87,16 @@ struct AbstractOptions {
   // (lod-chain's region). An operation with a frozen member, or one that
   // would fill holes in a frozen host, is left out ("none", with the reason).
   std::vector<bool> frozen;
+  // The lattice direction automatic summaries take (lod-chain --directions):
+  // automatic (the one with more cells), rows or columns, or horizontal /
+  // vertical: the lattice axis whose step is nearer the ground plane / the
+  // up axis (z). A path always goes along itself.
+  enum class Direction { automatic, rows, columns, horizontal, vertical };
+  Direction summary_direction = Direction::automatic;
 };
+
+// "auto", "rows", "columns", "horizontal", "vertical"; false for anything else.
+bool parse_summary_preference(const std::string& s, AbstractOptions::Direction& d);
 
 struct OperationRecord {
   std::uint32_t group = 0;

@@ -107,6 +107,7 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     }
     set_costs(current, groups);
     ao.strength = o.strength;
+    if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];
     ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
     ao.keep_triangles = true;
     ao.summary_above = o.summary_above;

@@ -45,6 +45,9 @@ struct ChainOptions {
   // only when all its members lie inside, and only if it fills no hole of an
   // element outside); parts made from the region belong to it.
   std::vector<bool> region;
+  // The lattice direction of the summaries made for level k + 1: entry k,
+  // the last one for the levels after (empty = automatic; Fig. 3.20).
+  std::vector<abstraction::AbstractOptions::Direction> directions;
 };
 
 struct Level {

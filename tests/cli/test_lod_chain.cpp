@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -262,6 +265,66 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
   EXPECT_EQ(run({"--region-box", "1,2,3"}).code, 2);
   EXPECT_EQ(run({"--region-box", "0,0,0,nan,1,1"}).code, 2);
   EXPECT_FALSE(fs::exists(tmp.file("bad.lod.json")));
+}
+
+// --directions (Fig. 3.20): a square 6 x 6 window grid summarized along the
+// horizontal keeps its 6 rows and loses columns, along the vertical the other
+// way round; a list gives one direction per level.
+TEST(LodChain, DirectionsChooseTheLatticeAxisPerLevel) {
+  cli::TempDir tmp;
+  std::ostringstream obj;
+  int base = 1;
+  cli::obj_box(obj, base, "wall", 0, 0, 0, 14, 0.3, 14);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c)
+      cli::obj_box(obj, base, "w_" + std::to_string(r) + "_" + std::to_string(c), 1.0 + 2.2 * c, -0.05, 1.0 + 2.2 * r,
+                   1.0, 0.1, 1.2);
+  cli::write_text(tmp.file("grid.obj"), obj.str());
+  // Distinct window centres across (x) and up (z) in a level file.
+  auto spread = [&](const std::string& file) {
+    std::map<std::string, std::array<double, 4>> sums;  // x, z, count
+    std::string current;
+    std::istringstream in(cli::read_text(file));
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g ", 0) == 0) current = line.substr(2);
+      if (line.rfind("v ", 0) != 0 || current == "wall") continue;
+      double x = 0, y = 0, z = 0;
+      std::istringstream(line.substr(2)) >> x >> y >> z;
+      auto& s = sums[current];
+      s[0] += x, s[1] += z, s[2] += 1;
+    }
+    std::set<long> xs, zs;
+    for (const auto& [name, s] : sums)
+      xs.insert(std::lround(100 * s[0] / s[2])), zs.insert(std::lround(100 * s[1] / s[2]));
+    return std::make_pair(xs.size(), zs.size());
+  };
+  auto chain = [&](const std::string& name, const std::string& directions, int levels) {
+    const auto r =
+        cli::run_tool("lod-chain",
+                      {"-i", tmp.file("grid.obj"), "--up", "z", "-o", tmp.file(name), "--levels",
+                       std::to_string(levels), "--no-metrics", "--format", "obj", "--directions", directions},
+                      tmp);
+    EXPECT_EQ(r.code, 0) << r.err;
+  };
+  chain("h", "horizontal", 1);
+  chain("v", "vertical", 1);
+  const auto [hx, hz] = spread(tmp.file("h-lod1.obj"));
+  const auto [vx, vz] = spread(tmp.file("v-lod1.obj"));
+  EXPECT_LT(hx, 6u) << "horizontal: fewer columns";
+  EXPECT_EQ(hz, 6u) << "horizontal: every row kept";
+  EXPECT_EQ(vx, 6u) << "vertical: every column kept";
+  EXPECT_LT(vz, 6u) << "vertical: fewer rows";
+  chain("vh", "vertical,horizontal", 2);
+  const auto [x1, z1] = spread(tmp.file("vh-lod1.obj"));
+  const auto [x2, z2] = spread(tmp.file("vh-lod2.obj"));
+  EXPECT_EQ(x1, 6u);
+  EXPECT_LT(z1, 6u);
+  EXPECT_LT(x2, 6u) << "level 2 summarized the other way";
+  EXPECT_EQ(cli::read_json(tmp.file("vh.lod.json"))["parameters"]["directions"], "vertical,horizontal");
+  const auto bad =
+      cli::run_tool("lod-chain", {"-i", tmp.file("grid.obj"), "-o", tmp.file("bad"), "--directions", "diagonal"}, tmp);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--directions"), std::string::npos) << bad.err;
 }
 
 // Without -g, a y-up OBJ is read y up as gestalt-group reads it, and OBJ

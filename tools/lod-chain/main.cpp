@@ -42,7 +42,7 @@ namespace ab = gf::abstraction;
 
 struct Flags {
   std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto",
-                                     camera, region_box, region_elements;
+                                     camera, region_box, region_elements, directions = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
@@ -226,6 +226,12 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0, 64))->capture_default_str()->group(c);
         app.add_option("--target-elements", f.target_elements, "Stop at this many elements or fewer")->group(c);
         app.add_option("--target-triangles", f.target_triangles, "Stop at this many triangles or fewer")->group(c);
+        app.add_option(
+               "--directions", f.directions,
+               "Lattice direction of the summaries per level, comma-separated (the last one goes on): auto (the "
+               "one with more cells), horizontal, vertical, rows or columns (Fig. 3.20)")
+            ->capture_default_str()
+            ->group(c);
         app.add_option("--strength", f.strength, "abstract's strength (how many exemplars summaries keep)")
             ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(c);
         const std::string m = "Metrics";
@@ -325,6 +331,17 @@ int main(int argc, char** argv) {
         o.strength = f.strength;
         o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
         o.region = region;
+        {
+          std::stringstream list(f.directions);
+          for (std::string d; std::getline(list, d, ',');) {
+            ab::AbstractOptions::Direction dir{};
+            if (!ab::parse_summary_preference(d, dir))
+              throw gf::UsageError("--directions",
+                                   "expected auto, horizontal, vertical, rows or columns, got '" + d + "'");
+            o.directions.push_back(dir);
+          }
+          if (o.directions.empty()) throw gf::UsageError("--directions", "give at least one direction");
+        }
         o.grouping.seed = f.groups.empty() ? common.seed : o.grouping.seed;
         if (!f.camera.empty()) {
           o.grouping.settings.visibility.has_camera = true;
@@ -422,6 +439,7 @@ int main(int argc, char** argv) {
               {"metrics", !f.no_metrics},
               {"groups", f.groups},
               {"region", region_json},
+              {"directions", f.directions},
               {"camera", f.camera.empty() ? Json(nullptr)
                                           : Json::array({r6(camera.camera_direction[0]), r6(camera.camera_direction[1]),
                                                          r6(camera.camera_direction[2])})}}},
