@@ -53,15 +53,12 @@ struct DepthCounter : nlohmann::json_sax<Json> {
 }  // namespace
 
 Json parse_json(std::string_view text, const std::string& where) {
+  // Depth first, without a document (nlohmann's parser callback would do it
+  // in one pass, but rescans the enclosing array at each object's end: an
+  // array of 200,000 objects took seven times as long).
+  check_json_depth(text, where);
   try {
-    return Json::parse(text.begin(), text.end(), [](int depth, Json::parse_event_t event, Json&) {
-      if (depth >= max_json_depth &&
-          (event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start))
-        throw InputError("", too_deep());
-      return true;
-    });
-  } catch (const InputError& e) {
-    throw InputError(where, e.what());
+    return Json::parse(text.begin(), text.end());
   } catch (const Json::exception& e) {
     throw InputError(where, "invalid JSON: " + explanation(e));
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <unordered_map>
@@ -41,6 +42,7 @@ std::string_view next_token(std::string_view& s) {
 struct ObjBuilder {
   const std::string& where;
   Up up;
+  const ReadOptions& limits;
   std::vector<Vec3> vertices;
   Model model;
   std::unordered_map<std::string, std::size_t> by_name;
@@ -48,9 +50,12 @@ struct ObjBuilder {
   std::vector<bool> has_material;
   std::size_t current = static_cast<std::size_t>(-1);
 
-  std::size_t element(const std::string& name) {
+  std::size_t element(const std::string& name, std::size_t line_no) {
     const auto [it, fresh] = by_name.try_emplace(name, model.elements.size());
     if (fresh) {
+      if (model.elements.size() >= limits.max_elements)
+        throw InputError(where + ":" + std::to_string(line_no),
+                         "more than " + std::to_string(limits.max_elements) + " o/g names (the limit of elements)");
       Element e;
       e.name = name;
       model.elements.push_back(std::move(e));
@@ -63,8 +68,9 @@ struct ObjBuilder {
 
 }  // namespace
 
-Model parse_obj(std::string_view text, const std::string& where, Up up) {
-  ObjBuilder b{where, up, {}, {}, {}, {}, {}};
+Model parse_obj(std::string_view text, const std::string& where, Up up, const ReadOptions& limits) {
+  ObjBuilder b{where, up, limits, {}, {}, {}, {}, {}};
+  std::uint64_t triangles = 0;
   std::size_t line_no = 0;
   std::vector<std::uint32_t> poly;
   while (!text.empty()) {
@@ -88,9 +94,11 @@ Model parse_obj(std::string_view text, const std::string& where, Up up) {
         if (!std::isfinite(c)) throw InputError(at(), "coordinate is not a finite number (NaN or infinite)");
       }
       if (up == Up::y) p = {p[0], p[2] == 0.0 ? 0.0 : -p[2], p[1]};
+      if (b.vertices.size() >= limits.max_vertices)
+        throw InputError(at(), "more than " + std::to_string(limits.max_vertices) + " vertices (the limit)");
       b.vertices.push_back(p);
     } else if (key == "f") {
-      if (b.current == static_cast<std::size_t>(-1)) b.current = b.element("default");
+      if (b.current == static_cast<std::size_t>(-1)) b.current = b.element("default", line_no);
       poly.clear();
       for (std::string_view tok = next_token(rest); !tok.empty(); tok = next_token(rest)) {
         const std::string_view vtok = tok.substr(0, tok.find('/'));
@@ -109,13 +117,16 @@ Model parse_obj(std::string_view text, const std::string& where, Up up) {
         ++b.model.dropped_degenerate;
         continue;
       }
+      triangles += poly.size() - 2;
+      if (triangles > limits.max_triangles)
+        throw InputError(at(), "more than " + std::to_string(limits.max_triangles) + " triangles (the limit)");
       auto& f = b.faces[b.current];
       for (std::size_t i = 1; i + 1 < poly.size(); ++i) f.insert(f.end(), {poly[0], poly[i], poly[i + 1]});
     } else if (key == "o" || key == "g") {
       const std::string name(trim(rest));
-      b.current = b.element(name.empty() ? "default" : name);
+      b.current = b.element(name.empty() ? "default" : name, line_no);
     } else if (key == "usemtl") {
-      if (b.current == static_cast<std::size_t>(-1)) b.current = b.element("default");
+      if (b.current == static_cast<std::size_t>(-1)) b.current = b.element("default", line_no);
       if (!b.has_material[b.current]) {
         b.model.elements[b.current].material = std::string(trim(rest));
         b.has_material[b.current] = true;
@@ -139,10 +150,19 @@ Model parse_obj(std::string_view text, const std::string& where, Up up) {
   return std::move(b.model);
 }
 
-std::size_t check_and_clean(Element& e, const std::string& where) {
-  for (const Vec3& p : e.positions)
-    for (const double c : p)
-      if (!std::isfinite(c)) throw InputError(where, "element '" + e.name + "': coordinate is NaN or infinite");
+std::size_t check_and_clean(Element& e, const std::string& where, double max_coordinate) {
+  for (std::size_t i = 0; i < e.positions.size(); ++i)
+    for (const double c : e.positions[i]) {
+      if (!std::isfinite(c))
+        throw InputError(where,
+                         "element '" + e.name + "': vertex " + std::to_string(i) + ": coordinate is NaN or infinite");
+      if (std::abs(c) > max_coordinate) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%g is beyond the limit of %g", c, max_coordinate);
+        throw InputError(
+            where, "element '" + e.name + "': vertex " + std::to_string(i) + ": coordinate " + text + " model units");
+      }
+    }
   std::vector<std::uint32_t> kept;
   kept.reserve(e.triangles.size());
   std::size_t dropped = 0;
@@ -290,31 +310,36 @@ std::vector<Element> split_components(const Element& e, double tolerance) {
 }
 
 Model read_model(const std::string& path, ElementMode mode, Up up, double weld_tolerance) {
-  return read_model(path, mode, up == Up::y ? UpChoice::y : UpChoice::z, weld_tolerance);
+  return read_model(path, ReadOptions{}, mode, up == Up::y ? UpChoice::y : UpChoice::z, weld_tolerance);
 }
 
 Model read_model(const std::string& path, ElementMode mode, UpChoice up, double weld_tolerance,
                  std::optional<UpGuess>* guess) {
+  return read_model(path, ReadOptions{}, mode, up, weld_tolerance, guess);
+}
+
+Model read_model(const std::string& path, const ReadOptions& options, ElementMode mode, UpChoice up,
+                 double weld_tolerance, std::optional<UpGuess>* guess) {
   if (guess) guess->reset();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "cannot read: no such file");
+  check_input_file(path);  // a folder, FIFO or device is refused before it is opened
   const std::string ext = lower_extension(path);
   const Up given = up == UpChoice::y ? Up::y : Up::z;  // automatic: the file's own coordinates first
   Model model;
   bool split = mode == ElementMode::components, gltf = false;
   if (ext == ".obj") {
-    model = detail::parse_obj(read_file(path), path, given);
+    model = detail::parse_obj(read_file(path), path, given, options);
   } else if (ext == ".gltf" || ext == ".glb") {
-    model = detail::read_gltf(path);
+    model = detail::read_gltf(path, options);
     gltf = true;
   } else if (ext == ".ply" || ext == ".off") {
-    model = detail::read_openmesh(path, given);
+    model = detail::read_openmesh(path, given, options);
     split = split || mode == ElementMode::automatic;
   } else {
     throw InputError(path, "unknown mesh format '" + ext + "' (expected .obj, .gltf, .glb, .ply or .off)");
   }
   model.source = path;
-  for (Element& e : model.elements) model.dropped_degenerate += detail::check_and_clean(e, path);
+  for (Element& e : model.elements)
+    model.dropped_degenerate += detail::check_and_clean(e, path, options.max_coordinate);
   if (up == UpChoice::automatic && !gltf) {
     // The turn is exact (a permutation and a negation), and dropping
     // degenerate faces does not depend on it: the model equals one read with

@@ -30,6 +30,7 @@ struct Flags {
   double t_p = 0, t_s = 0.9;
   bool no_visibility = false;
   std::size_t max_elements = 50000;
+  bool allow_external_uris = false;
 };
 
 }  // namespace
@@ -61,6 +62,10 @@ int main(int argc, char** argv) {
                        "and windows, see lib/mesh/up.h; -v prints the choice, parameters.up records it), y (IFC and "
                        "AC3D exports) or z (CityGML, CityJSON); glTF is always y up")
             ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
+        app.add_flag("--allow-external-uris", f.allow_external_uris,
+                     "Follow glTF buffer URIs outside the model's folder (absolute paths, file: URIs, ../); by default "
+                     "they are refused")
+            ->group(io);
         const std::string m = "Method";
         f.k_opt = app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
             ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
@@ -100,7 +105,9 @@ int main(int argc, char** argv) {
         if (f.output == "-") common.quiet = true;
         const auto mode = gf::mesh::parse_element_mode(f.elements == "auto" ? "automatic" : f.elements);
         std::optional<gf::mesh::UpGuess> up_guess;
-        const gf::mesh::Model model = gf::mesh::read_model(f.input, mode, gf::mesh::parse_up_choice(f.up),
+        gf::mesh::ReadOptions read;
+        read.allow_external_uris = f.allow_external_uris;
+        const gf::mesh::Model model = gf::mesh::read_model(f.input, read, mode, gf::mesh::parse_up_choice(f.up),
                                                            gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         const std::size_t n = model.elements.size();

@@ -46,7 +46,7 @@ struct Flags {
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
-  bool no_metrics = false, preview = false;
+  bool no_metrics = false, preview = false, allow_external_uris = false;
 };
 
 double r6(double v) { return gf::io::round_to(v, 6); }
@@ -210,6 +210,10 @@ int main(int argc, char** argv) {
                        "cannot see are abstracted first; level 0 is grouped again unless -g was made with a camera")
             ->check(gf::InputPath)
             ->group(io);
+        app.add_flag("--allow-external-uris", f.allow_external_uris,
+                     "Follow glTF buffer URIs outside the model's folder (absolute paths, file: URIs, ../); by default "
+                     "they are refused")
+            ->group(io);
         const std::string rg = "Region (at most one)";
         auto* box = app.add_option("--region-box", f.region_box,
                                    "x0,y0,z0,x1,y1,z1 in the file's coordinates: only elements whose box centre lies "
@@ -269,8 +273,11 @@ int main(int argc, char** argv) {
         }
         // A groups file holds the axis the model was grouped with, y or z.
         std::optional<gf::mesh::UpGuess> up_guess;
-        gf::mesh::Model model = gf::mesh::read_model(f.input, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
-                                                     gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
+        gf::mesh::ReadOptions read;
+        read.allow_external_uris = f.allow_external_uris;
+        gf::mesh::Model model = gf::mesh::read_model(
+            f.input, read, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
+            gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         if (model.elements.size() > f.max_elements)
           throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
