@@ -176,36 +176,21 @@ struct IndexedHull {
   std::vector<std::array<std::size_t, 3>> faces;
 };
 
-// Triangulates a convex facet polygon (outward order, possibly with
-// vertices on its sides) by clipping ears at strict corners: the lowest
-// numbered corner whose clipping leaves a polygon that is not flat. Every
-// boundary vertex stays in use, so neighbouring facets meet without
-// T-junctions, and the result depends only on the polygon and the numbers.
-void triangulate_facet(std::vector<std::size_t> poly, const std::vector<Point3>& p,
+// Triangulates a convex facet polygon (outward order). Vertices inside one
+// of its sides (collinear with both neighbours) are dropped first: such a
+// point lies inside a hull edge, so the facet on the edge's other side drops
+// it too (no T-junction), and CGAL keeps or drops these points depending on
+// the order it met them. What is left is strictly convex: a fan from its
+// lowest-numbered vertex. The result depends only on the polygon's corners.
+void triangulate_facet(const std::vector<std::size_t>& loop, const std::vector<Point3>& p,
                        std::vector<std::array<std::size_t, 3>>& out) {
-  auto corner = [&](std::size_t i) {
-    const std::size_t n = poly.size();
-    return !CGAL::collinear(p[poly[(i + n - 1) % n]], p[poly[i]], p[poly[(i + 1) % n]]);
-  };
-  auto flat_without = [&](std::size_t skip) {  // are all vertices but poly[skip] on one line?
-    std::vector<std::size_t> rest;
-    for (std::size_t k = 0; k < poly.size(); ++k)
-      if (k != skip) rest.push_back(poly[k]);
-    for (std::size_t k = 2; k < rest.size(); ++k)
-      if (!CGAL::collinear(p[rest[0]], p[rest[1]], p[rest[k]])) return false;
-    return true;
-  };
-  while (poly.size() > 3) {
-    std::size_t best = poly.size();
-    for (std::size_t i = 0; i < poly.size(); ++i)
-      if (corner(i) && !flat_without(i) && (best == poly.size() || poly[i] < poly[best])) best = i;
-    if (best == poly.size()) break;  // cannot happen for a convex polygon that is not flat
-    const std::size_t n = poly.size();
-    out.push_back({poly[(best + n - 1) % n], poly[best], poly[(best + 1) % n]});
-    poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(best));
-  }
-  if (poly.size() == 3 && !CGAL::collinear(p[poly[0]], p[poly[1]], p[poly[2]]))
-    out.push_back({poly[0], poly[1], poly[2]});
+  const std::size_t n = loop.size();
+  std::vector<std::size_t> poly;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!CGAL::collinear(p[loop[(i + n - 1) % n]], p[loop[i]], p[loop[(i + 1) % n]])) poly.push_back(loop[i]);
+  if (poly.size() < 3) return;
+  std::rotate(poly.begin(), std::min_element(poly.begin(), poly.end()), poly.end());
+  for (std::size_t i = 1; i + 1 < poly.size(); ++i) out.push_back({poly[0], poly[i], poly[i + 1]});
 }
 
 IndexedHull hull_3(const std::vector<Point3>& points) {
@@ -220,9 +205,10 @@ IndexedHull hull_3(const std::vector<Point3>& points) {
 
   // CGAL's quickhull starts each step at the first entry of a map keyed by
   // vertex addresses, so how it splits a facet of several coplanar points
-  // into triangles changes from run to run. Its triangles are merged back
-  // into facets (neighbours on one plane, exactly) and every facet is
-  // triangulated again from the vertices in coordinate order.
+  // into triangles, and which points on the facets it keeps, change from run
+  // to run. Its triangles are merged back into facets (neighbours on one
+  // plane, exactly) and every facet is triangulated again from its corners,
+  // numbered in coordinate order.
   std::vector<Mesh::Vertex_index> by_point(sm.vertices().begin(), sm.vertices().end());
   std::sort(by_point.begin(), by_point.end(), [&](auto a, auto b) { return sm.point(a) < sm.point(b); });
   std::vector<std::size_t> number(sm.num_vertices() + sm.number_of_removed_vertices(), 0);
@@ -270,7 +256,8 @@ IndexedHull hull_3(const std::vector<Point3>& points) {
     facets.push_back(std::move(loop));
   }
   for (const auto& loop : facets) triangulate_facet(loop, h.vertices, h.faces);
-  // Points inside a facet (CGAL keeps some) are no corner of it: dropped.
+  // Points inside a facet or one of its sides (CGAL keeps some) are no
+  // corner of the hull: dropped.
   std::vector<std::size_t> kept(h.vertices.size(), SIZE_MAX);
   std::vector<Point3> used;
   for (auto& f : h.faces)

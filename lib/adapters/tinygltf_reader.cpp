@@ -333,7 +333,33 @@ struct UriCheck {
     if (!fresh && it->second != resolved.string()) refuse(i, uri, "is ambiguous beside another buffer's uri");
   }
 
-  // Every buffer, buffer view and image of the document.
+  // The decoded size of a data: URI tinygltf will decode, checked as its
+  // tinygltf::base64_decode reads it: the base64 characters, then at most two
+  // '='. That decoder counts in an int: the limit keeps the text well below
+  // 2^31.
+  std::uint64_t data_uri_size(const std::string& what, const std::string& uri) const {
+    const char* const* prefix = std::find_if(std::begin(data_uri_prefixes), std::end(data_uri_prefixes),
+                                             [&](const char* p) { return uri.rfind(p, 0) == 0; });
+    if (prefix == std::end(data_uri_prefixes))
+      throw InputError(where, what +
+                                  ": a data: URI other than base64 application/octet-stream, "
+                                  "application/gltf-buffer, image/jpeg, png, bmp, gif or text/plain");
+    const std::string_view text = std::string_view(uri).substr(std::strlen(*prefix));
+    std::size_t n = 0;
+    while (n < text.size() && (std::isalnum(static_cast<unsigned char>(text[n])) || text[n] == '+' || text[n] == '/'))
+      ++n;
+    if (text.size() - n > 2 || text.find_first_not_of('=', n) != std::string_view::npos)
+      throw InputError(where, what + ": data: URI is not base64 after character " + std::to_string(n));
+    const std::uint64_t decoded = n / 4 * 3 + (n % 4 > 1 ? n % 4 - 1 : 0);
+    if (decoded > options.max_data_uri_bytes)
+      throw InputError(where, what + ": data: URI of " + std::to_string(decoded) + " bytes, more than the limit of " +
+                                  std::to_string(options.max_data_uri_bytes));
+    return decoded;
+  }
+
+  // Every buffer, buffer view and image of the document. Images are never
+  // read from files (TINYGLTF_NO_EXTERNAL_IMAGE), but tinygltf decodes their
+  // data: URIs: those are held to the buffers' rules.
   void check(const Json& doc, bool glb, std::uint64_t bin_size) {
     if (!doc.is_object()) return;  // tinygltf says what is wrong
     std::vector<std::uint64_t> buffer_length;
@@ -358,27 +384,7 @@ struct UriCheck {
         if (!u->is_string()) throw InputError(where, "buffer " + std::to_string(i) + ": uri is not a string");
         const std::string& uri = u->get_ref<const std::string&>();
         if (uri_scheme(uri) == "data") {
-          const char* const* prefix = std::find_if(std::begin(data_uri_prefixes), std::end(data_uri_prefixes),
-                                                   [&](const char* p) { return uri.rfind(p, 0) == 0; });
-          if (prefix == std::end(data_uri_prefixes))
-            throw InputError(where, "buffer " + std::to_string(i) +
-                                        ": a data: URI other than base64 application/octet-stream or "
-                                        "application/gltf-buffer");
-          // As tinygltf::base64_decode reads it: the base64 characters, then
-          // at most two '='. Its decoder counts in an int: the limit keeps
-          // the text well below 2^31.
-          const std::string_view text = std::string_view(uri).substr(std::strlen(*prefix));
-          std::size_t n = 0;
-          while (n < text.size() &&
-                 (std::isalnum(static_cast<unsigned char>(text[n])) || text[n] == '+' || text[n] == '/'))
-            ++n;
-          if (text.size() - n > 2 || text.find_first_not_of('=', n) != std::string_view::npos)
-            throw InputError(where, "buffer " + std::to_string(i) + ": data: URI is not base64 after character " +
-                                        std::to_string(n));
-          const std::uint64_t decoded = n / 4 * 3 + (n % 4 > 1 ? n % 4 - 1 : 0);
-          if (decoded > options.max_data_uri_bytes)
-            throw InputError(where, "buffer " + std::to_string(i) + ": data: URI of " + std::to_string(decoded) +
-                                        " bytes, more than the limit of " + std::to_string(options.max_data_uri_bytes));
+          const std::uint64_t decoded = data_uri_size("buffer " + std::to_string(i), uri);
           if (decoded != *length)
             throw InputError(where, "buffer " + std::to_string(i) + ": data: URI holds " + std::to_string(decoded) +
                                         " bytes, but the buffer's byteLength is " + std::to_string(*length));
@@ -387,6 +393,14 @@ struct UriCheck {
         approve(i, uri, *length);
       }
     }
+    if (const auto it = doc.find("images"); it != doc.end() && it->is_array())
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        const Json& image = (*it)[i];
+        if (!image.is_object()) continue;  // tinygltf says what is wrong
+        const auto u = image.find("uri");
+        if (u != image.end() && u->is_string() && uri_scheme(u->get_ref<const std::string&>()) == "data")
+          data_uri_size("image " + std::to_string(i), u->get_ref<const std::string&>());
+      }
     if (const auto it = doc.find("bufferViews"); it != doc.end() && it->is_array()) {
       for (std::size_t i = 0; i < it->size(); ++i) {
         const Json& v = (*it)[i];

@@ -51,7 +51,7 @@ std::size_t name_limit(const std::string& folder) {
 // whole where the temporary name would pass the folder's name limit.
 std::string temp_prefix(const std::string& target) {
   const std::string folder = folder_of(target), name = fs::path(target).filename().string();
-  const std::size_t room = name_limit(folder) - std::string(". .gf-tmp-").size() - 10;  // 10: the PID
+  const std::size_t room = name_limit(folder) - std::string(". .gf-tmp-").size() - 20;  // 20: "PID-N"
   std::string stem = name;
   if (stem.size() > room) {
     char hash[17];
@@ -70,8 +70,10 @@ void remove_stale_temporaries(const std::string& target) {
   while (const dirent* entry = readdir(dir)) {
     const std::string name = entry->d_name;
     if (name.size() <= stem.size() || name.compare(0, stem.size(), stem) != 0) continue;
-    const std::string pid_text = name.substr(stem.size());
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    std::string pid_text = name.substr(stem.size());  // "PID-N"
+    pid_text = pid_text.substr(0, pid_text.find('-'));
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9)
+      continue;
     const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
     if (pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) unlink((fs::path(folder) / name).c_str());
   }
@@ -108,6 +110,7 @@ Planned plan(const std::string& path) {
   struct stat st {};
   if (stat(p.target.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw WriteError(path, "is a folder");
+    if (S_ISSOCK(st.st_mode)) throw WriteError(path, "is a socket, which cannot be written to");
     if (!S_ISREG(st.st_mode)) p.kind = Kind::through;
   }
   return p;
@@ -117,11 +120,12 @@ Planned plan(const std::string& path) {
 // written, flushed to the disk and closed, each step checked.
 void write_temporary(Planned& p, const std::string& path, const std::string& bytes) {
   remove_stale_temporaries(p.target);
-  p.temp = temp_prefix(p.target) + std::to_string(getpid());
-  int fd = open(p.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0 && errno == EEXIST) {  // left by this very process (an earlier set)
-    unlink(p.temp.c_str());
+  static unsigned counter = 0;  // temporaries of this process never meet
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    p.temp = temp_prefix(p.target) + std::to_string(getpid()) + "-" + std::to_string(counter++);
     fd = open(p.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
   }
   if (fd < 0) {
     const std::string why = errno_text();
@@ -129,6 +133,14 @@ void write_temporary(Planned& p, const std::string& path, const std::string& byt
     throw WriteError(path, "cannot write: " + why);
   }
   try {
+    // A file replaced keeps its permissions (and, where allowed, its owner).
+    struct stat old {};
+    if (stat(p.target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+      if (fchmod(fd, old.st_mode & 07777) != 0) throw WriteError(path, "cannot keep the file's mode: " + errno_text());
+      if (fchown(fd, old.st_uid, old.st_gid) != 0) {
+        // Not the owner: the new file is ours, as any rewrite by us would be.
+      }
+    }
     write_all(fd, bytes, path);
     if (fsync(fd) != 0 && errno != EINVAL && errno != EROFS)
       throw WriteError(path, "cannot flush to the disk: " + errno_text());
@@ -177,18 +189,26 @@ void OutputSet::commit() {
   };
   try {
     for (const auto& [path, bytes] : files_) {
-      planned.push_back(plan(path));
+      Planned p = plan(path);
+      for (std::size_t i = 0; i < planned.size(); ++i)
+        if (p.kind == Kind::replace && planned[i].kind == Kind::replace && planned[i].target == p.target)
+          throw WriteError(path, "is also where " + files_[i].first + " goes: two outputs on one file");
+      planned.push_back(std::move(p));
       if (planned.back().kind == Kind::replace) write_temporary(planned.back(), path, bytes);
     }
     for (std::size_t i = 0; i < files_.size(); ++i) {
       const auto& [path, bytes] = files_[i];
       if (planned[i].kind == Kind::through) write_through(planned[i], path, bytes);
       if (planned[i].kind != Kind::standard_output) continue;
+      errno = 0;
       const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), stdout) == bytes.size();
-      if (!flush_stdout() || !ok) throw WriteError("standard output", "cannot write: " + errno_text());
+      if (!flush_stdout() || !ok)
+        throw WriteError("standard output", "cannot write: " + (errno ? errno_text() : std::string("closed or full")));
     }
     // The manifest (the last file of a set) goes first and comes back last.
-    if (files_.size() > 1 && planned.back().kind == Kind::replace) unlink(planned.back().target.c_str());
+    if (files_.size() > 1 && planned.back().kind == Kind::replace && unlink(planned.back().target.c_str()) != 0 &&
+        errno != ENOENT)
+      throw WriteError(files_.back().first, "cannot remove the old manifest before the set: " + errno_text());
     for (std::size_t i = 0; i < files_.size(); ++i) {
       Planned& p = planned[i];
       if (p.kind != Kind::replace) continue;
@@ -295,14 +315,16 @@ void check_paths(const std::vector<PathUse>& inputs, const std::vector<PathUse>&
     if (!through) {
       const std::string folder = folder_of(target);
       struct stat fst {};
-      if (stat(folder.c_str(), &fst) != 0 || !S_ISDIR(fst.st_mode))
-        throw WriteError(o.path, "cannot write: the folder " + folder + " does not exist");
+      if (stat(folder.c_str(), &fst) != 0)
+        throw WriteError(
+            o.path, "cannot write: the folder " + folder + (errno == ENOENT ? " does not exist" : ": " + errno_text()));
+      if (!S_ISDIR(fst.st_mode)) throw WriteError(o.path, "cannot write: " + folder + " is not a folder");
       if (access(folder.c_str(), W_OK) != 0)
         throw WriteError(o.path, "cannot write: the folder " + folder + " is not writable");
       if (fs::path(target).filename().string().size() > name_limit(folder))
         throw WriteError(o.path, "cannot write: the name is longer than the file system allows");
     }
-    Identity id = identify(o.path);
+    Identity id = identify(target);
     for (const auto& [other, other_id] : outs)
       if (!id.device && id.same(other_id))
         throw UsageError(o.flag,
@@ -311,7 +333,7 @@ void check_paths(const std::vector<PathUse>& inputs, const std::vector<PathUse>&
   }
   for (const PathUse& in : inputs) {
     if (in.path.empty() || in.path == "-") continue;
-    const Identity id = identify(in.path);
+    const Identity id = identify(follow_links(in.path));
     for (const auto& [o, out_id] : outs)
       if (!out_id.device && out_id.same(id))
         throw UsageError(o->flag,

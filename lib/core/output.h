@@ -1,22 +1,25 @@
 // Atomic output: every file a tool writes is first written to a temporary
 // name in the same folder, flushed to the disk (fsync), and renamed into
-// place only when all outputs of the run are complete, so a failed run
-// leaves no half-written or partial set of files. The path "-" means
-// standard output.
+// place only when all outputs of the run are complete, so a run that fails
+// before the renames leaves no half-written file and no partial set (a
+// rename that fails midway, rare, leaves the files renamed before it, but no
+// manifest: see below). A replaced file keeps its permissions. The path "-"
+// means standard output.
 //
 // What a path names decides how it is written:
 //   - a regular file or nothing: temporary + rename, as above;
 //   - a symbolic link: the file it points to is replaced, the link stays;
-//   - a character or block device, a FIFO or a socket (/dev/null, a pipe):
-//     written through in place, never replaced by a regular file;
-//   - a folder: WriteError.
+//   - a character or block device or a FIFO (/dev/null, a pipe): written
+//     through in place, never replaced by a regular file;
+//   - a folder or a socket: WriteError.
 // Every write, flush, fsync and close is checked; a failure is WriteError
 // (exit 3) naming the path, and every temporary of the set is removed.
 //
-// Temporaries are named ".NAME.gf-tmp-PID" (NAME shortened with a hash where
-// the whole would pass the file system's name limit). Temporaries of the
-// same output left by a run that was killed (its PID gone) are removed by
-// the next commit of that output.
+// Temporaries are named ".NAME.gf-tmp-PID-N" (NAME shortened with a hash
+// where the whole would pass the file system's name limit). Temporaries of
+// the same output left by a run that was killed (its PID gone; a process of
+// another PID namespace writing into the same folder counts as gone) are
+// removed by the next commit of that output.
 //
 // A set of several files is consistent for a reader that trusts its last
 // file (the manifest, e.g. lod-chain's PREFIX.lod.json): the manifest's old
@@ -68,7 +71,8 @@ struct PathUse {
 void check_paths(const std::vector<PathUse>& inputs, const std::vector<PathUse>& outputs);
 
 // Flushes standard output and reports whether everything written to it
-// arrived (false on a full disk, a closed descriptor or a broken pipe).
+// arrived (false on a full disk, a closed descriptor or, with SIGPIPE
+// ignored as run_tool does, a broken pipe).
 bool flush_stdout();
 
 }  // namespace gf

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -65,6 +66,31 @@ void collect(CLI::App& app, std::vector<PathUse>& inputs, std::vector<PathUse>& 
     if (sub->parsed()) collect(*sub, inputs, outputs);
 }
 
+// Integer flags in decimal only: CLI11 reads "0100" as octal and an unsigned
+// "-1" as 2^64 - 1. Leading zeros are dropped; a sign on an unsigned flag,
+// hexadecimal and anything else is refused (exit 2) before conversion.
+void decimal_integers(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    const bool is_unsigned = type.rfind("UINT", 0) == 0;
+    if (!is_unsigned && type.rfind("INT", 0) != 0) continue;
+    opt->transform(CLI::Validator(
+        [is_unsigned](std::string& v) {
+          const bool minus = !v.empty() && v[0] == '-' && !is_unsigned;
+          const std::string digits = v.substr(minus ? 1 : 0);
+          if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+            return std::string(is_unsigned ? "expected a whole number of 0 or more in decimal, got '"
+                                           : "expected a whole number in decimal, got '") +
+                   v + "'";
+          const std::size_t first = std::min(digits.find_first_not_of('0'), digits.size() - 1);
+          v = (minus ? "-" : "") + digits.substr(first);
+          return std::string();
+        },
+        "", "gf-decimal"));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) decimal_integers(*sub);
+}
+
 void print_error(const std::string& tool, const std::string& where, const std::string& what) {
   std::fprintf(stderr, "%s: error: %s%s%s\n", tool.c_str(), printable(where).c_str(), where.empty() ? "" : ": ",
                printable(what).c_str());
@@ -121,6 +147,9 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
       ->default_str("json")
       ->group(g);
 
+  decimal_integers(app);
+  // A closed pipe is a write error (exit 3), not a death by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -53,8 +53,10 @@ extern const CLI::Validator OutputPath;
 
 // Parses the command line, runs `work`, and maps errors to exit codes.
 // Before `work`: the marked paths are checked (above), and every value of a
-// numeric flag must be a finite number (exit 2 naming the flag). After it,
-// standard output must have taken everything written to it (else exit 3).
+// numeric flag must be a finite number, an integer one written in decimal
+// (no sign on an unsigned one; exit 2 naming the flag). SIGPIPE is ignored:
+// a reader that went away is a write error. After `work`, standard output
+// must have taken everything written to it (else exit 3).
 // Messages escape control characters (a lot id with terminal codes prints
 // as \x1b[...).
 // `presets`: whether the tool reads presets, i.e. offers --config and --set.

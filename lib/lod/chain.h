@@ -41,9 +41,10 @@ struct ChainOptions {
   int summary_above = 3;           // regular groups of more members are summarized again (abstract: 20)
   int max_levels = 32;             // a bound when no target is given
   // Per level-0 element (empty = all): the region the chain may change.
-  // Elements outside it stay as they are in every level (a group is taken
-  // only when all its members lie inside, and only if it fills no hole of an
-  // element outside); parts made from the region belong to it.
+  // Elements outside it stay as they are in every level: groups are cut to
+  // their members inside (dropped with fewer than two), and an operation that
+  // would fill a hole of an element outside is left out; parts made from the
+  // region belong to it.
   std::vector<bool> region;
   // The lattice direction of the summaries made for level k + 1: entry k,
   // the last one for the levels after (empty = automatic; Fig. 3.20).

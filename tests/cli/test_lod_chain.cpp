@@ -182,6 +182,17 @@ TEST(LodChain, CameraKeepsWhatItSeesAndAbstractsTheHiddenSide) {
   EXPECT_LT(front_n, front_f);
   const Json manifest = cli::read_json(tmp.file("front.lod.json"));
   EXPECT_EQ(manifest["parameters"]["camera"], Json::array({0.0, 1.0, 0.0}));
+  // Groups found from a camera carry it into every level, and the manifest says so.
+  ASSERT_EQ(cli::run_tool("gestalt-group", {"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("g.json"), "--camera",
+                                            tmp.file("from-back.json"), "--views", "8", "--rays", "32"},
+                          tmp)
+                .code,
+            0);
+  const auto r = cli::run_tool("lod-chain", {"-i", tmp.file("walls.obj"), "-g", tmp.file("g.json"), "-o", tmp.file("g"),
+                                             "--levels", "1", "--no-metrics"},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(cli::read_json(tmp.file("g.lod.json"))["parameters"]["camera"], Json::array({0.0, -1.0, 0.0}));
 }
 
 // A region: two window grids on one wall, one regular group over both; only
@@ -200,6 +211,10 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
                    1.0 + 2.3 * r, 1.0, 0.1, 1.2);
     }
   cli::write_text(tmp.file("walls.obj"), obj.str());
+  std::string left;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c) left += "left_" + std::to_string(r) + "_" + std::to_string(c) + "\n";
+  cli::write_text(tmp.file("left.txt"), left);
   // Each part's vertex lines, by name.
   auto parts = [&](const std::string& file) {
     std::map<std::string, std::string> out;
@@ -216,7 +231,8 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
         std::vector<std::string>{"--region-elements",
                                  "left_0_0,left_0_1,left_0_2,left_0_3,left_0_4,left_1_0,left_1_1,"
                                  "left_1_2,left_1_3,left_1_4,left_2_0,left_2_1,left_2_2,left_2_3,"
-                                 "left_2_4,left_3_0,left_3_1,left_3_2,left_3_3,left_3_4"}}) {
+                                 "left_2_4,left_3_0,left_3_1,left_3_2,left_3_3,left_3_4"},
+        std::vector<std::string>{"--region-elements", "@" + tmp.file("left.txt")}}) {
     SCOPED_TRACE(region[0]);
     std::vector<std::string> args{"-i", tmp.file("walls.obj"), "--up",     "z",  "-o", tmp.file("set"), "--levels",
                                   "3",  "--no-metrics",        "--format", "obj"};

@@ -81,18 +81,17 @@ std::vector<bool> region_of_box(const gf::mesh::Model& model, const std::string&
   return region;
 }
 
-// --region-elements: ids or names, comma-separated, or a file of them (one per line).
+// --region-elements: ids or names, comma-separated, or @FILE: a file of them (one per line).
 std::vector<bool> region_of_elements(const gf::mesh::Model& model, const std::string& arg) {
   std::vector<std::string> tokens;
-  std::error_code ec;
-  const bool is_file = std::filesystem::exists(arg, ec);
-  std::stringstream in(is_file ? gf::read_file(arg) : arg);
+  const bool is_file = !arg.empty() && arg[0] == '@';
+  std::stringstream in(is_file ? gf::read_file(arg.substr(1)) : arg);
   for (std::string t; std::getline(in, t, is_file ? '\n' : ',');) {
     while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
     while (!t.empty() && t.front() == ' ') t.erase(t.begin());
     if (!t.empty()) tokens.push_back(t);
   }
-  const std::string where = is_file ? arg : "--region-elements";
+  const std::string where = is_file ? arg.substr(1) : "--region-elements";
   std::vector<bool> region(model.elements.size(), false);
   for (const std::string& t : tokens) {
     if (t.find_first_not_of("0123456789") == std::string::npos && t.size() < 10) {
@@ -220,7 +219,7 @@ int main(int argc, char** argv) {
                                    "inside are abstracted; the rest stays as it is in every level")
                         ->group(rg);
         app.add_option("--region-elements", f.region_elements,
-                       "Level 0's elements to abstract: ids or names, comma-separated, or a file with one per line; "
+                       "Level 0's elements to abstract: ids or names, comma-separated, or @FILE with one per line; "
                        "the rest stays as it is in every level")
             ->excludes(box)
             ->group(rg);
@@ -447,9 +446,11 @@ int main(int argc, char** argv) {
               {"groups", f.groups},
               {"region", region_json},
               {"directions", f.directions},
-              {"camera", f.camera.empty() ? Json(nullptr)
-                                          : Json::array({r6(camera.camera_direction[0]), r6(camera.camera_direction[1]),
-                                                         r6(camera.camera_direction[2])})}}},
+              {"camera", !o.grouping.settings.visibility.has_camera
+                             ? Json(nullptr)
+                             : Json::array({r6(o.grouping.settings.visibility.camera_direction[0]),
+                                            r6(o.grouping.settings.visibility.camera_direction[1]),
+                                            r6(o.grouping.settings.visibility.camera_direction[2])})}}},
             {"generator",
              {{"tool", "lod-chain"},
               {"version", gf::version_string()},

@@ -150,6 +150,9 @@ TEST(GeometryKernels, HullOfCoplanarGridsIsTheSameInAnyOrderAndClosed) {
   }
   EXPECT_NEAR(area, 2 * (4.5 * 2 + 4.5 * 1.4 + 2 * 1.4), 1e-9);
   EXPECT_NEAR(signed_volume(first), 4.5 * 2 * 1.4, 1e-9);
+  // Only the corners: points inside the box's faces and edges are no vertex.
+  EXPECT_EQ(first.positions.size(), 8u);
+  EXPECT_EQ(first.triangle_count(), 12u);
   // Shuffled inputs give the same triangles.
   std::uint32_t state = 12345;
   for (int round = 0; round < 8; ++round) {
@@ -160,6 +163,19 @@ TEST(GeometryKernels, HullOfCoplanarGridsIsTheSameInAnyOrderAndClosed) {
     }
     EXPECT_EQ(triangles_of(convex_hull(shuffled)), expected) << "round " << round;
   }
+}
+
+// A prism over a 2,000-gon: two facets of 2,000 corners each, triangulated
+// as fans (the facet triangulation is linear in the corners).
+TEST(GeometryKernels, HullOfAPrismWithManySidedCaps) {
+  const int n = 2000;
+  std::vector<Vec3> pts;
+  for (int k = 0; k < n; ++k)
+    for (const double z : {0.0, 3.0}) pts.push_back({std::cos(2 * pi * k / n), std::sin(2 * pi * k / n), z});
+  const TriangleMesh h = convex_hull(pts);
+  EXPECT_EQ(h.positions.size(), static_cast<std::size_t>(2 * n));
+  EXPECT_EQ(h.triangle_count(), static_cast<std::size_t>(2 * (n - 2) + 2 * n));
+  EXPECT_NEAR(signed_volume(h), 3 * 0.5 * n * std::sin(2 * pi / n), 1e-9);
 }
 
 TEST(GeometryKernels, HullOfFlatOrTooFewPointsThrows) {

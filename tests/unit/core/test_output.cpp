@@ -149,6 +149,31 @@ TEST(Output, TemporariesOfKilledRunsAreRemovedAndTheManifestComesLast) {
   EXPECT_EQ(slurp(s.file("set.lod.json")), "manifest");
 }
 
+TEST(Output, ReplacedFilesKeepTheirModeAndTwoOutputsThroughALinkAreRefused) {
+  Scratch s;
+  spit(s.file("private.json"), "old");
+  ASSERT_EQ(chmod(s.file("private.json").c_str(), 0600), 0);
+  gf::OutputSet set;
+  set.add(s.file("private.json"), "new");
+  set.commit();
+  struct stat st {};
+  ASSERT_EQ(stat(s.file("private.json").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+  EXPECT_EQ(slurp(s.file("private.json")), "new");
+
+  // A dangling link names the file it would create: the same as naming that file.
+  fs::create_symlink("x.json", s.file("a.json"));
+  EXPECT_NE(error_of([&] { gf::check_paths({}, {{"-o", s.file("a.json")}, {"--preview", s.file("x.json")}}); })
+                .find("is also the output of -o"),
+            std::string::npos);
+  gf::OutputSet both;
+  both.add(s.file("a.json"), "first");
+  both.add(s.file("x.json"), "second");
+  EXPECT_NE(error_of([&] { both.commit(); }).find("two outputs on one file"), std::string::npos);
+  EXPECT_FALSE(fs::exists(s.file("x.json")));
+  for (const std::string& name : s.names()) EXPECT_EQ(name.find(".gf-tmp-"), std::string::npos) << name;
+}
+
 TEST(Output, InputsMustBeRegularFiles) {
   Scratch s;
   EXPECT_NE(error_of([] { gf::read_file("/dev/zero"); }).find("not a regular file"), std::string::npos);
