@@ -14,10 +14,13 @@
 #include <optional>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "core/error.h"
+#include "core/output.h"
 #include "coverage/raster.h"
 #include "geo/projection.h"
 
@@ -40,6 +43,7 @@ constexpr std::uint16_t kModelTypeKey = 1024, kRasterTypeKey = 1025, kGeographic
                         kProjectedCsTypeKey = 3072;
 constexpr std::uint16_t kUserDefined = 32767;
 constexpr std::uint16_t kPixelIsPoint = 2;
+constexpr std::uint64_t kMaxWorldFileBytes = 64 * 1024;
 
 struct TiffTags {
   std::map<std::uint16_t, std::vector<double>> values;  // numeric tags of interest, as doubles
@@ -110,7 +114,7 @@ std::optional<TiffTags> read_tiff_tags(const std::string& path, const std::vecto
   return tags;
 }
 
-GeoReference georeference_from_tiff(const std::string& path) {
+GeoReference georeference_from_tiff(const std::string& path, int width, int height) {
   GeoReference g;
   const auto tags =
       read_tiff_tags(path, {kModelPixelScale, kModelTiepoint, kModelTransformation, kGeoKeyDirectory});
@@ -126,6 +130,7 @@ GeoReference georeference_from_tiff(const std::string& path) {
   auto tie = v.find(kModelTiepoint);
   auto scale = v.find(kModelPixelScale);
   auto matrix = v.find(kModelTransformation);
+  std::string tag;  // the tags the transform came from, for messages
   if (matrix != v.end() && matrix->second.size() >= 16) {
     const auto& m = matrix->second;
     g.pixel_x = m[0];
@@ -135,16 +140,25 @@ GeoReference georeference_from_tiff(const std::string& path) {
     g.pixel_y = m[5];
     g.origin_y = m[7];
     g.valid = true;
+    tag = "GeoTIFF ModelTransformation";
   } else if (tie != v.end() && tie->second.size() >= 6 && scale != v.end() && scale->second.size() >= 2) {
     const auto& t = tie->second;
     const auto& s = scale->second;
+    for (double x : {s[0], s[1], t[0], t[1], t[3], t[4]})
+      if (!std::isfinite(x))
+        throw InputError(path, "GeoTIFF ModelPixelScale / ModelTiepoint: a value is not a finite number");
     g.pixel_x = s[0];
     g.pixel_y = -s[1];
     g.origin_x = t[3] - t[0] * s[0];
     g.origin_y = t[4] + t[1] * s[1];
-    g.valid = s[0] != 0.0 && s[1] != 0.0;
+    g.valid = true;
+    tag = "GeoTIFF ModelPixelScale / ModelTiepoint";
+  } else if (matrix != v.end() || (scale != v.end() && tie != v.end())) {
+    throw InputError(path, "GeoTIFF georeference tags are too short");
   }
   if (!g.valid) return GeoReference{};
+  if (const std::string problem = georeference_problem(g, width, height); !problem.empty())
+    throw InputError(path, tag + ": " + problem);
   if (auto it = keys.find(kRasterTypeKey); it != keys.end() && it->second == kPixelIsPoint) {
     // The transform maps pixel centres: move the origin to the corner.
     g.origin_x -= 0.5 * (g.pixel_x + g.rotation_x);
@@ -160,12 +174,12 @@ GeoReference georeference_from_tiff(const std::string& path) {
   return g;
 }
 
-std::optional<std::string> slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A world file's text where one lies at `path`; a world file that is a
+// folder, a FIFO, a device or over 64 kB is an InputError (never read).
+std::optional<std::string> world_file_text_at(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return std::nullopt;
+  return read_file(path, kMaxWorldFileBytes);
 }
 
 std::vector<std::string> world_file_candidates(const std::string& image_path) {
@@ -328,16 +342,49 @@ std::string encode_png(const std::vector<std::uint8_t>& mask, int width, int hei
 
 double GeoReference::pixel_area() const { return std::fabs(pixel_x * pixel_y - rotation_x * rotation_y); }
 
+std::string georeference_problem(const GeoReference& g, int width, int height) {
+  char buf[200];
+  for (double v : {g.origin_x, g.origin_y, g.pixel_x, g.pixel_y, g.rotation_x, g.rotation_y})
+    if (!std::isfinite(v)) return "a value is not a finite number";
+  for (double v : {g.origin_x, g.origin_y, g.pixel_x, g.pixel_y, g.rotation_x, g.rotation_y})
+    if (std::fabs(v) > kMaxWorldCoordinate) {
+      std::snprintf(buf, sizeof buf, "%g is beyond any map (world coordinates and pixel sizes up to %g)", v,
+                    kMaxWorldCoordinate);
+      return buf;
+    }
+  const double step = std::sqrt(g.pixel_area());
+  if (!(step >= kMinPixelSize)) {
+    std::snprintf(buf, sizeof buf, "the pixel size is zero or degenerate (%g; at least %g)", step, kMinPixelSize);
+    return buf;
+  }
+  for (const geo::Vec2 c : {g.to_world(width, 0), g.to_world(0, height), g.to_world(width, height)})
+    if (!(std::fabs(c.x) <= kMaxWorldCoordinate && std::fabs(c.y) <= kMaxWorldCoordinate)) {
+      std::snprintf(buf, sizeof buf, "the image's corner (%g, %g) is beyond any map (world coordinates up to %g)", c.x,
+                    c.y, kMaxWorldCoordinate);
+      return buf;
+    }
+  return {};
+}
+
 GeoReference georeference_from_extent(double minx, double miny, double maxx, double maxy, int width, int height) {
   if (!(std::isfinite(minx) && std::isfinite(miny) && std::isfinite(maxx) && std::isfinite(maxy)) || !(maxx > minx) ||
       !(maxy > miny))
     throw InputError("--extent", "the extent must be minx,miny,maxx,maxy with minx < maxx and miny < maxy");
+  if (width <= 0 || height <= 0) throw InputError("--extent", "the image is empty");
   GeoReference g;
   g.valid = true;
   g.origin_x = minx;
   g.origin_y = maxy;
   g.pixel_x = (maxx - minx) / width;
   g.pixel_y = -(maxy - miny) / height;
+  for (double v : {minx, miny, maxx, maxy})
+    if (std::fabs(v) > kMaxWorldCoordinate) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%g is beyond any map (world coordinates up to %g)", v, kMaxWorldCoordinate);
+      throw InputError("--extent", buf);
+    }
+  if (const std::string problem = georeference_problem(g, width, height); !problem.empty())
+    throw InputError("--extent", problem);
   return g;
 }
 
@@ -345,7 +392,7 @@ GeoReference parse_world_file(const std::string& text, const std::string& where)
   std::istringstream in(text);
   std::array<double, 6> v{};
   for (double& x : v)
-    if (!(in >> x) || !std::isfinite(x)) throw InputError(where, "a world file needs six numbers (A D B E C F)");
+    if (!(in >> x) || !std::isfinite(x)) throw InputError(where, "a world file needs six finite numbers (A D B E C F)");
   GeoReference g;
   g.pixel_x = v[0];
   g.rotation_y = v[1];
@@ -355,6 +402,8 @@ GeoReference parse_world_file(const std::string& text, const std::string& where)
   g.origin_x = v[4] - 0.5 * (v[0] + v[2]);
   g.origin_y = v[5] - 0.5 * (v[1] + v[3]);
   if (g.pixel_area() == 0.0) throw InputError(where, "the world file's pixel size is zero");
+  if (const std::string problem = georeference_problem(g); !problem.empty())
+    throw InputError(where, "world file: " + problem);
   g.valid = true;
   return g;
 }
@@ -378,8 +427,9 @@ std::string world_file_path(const std::string& image_path) {
   return std::filesystem::path(p).replace_extension(w).string();
 }
 
-Raster read_raster(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path, "no such file");
+Raster read_raster(const std::string& path, std::uint64_t max_pixels) {
+  // OpenImageIO opens the file itself: a FIFO or a device must not reach it.
+  check_input_file(path);
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // keep a 4th band as stored (NAIP NIR is not alpha)
   auto in = OIIO::ImageInput::open(path, &config);
@@ -394,17 +444,34 @@ Raster read_raster(const std::string& path) {
   r.height = spec.height;
   r.channels = spec.nchannels;
   if (r.width <= 0 || r.height <= 0 || r.channels <= 0) throw InputError(path, "the image is empty");
+  if (r.channels > kMaxRasterBands)
+    throw InputError(
+        path, "the image has " + std::to_string(r.channels) + " bands, more than " + std::to_string(kMaxRasterBands));
+  const std::uint64_t pixels = static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
+  if (pixels > max_pixels)
+    throw InputError(path, "the image is " + std::to_string(r.width) + " x " + std::to_string(r.height) + " = " +
+                               std::to_string(pixels) + " pixels, more than the limit of " +
+                               std::to_string(max_pixels) + " (--max-pixels)");
+  if (spec.depth > 1 || spec.full_depth > 1) throw InputError(path, "volume images are not supported");
   r.channel_names = spec.channelnames;
-  r.data.resize(static_cast<std::size_t>(r.width) * r.height * r.channels);
-  if (!in->read_image(0, 0, 0, r.channels, OIIO::TypeDesc::FLOAT, r.data.data()))
-    throw InputError(path, "cannot decode the image: " + in->geterror());
+  r.data.resize(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(r.channels));
+  // A decoder error (a strip beyond the end of the file, an unknown
+  // compression, a file cut short) must not pass as an image of zeros.
+  const bool read = in->read_image(0, 0, 0, r.channels, OIIO::TypeDesc::FLOAT, r.data.data());
+  const std::string error = in->has_error() ? in->geterror() : std::string();
+  if (!read || !error.empty())
+    throw InputError(path, "cannot decode the image" + (error.empty() ? std::string() : ": " + error));
   const std::string format = in->format_name();
   in->close();
-  if (format == "tiff") r.georef = georeference_from_tiff(path);
+  for (const float v : r.data)
+    if (!std::isfinite(v)) throw InputError(path, "the image holds a pixel value that is not a finite number");
+  if (format == "tiff") r.georef = georeference_from_tiff(path, r.width, r.height);
   if (!r.georef.valid) {
     for (const std::string& w : world_file_candidates(path)) {
-      if (auto text = slurp(w)) {
+      if (auto text = world_file_text_at(w)) {
         r.georef = parse_world_file(*text, w);
+        if (const std::string problem = georeference_problem(r.georef, r.width, r.height); !problem.empty())
+          throw InputError(w, "world file: " + problem);
         break;
       }
     }

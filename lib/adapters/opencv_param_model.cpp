@@ -2,6 +2,7 @@
 #include "coverage/param_model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 
 #include "adapters/opencv_storage.h"
 #include "core/error.h"
+#include "core/output.h"
 #include "core/rng.h"
 #include "coverage/lot_features.h"
 #include "coverage/synthetic.h"
@@ -155,7 +157,9 @@ std::vector<ParamPrediction> ParamModel::predict(const std::vector<std::vector<d
     cv::Mat y;
     impl_->regressors[k]->predict(x, y);
     for (int i = 0; i < n; ++i) {
-      out[i].value[k] = std::clamp(static_cast<double>(y.at<float>(i)), model_param_ranges[k][0], model_param_ranges[k][1]);
+      const double v = static_cast<double>(y.at<float>(i));  // a forest of a foreign file may give NaN
+      out[i].value[k] = std::isfinite(v) ? std::clamp(v, model_param_ranges[k][0], model_param_ranges[k][1])
+                                         : model_param_ranges[k][0];
       out[i].used[k] = strategy_uses(out[i].strategy, k);
     }
   }
@@ -183,7 +187,7 @@ void ParamModel::save(const std::string& path) const {
 }
 
 ParamModel ParamModel::load(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such parameter model file");
+  check_input_file(path);  // a FIFO or a device must not reach OpenCV
   ParamModel model;
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);

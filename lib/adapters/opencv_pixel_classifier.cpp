@@ -13,6 +13,7 @@
 
 #include "adapters/opencv_storage.h"
 #include "core/error.h"
+#include "core/output.h"
 #include "core/rng.h"
 #include "coverage/image_ops.h"
 #include "coverage/indices.h"
@@ -241,6 +242,8 @@ std::vector<std::string> pixel_feature_names(bool use_nir) {
 CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, const PixelTrainOptions& options,
                                      std::uint64_t seed) {
   if (images.empty()) throw InputError("pixel model", "no training images");
+  if (!(options.samples_per_class > 0) || options.samples_per_class > 1000000)
+    throw InputError("pixel model", "samples per class must be in [1, 1000000]");
   const int nf = static_cast<int>(pixel_feature_names(options.use_nir).size());
   Rng rng(derive_seed(seed, "pixel samples"));
   std::vector<float> rows;
@@ -262,6 +265,9 @@ CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, c
       auto& p = pixels[c];
       const std::size_t want =
           std::min(p.size(), static_cast<std::size_t>(std::lround(options.samples_per_class * im.weight)));
+      if (counts[0] + counts[1] + want > kMaxTrainingSamples)
+        throw InputError(im.image.path, "the training images give more than " + std::to_string(kMaxTrainingSamples) +
+                                            " samples: use fewer images or lower weights");
       for (std::size_t k = 0; k < want; ++k) {  // partial Fisher-Yates: `want` distinct pixels
         std::swap(p[k], p[k + rng.below(p.size() - k)]);
         for (const cv::Mat& m : planes) rows.push_back(m.ptr<float>()[p[k]]);
@@ -315,7 +321,7 @@ void CoverageModel::save(const std::string& path) const {
 }
 
 CoverageModel CoverageModel::load(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such model file");
+  check_input_file(path);  // a FIFO or a device must not reach OpenCV
   CoverageModel model;
   model.impl->path = path;
   if (ends_with_onnx(path)) {

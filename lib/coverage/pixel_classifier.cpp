@@ -2,13 +2,14 @@
 // model itself is in adapters/opencv_pixel_classifier.cpp.
 #include "coverage/pixel_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/output.h"
 
 namespace gf::coverage {
 
@@ -28,16 +29,26 @@ std::vector<std::uint8_t> decode_mask(const Raster& mask, const int* colour) {
   return m;
 }
 
-std::vector<LabelledImage> read_training_list(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the training list");
+std::vector<LabelledImage> read_training_list(const std::string& path, std::uint64_t max_pixels) {
+  const std::string text = read_file(path, kMaxTrainingListBytes);
+  std::istringstream in(text);
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& p) {
     const std::filesystem::path q(p);
     return (q.is_absolute() ? q : dir / q).lexically_normal().string();
   };
   std::vector<LabelledImage> out;
+  std::uint64_t pixels = 0;  // of the images and masks read so far
   std::string line;
+  {
+    std::uint64_t entries = 0;
+    for (std::istringstream count(text); std::getline(count, line);)
+      if (line.substr(0, line.find('#')).find_first_not_of(" \t\r\v\f") != std::string::npos) ++entries;
+    if (entries * 2 * kMinCountedPixels > max_pixels)
+      throw InputError(path, std::to_string(entries) + " images and masks of at least " +
+                                 std::to_string(kMinCountedPixels) + " pixels each: more than " +
+                                 std::to_string(max_pixels) + " pixels in all (--max-pixels)");
+  }
   for (int number = 1; std::getline(in, line); ++number) {
     const std::string where = path + ":" + std::to_string(number);
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -54,13 +65,32 @@ std::vector<LabelledImage> read_training_list(const std::string& path) {
       if (w[k].find(',') != std::string::npos) {
         if (std::sscanf(w[k].c_str(), "%d,%d,%d%c", &colour[0], &colour[1], &colour[2], &tail) != 3)
           throw InputError(where, "'" + w[k] + "' is not a colour R,G,B");
+        for (const int c : colour)
+          if (c < 0 || c > 255) throw InputError(where, "colour '" + w[k] + "': R, G and B must be in [0, 255]");
         has_colour = true;
-      } else if (std::sscanf(w[k].c_str(), "%lf%c", &l.weight, &tail) != 1 || !(l.weight > 0.0)) {
-        throw InputError(where, "'" + w[k] + "' is not a positive weight");
+      } else if (std::sscanf(w[k].c_str(), "%lf%c", &l.weight, &tail) != 1 ||
+                 !(l.weight > 0.0 && l.weight <= kMaxTrainingWeight)) {
+        throw InputError(where,
+                         "'" + w[k] + "' is not a weight in (0, " + std::to_string(int(kMaxTrainingWeight)) + "]");
       }
     }
-    l.image = read_raster(resolve(w[0]));
-    const Raster mask = read_raster(resolve(w[1]));
+    // Both rasters count against the limit, checked from their headers.
+    auto read_counted = [&](const std::string& file) {
+      const std::uint64_t left = max_pixels > pixels ? max_pixels - pixels : 0;
+      Raster r;
+      try {
+        r = read_raster(resolve(file), left);
+      } catch (const InputError& e) {
+        if (left < max_pixels && std::string(e.what()).find("--max-pixels") != std::string::npos)
+          throw InputError(where, "the images of the list hold more than " + std::to_string(max_pixels) +
+                                      " pixels in all (--max-pixels)");
+        throw;
+      }
+      pixels += std::max(kMinCountedPixels, static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height));
+      return r;
+    };
+    l.image = read_counted(w[0]);
+    const Raster mask = read_counted(w[1]);
     if (mask.width != l.image.width || mask.height != l.image.height)
       throw InputError(where, "the mask is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) +
                                   ", the image " + std::to_string(l.image.width) + "x" + std::to_string(l.image.height));

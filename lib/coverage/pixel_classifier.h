@@ -89,10 +89,22 @@ class CoverageModel {
 // whitespace-separated, paths relative to the list's folder, '#' starts a
 // comment. MASK is a one-band raster (non-zero = vegetation) unless COLOUR
 // "R,G,B" (8-bit) names the vegetation colour of an RGB mask; WEIGHT (a
-// number, default 1) multiplies the pixels sampled from the image. Throws
-// InputError naming "list:line" for a malformed line, a mask of another size,
-// or an unreadable file.
-std::vector<LabelledImage> read_training_list(const std::string& path);
+// number in (0, 100], default 1) multiplies the pixels sampled from the
+// image. The images and masks together hold at most `max_pixels` pixels
+// (each raster's header is checked before it is decoded; each counts as at
+// least kMinCountedPixels, and the list's length is checked against the
+// limit before any raster is read). Throws InputError
+// naming "list:line" for a malformed line, a colour outside [0, 255], a
+// weight that is not finite or out of range, a mask of another size, too
+// many pixels, or an unreadable file (the list itself: a regular file of at
+// most 16 MB).
+// Every raster of the list counts as at least kMinCountedPixels (256 x 256):
+// reading and sampling an image costs that much however small it is, so
+// that 100,000 lines of tiny tiles are refused before any is read.
+inline constexpr double kMaxTrainingWeight = 100.0;
+inline constexpr std::uint64_t kMinCountedPixels = 256 * 256;
+inline constexpr std::uint64_t kMaxTrainingListBytes = 16u << 20;
+std::vector<LabelledImage> read_training_list(const std::string& path, std::uint64_t max_pixels = kMaxRasterPixels);
 
 // The reference mask of `image` from a mask raster: channel 0 non-zero, or,
 // when `colour` (8-bit R, G, B) is given, pixels of exactly that colour.
@@ -104,7 +116,9 @@ std::vector<std::string> pixel_feature_names(bool use_nir);
 // Trains a pixel model. Reproducible: the same images, options and seed give
 // the same model (cv::theRNG is seeded from `seed` before training). Throws
 // InputError for empty input, truth of the wrong size, fewer than 100
-// samples of either class, or NIR asked for without 4 bands.
+// samples of either class, more than kMaxTrainingSamples samples in all
+// (20 times what the shipped models use), or NIR asked for without 4 bands.
+inline constexpr std::size_t kMaxTrainingSamples = 2000000;
 CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, const PixelTrainOptions& options,
                                      std::uint64_t seed);
 

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 
 #include <tbb/parallel_for.h>
@@ -212,6 +213,17 @@ PointStats point_stats(const std::vector<geo::Vec2>& points, const geo::MultiPol
   const double h = s.bandwidth;
   // Pairs up to r_max + h still reach the kernel at the last bin centres.
   const double r_search = s.r_max + h, r_search2 = r_search * r_search;
+  // The work, estimated before any of it is done: the pairs within the
+  // search radius (a Poisson pattern's count) and the boundary distances.
+  const double pairs = 0.5 * n * (n - 1.0) * std::min(1.0, kPi * r_search2 / s.area);
+  if (!(pairs <= kMaxPointStatsWork) || !(n * static_cast<double>(edges.size()) <= kMaxPointStatsWork)) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "about %.3g point pairs within %g m and %.3g point-edge distances: more than the limit of %.3g "
+                  "(give a smaller r_max, or fewer points or lots)",
+                  pairs, r_search, n * static_cast<double>(edges.size()), kMaxPointStatsWork);
+    throw InputError("point_stats", buf);
+  }
 
   // Pair grid: cells of a fraction of the search radius holding about ten
   // points each, but never many more cells than points (a large, sparse window).

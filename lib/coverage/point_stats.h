@@ -45,9 +45,15 @@
 // Results do not depend on the number of threads (fixed chunks reduced in
 // order).
 //
-// Bad input (InputError): an empty window or one of zero area, a non-finite
-// point, fewer than 2 points inside the window, r_max < 0, bins outside
-// [1, 10000], bandwidth < 0, or non-finite options. Points outside the
+// Work limit: about kMaxPointStatsWork pairs within r_max + bandwidth (n^2 / 2
+// times the share of the window a search disc covers) or point-to-edge
+// distances (n times the window's edges); beyond it (e.g. a huge explicit
+// r_max over many points) the call is refused before any work.
+//
+// Bad input (InputError): more work than the limit above, an empty window
+// or one of zero area, a non-finite point, fewer than 2 points inside the
+// window, r_max < 0, bins outside [1, 10000], bandwidth < 0, or non-finite
+// options. Points outside the
 // window (even-odd rule; points exactly on an edge may go either way) are
 // ignored and counted in PointStats::outside: surveyed trees a little over
 // a lot line are common and must not fail a run.
@@ -62,6 +68,8 @@
 #include "geo/polygon.h"
 
 namespace gf::coverage {
+
+inline constexpr double kMaxPointStatsWork = 1.0e10;
 
 struct PointStatsOptions {
   double r_max =

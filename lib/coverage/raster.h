@@ -39,8 +39,19 @@ struct GeoReference {
   double pixel_area() const;
 };
 
+// Bounds of a usable georeference: no world coordinate or pixel size beyond
+// kMaxWorldCoordinate (1e8: beyond any map in metres or degrees), pixels of
+// at least kMinPixelSize units (sqrt of the pixel area).
+inline constexpr double kMaxWorldCoordinate = 1.0e8;
+inline constexpr double kMinPixelSize = 1.0e-9;
+// "" when `g` is usable for a width x height raster (every number finite,
+// within the bounds above, the pixel area not degenerate, the image's
+// corners on the map), else the reason.
+std::string georeference_problem(const GeoReference& g, int width = 0, int height = 0);
+
 // A georeference that puts a w x h raster onto the box [minx, maxx] x [miny, maxy]
-// (north up). Throws InputError when the box is empty or not finite.
+// (north up). Throws InputError naming "--extent" when the box is empty, not
+// finite or beyond the bounds above.
 GeoReference georeference_from_extent(double minx, double miny, double maxx, double maxy, int width, int height);
 
 struct Raster {
@@ -61,12 +72,24 @@ struct Raster {
 // comes from the GeoTIFF tags (ModelTiepoint + ModelPixelScale, or
 // ModelTransformation; PixelIsPoint is shifted half a pixel; the EPSG code
 // from the ProjectedCSType / GeographicType keys), else from a world file
-// beside the image (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld). Throws
-// InputError naming the path for an unreadable, unknown or empty raster.
-Raster read_raster(const std::string& path);
+// beside the image (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld).
+// Throws InputError naming the path (or the world file) for: a path that is
+// not a regular file (a FIFO, /dev/zero: refused before it is opened); an
+// unreadable, unknown or empty raster; more than max_pixels pixels or
+// kMaxRasterBands bands (checked from the header, before decoding); any
+// decoder error (a strip beyond the end of the file, an unknown
+// compression, a file cut short); a non-finite pixel value; GeoTIFF tags or
+// a world file that georeference_problem refuses (a NaN or zero pixel
+// scale, an all-zero or infinite ModelTransformation); a world file that is
+// not a regular file of at most 64 kB.
+inline constexpr std::uint64_t kMaxRasterPixels = 100'000'000;
+inline constexpr int kMaxRasterBands = 16;
+Raster read_raster(const std::string& path, std::uint64_t max_pixels = kMaxRasterPixels);
 
 // The georeference from world-file text (six numbers: A D B E C F, the
-// transform of pixel centres). Throws InputError naming `where`.
+// transform of pixel centres). Throws InputError naming `where` for fewer
+// than six finite numbers, a zero pixel size or numbers that
+// georeference_problem refuses.
 GeoReference parse_world_file(const std::string& text, const std::string& where);
 // World-file text for `g` (six lines, 12 significant digits).
 std::string world_file_text(const GeoReference& g);

@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -442,9 +443,62 @@ CrownEnvelope crown_envelope(const GrowthParams& g, double age, double scale) {
   return e;
 }
 
+GrowthWork estimate_growth(const std::vector<GrowthPlant>& plants, const std::vector<GrowthParams>& per_plant_params,
+                           const GrowthOptions& o) {
+  GrowthWork w;
+  if (plants.empty() || plants.size() != per_plant_params.size() || !(o.voxel > 0.0)) return w;
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300, zmax = 0.0;
+  const double cap = static_cast<double>(o.max_markers);
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    const GrowthParams& g = per_plant_params[i];
+    const GrowthPlant& p = plants[i];
+    const CrownEnvelope env = crown_envelope(g, p.age);
+    double markers = std::min(cap, g.marker_density * env.volume());
+    if (p.pruning < 1.0) markers += std::min(cap, g.marker_density * crown_envelope(g, p.age, p.pruning).volume());
+    if (!(markers >= 0.0)) markers = 2.0 * cap;
+    const double cycles = std::clamp(std::round(p.age * g.cycles_per_year), 1.0, static_cast<double>(o.max_cycles)) +
+                          (p.pruning < 1.0 ? o.regrowth_cycles : 0);
+    w.markers += markers;
+    w.marker_cycles += markers * std::max(cycles, kMinWorkCycles);
+    w.cycles = std::max(w.cycles, cycles);
+    const double reach = env.radius + 2.0 * g.internode_length;
+    xmin = std::min(xmin, p.position.x - reach), xmax = std::max(xmax, p.position.x + reach);
+    ymin = std::min(ymin, p.position.y - reach), ymax = std::max(ymax, p.position.y + reach);
+    zmax = std::max(zmax, env.height + 4.0 * g.internode_length);
+  }
+  // The light grid of grow_lot: the plants' reach and a shadow margin.
+  const double margin = (o.obstacle_shadow_depth + 2) * o.voxel;
+  w.voxels = (std::floor((xmax + margin) / o.voxel) - std::floor((xmin - margin) / o.voxel) + 1.0) *
+             (std::floor((ymax + margin) / o.voxel) - std::floor((ymin - margin) / o.voxel) + 1.0) *
+             (std::ceil((zmax + o.voxel) / o.voxel) + 1.0);
+  if (!(w.voxels >= 0.0)) w.voxels = std::numeric_limits<double>::infinity();
+  return w;
+}
+
+std::string growth_work_problem(const GrowthWork& w, const GrowthOptions& o) {
+  char buf[320];
+  if (w.voxels > o.max_voxels) {
+    std::snprintf(buf, sizeof buf,
+                  "the plants spread too far for one light grid: %.3g voxels of %g m, more than the limit of %.3g",
+                  w.voxels, o.voxel, o.max_voxels);
+    return buf;
+  }
+  if (w.marker_cycles > o.max_marker_cycles) {
+    std::snprintf(buf, sizeof buf,
+                  "growth would take about %.3g marker cycles (%.3g attraction markers over up to %.0f cycles), more "
+                  "than the limit of %.3g (--max-growth-work); are many plants piled on one spot?",
+                  w.marker_cycles, w.markers, w.cycles, o.max_marker_cycles);
+    return buf;
+  }
+  return {};
+}
+
 std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std::vector<GrowthObstacle>& obstacles,
                                const std::vector<GrowthParams>& per_plant_params, const GrowthOptions& o) {
   validate(plants, per_plant_params, o);
+  if (const std::string problem = growth_work_problem(estimate_growth(plants, per_plant_params, o), o);
+      !problem.empty())
+    throw InputError("grow_lot", problem);
   for (std::size_t i = 0; i < obstacles.size(); ++i)
     if (!std::isfinite(obstacles[i].height) || obstacles[i].height < 0.0)
       throw InputError("obstacle " + std::to_string(i), "height must be a finite number of metres >= 0");

@@ -18,7 +18,8 @@
 // is byte-identical for the same input. grow_lot is serial: run lots in
 // parallel at the caller.
 //
-// Bad input: plant and parameter counts that differ, an age outside
+// Bad input: work beyond the limits of GrowthOptions (estimate_growth below),
+// plant and parameter counts that differ, an age outside
 // (0, max_age], a pruning gamma outside (0, 1], a position that is not finite,
 // an obstacle with a non-finite or negative height: InputError naming the
 // plant or obstacle. An obstacle whose footprint has fewer than 3 vertices,
@@ -49,6 +50,11 @@ struct GrowthObstacle {
   double height = 10.0;    // metres above the ground
 };
 
+// Work limits of a lot: see estimate_growth.
+inline constexpr double kDefaultMaxMarkerCycles = 5.0e8;
+inline constexpr double kDefaultMaxVoxels = 1.0e8;
+inline constexpr double kMinWorkCycles = 20.0;
+
 struct GrowthOptions {
   double voxel = 0.5;                   // edge of the light grid's voxels, m
   int max_cycles = 100;                 // cap on the cycles of one plant
@@ -58,7 +64,32 @@ struct GrowthOptions {
   std::size_t max_markers = 400000;     // per plant: the density is lowered beyond
   double obstacle_shadow = 0.6;         // shadow right next to a building (1 = dark)
   int obstacle_shadow_depth = 16;       // voxels below a building edge its shadow reaches
+  // Work limits of one lot (estimate_growth); grow_lot refuses a lot beyond.
+  double max_marker_cycles = kDefaultMaxMarkerCycles;
+  double max_voxels = kDefaultMaxVoxels;
 };
+
+// The work of growing one lot, estimated before any of it is done, from
+// the plants' ages and species alone. Markers: what every plant samples in
+// its crown envelope (density x volume, capped per plant; again for a pruned
+// plant's regrowth). Time and memory go with the markers times the growth
+// cycles (counted as at least kMinWorkCycles, which also bounds the markers
+// held at once): 1e8 marker cycles take about 10 s on two cores and 4 GB at
+// most. Voxels: the light grid over the plants' reach (9 bytes each). The
+// defaults pass a street block of old trees with a wide margin (the lots of
+// the tests and the demo stay under a fifth of them) and stop, e.g., 5,000
+// plants piled on one position.
+struct GrowthWork {
+  double markers = 0.0;
+  double marker_cycles = 0.0;
+  double cycles = 0.0;  // the most of any plant
+  double voxels = 0.0;
+};
+GrowthWork estimate_growth(const std::vector<GrowthPlant>& plants, const std::vector<GrowthParams>& per_plant_params,
+                           const GrowthOptions& options);
+// "" when `work` is within the options' limits, else a message with the
+// numbers and the limit passed (for InputError).
+std::string growth_work_problem(const GrowthWork& work, const GrowthOptions& options);
 
 // Grows all plants of one lot jointly; per_plant_params[i] belongs to plants[i]
 // (growth_params_for(species) of its species). Returns one skeleton per plant,

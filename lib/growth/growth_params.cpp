@@ -86,7 +86,7 @@ GrowthParams growth_params_for(const ppm::Species& species) {
   g.crown_radius_max = species.crown_radius_max;
   g.k = species.k;
   g.p = species.p;
-  const std::string where = "species '" + species.id + "': growth";
+  const std::string where = (species.where.empty() ? "species '" + species.id + "'" : species.where) + ": growth";
   if (!species.extra.is_object() || !species.extra.contains("growth")) return g;
   const nlohmann::json& j = species.extra["growth"];
   if (!j.is_object()) throw InputError(where, "\"growth\" must be an object");
@@ -97,7 +97,8 @@ GrowthParams growth_params_for(const ppm::Species& species) {
     for (const RealParam& r : kReal) {
       if (key != r.name) continue;
       known = true;
-      if (!v.is_number()) throw InputError(where, "parameter '" + key + "' must be a number");
+      if (!v.is_number())
+        throw InputError(where, "parameter '" + key + "' must be a number, not " + v.dump().substr(0, 40));
       const double x = v.get<double>();
       if (!(x >= r.lo && x <= r.hi))
         throw InputError(where, "parameter '" + key + "' = " + std::to_string(x) + " is outside [" +

@@ -13,14 +13,24 @@ namespace {
 
 using io::Json;
 
+// A JSON value for a message, cut short.
+std::string shown(const nlohmann::json& v) {
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
 double number_or(const Json& props, const char* key, double fallback, const std::string& where) {
   if (!props.contains(key) || props[key].is_null()) return fallback;
-  if (!props[key].is_number()) throw InputError(where, std::string("'") + key + "' must be a number");
+  if (!props[key].is_number())
+    throw InputError(where, std::string("'") + key + "' must be a number, not " + shown(props[key]));
   return props[key].get<double>();
 }
 
-std::string string_of(const Json& props, const char* key) {
-  if (!props.contains(key) || !props[key].is_string()) return "";
+std::string string_of(const Json& props, const char* key, const std::string& where) {
+  if (!props.contains(key) || props[key].is_null()) return "";
+  if (!props[key].is_string())
+    throw InputError(where, std::string("'") + key + "' must be a string, not " + shown(props[key]));
   return props[key].get<std::string>();
 }
 
@@ -39,10 +49,10 @@ std::vector<std::vector<PlantInput>> read_plants(
       if (f.kind != io::GeometryKind::point || f.points.size() != 1)
         throw InputError(f.where, "a plant must be a Point");
       PlantInput p;
-      p.plant.id = f.id.empty() ? string_of(f.properties, "id") : f.id;
+      p.plant.id = f.id.empty() ? string_of(f.properties, "id", f.where) : f.id;
       if (p.plant.id.empty()) throw InputError(f.where, "plant has no id");
       if (!ids.insert(p.plant.id).second) throw InputError(f.where, "plant id '" + p.plant.id + "' is repeated");
-      p.lot_id = string_of(f.properties, "lot_id");
+      p.lot_id = string_of(f.properties, "lot_id", f.where);
       const auto lot = lot_index.find(p.lot_id);
       if (lot == lot_index.end()) throw InputError(f.where, "plant's lot_id '" + p.lot_id + "' is not a lot");
       p.plant.position = f.points[0];
@@ -50,7 +60,7 @@ std::vector<std::vector<PlantInput>> read_plants(
       if (!geo::contains(l.shape, p.plant.position) &&
           geo::distance_to_boundary(l.shape, p.plant.position) > kLotTolerance)
         throw InputError(f.where, "plant lies outside its lot '" + l.id + "'");
-      p.plant.species = string_of(f.properties, "species");
+      p.plant.species = string_of(f.properties, "species", f.where);
       p.species = catalogue.find(p.plant.species);
       if (p.species < 0) throw InputError(f.where, "unknown species '" + p.plant.species + "'");
       p.plant.age = number_or(f.properties, "age", -1.0, f.where);

@@ -20,6 +20,26 @@ bool crosses(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
   return t1 != t2;
 }
 
+// Clips the segment a + t (b - a), t in [t0, t1], to `box` (Liang-Barsky);
+// false when nothing of it is inside.
+bool clip_segment(Vec2 a, Vec2 b, const geo::Box& box, double& t0, double& t1) {
+  const Vec2 d = b - a;
+  const double p[4] = {-d.x, d.x, -d.y, d.y};
+  const double q[4] = {a.x - box.min.x, box.max.x - a.x, a.y - box.min.y, box.max.y - a.y};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0) {
+      if (q[k] < 0.0) return false;
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+  }
+  return t0 <= t1;
+}
+
 // Builds a CSR list of the items whose boxes overlap each cell.
 template <class BoxOf>
 void bucket(std::size_t count, BoxOf box_of, Vec2 origin, double cell, int nx, int ny,
@@ -94,21 +114,44 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
       building_start_, building_list_);
 
   const geo::Box grid_box{origin_, origin_ + Vec2{nx_ * cell_, ny_ * cell_}};
+  // Keep-off lines are clipped to the grid (with their clearance) and
+  // bucketed in pieces of about a cell, so that a long road across the lot
+  // lands only in the cells along it, not in every cell of its box.
+  std::vector<std::pair<geo::Box, std::uint32_t>> pieces;
   for (const KeepOff& k : keep_off) {
     geo::Box b;
     b.extend(k.a);
     b.extend(k.b);
-    if (k.clearance > 0.0 && b.inflated(k.clearance).overlaps(grid_box)) keep_off_.push_back(k);
+    if (!(k.clearance > 0.0) || !b.inflated(k.clearance).overlaps(grid_box)) continue;
+    double t0 = 0.0, t1 = 1.0;
+    if (!clip_segment(k.a, k.b, grid_box.inflated(k.clearance), t0, t1)) continue;
+    const auto index = static_cast<std::uint32_t>(keep_off_.size());
+    keep_off_.push_back(k);
+    const Vec2 a = k.a + (k.b - k.a) * t0, d = (k.b - k.a) * (t1 - t0);
+    const auto n = static_cast<std::size_t>(std::clamp(std::ceil(geo::length(d) / cell_), 1.0, 1.0e6));
+    for (std::size_t q = 0; q < n; ++q) {
+      geo::Box piece;
+      piece.extend(a + d * (static_cast<double>(q) / static_cast<double>(n)));
+      piece.extend(a + d * (static_cast<double>(q + 1) / static_cast<double>(n)));
+      pieces.push_back({piece.inflated(k.clearance), index});
+    }
   }
   bucket(
-      keep_off_.size(),
-      [&](std::size_t k) {
-        geo::Box b;
-        b.extend(keep_off_[k].a);
-        b.extend(keep_off_[k].b);
-        return b.inflated(keep_off_[k].clearance);
-      },
-      origin_, cell_, nx_, ny_, keep_start_, keep_list_);
+      pieces.size(), [&](std::size_t k) { return pieces[k].first; }, origin_, cell_, nx_, ny_, keep_start_, keep_list_);
+  {
+    // Piece numbers to keep-off numbers, once per cell.
+    std::uint32_t out = 0;
+    for (std::size_t c = 0; c + 1 < keep_start_.size(); ++c) {
+      const std::uint32_t begin = keep_start_[c], end = keep_start_[c + 1];
+      keep_start_[c] = out;
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const std::uint32_t line = pieces[keep_list_[k]].second;
+        if (out == keep_start_[c] || keep_list_[out - 1] != line) keep_list_[out++] = line;
+      }
+    }
+    keep_start_.back() = out;
+    keep_list_.resize(out);
+  }
 
   // Cell centres in or out of the lot, row by row with a scanline.
   centre_in_lot_.assign(cells, 0);

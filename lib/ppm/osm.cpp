@@ -88,7 +88,7 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
   for (const io::Feature& f : layers.highways) {
     const double c = road_keep_off(f.properties, road_clearance);
     if (c > 0.0)
-      for (const auto& line : f.lines) site.roads.push_back({line, c});
+      for (const auto& line : f.lines) site.roads.push_back({line, c, f.where});
   }
 
   // Zone areas with their boxes, for a vote of sample points in each block.

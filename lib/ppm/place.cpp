@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
@@ -57,12 +59,25 @@ Params layer_params(const LotPlan& plan, std::size_t layer) {
 std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans) {
   std::vector<std::vector<std::uint32_t>> near(site.lots.size());
   if (site.buildings.empty()) return near;
-  // Buildings bucketed in 100 m cells by their boxes.
+  // Buildings bucketed in 100 m cells by their boxes; a building wider than
+  // 64 x 64 cells goes to a list that every lot tests directly, and a lot
+  // wider than the grid tests every building, so that no box of hostile
+  // size makes the work grow with its area.
   const double cell = 100.0;
+  constexpr double kMaxCells = 4096.0;
   auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
+  auto cells_of = [&](const geo::Box& box) {
+    return (std::floor(box.max.x / cell) - std::floor(box.min.x / cell) + 1.0) *
+           (std::floor(box.max.y / cell) - std::floor(box.min.y / cell) + 1.0);
+  };
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  std::vector<std::uint32_t> wide;
   for (std::uint32_t b = 0; b < site.buildings.size(); ++b) {
     const geo::Box& box = site.buildings[b].box;
+    if (!(cells_of(box) <= kMaxCells)) {
+      wide.push_back(b);
+      continue;
+    }
     for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
       for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i)
         grid[key(i, j)].push_back(b);
@@ -71,6 +86,13 @@ std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, co
     const Envelope& e = plans[l].envelope;
     const geo::Box box = site.lots[l].box.inflated(std::max({e.walls, e.doors, e.windows}));
     std::vector<std::uint32_t>& out = near[l];
+    if (!(cells_of(box) <= static_cast<double>(grid.size()))) {
+      for (std::uint32_t b = 0; b < site.buildings.size(); ++b)
+        if (site.buildings[b].box.overlaps(box)) out.push_back(b);
+      continue;
+    }
+    for (std::uint32_t b : wide)
+      if (site.buildings[b].box.overlaps(box)) out.push_back(b);
     for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
       for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i) {
         const auto it = grid.find(key(i, j));
@@ -82,6 +104,41 @@ std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, co
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
   return near;
+}
+
+double estimate_plants(const Lot& lot, const LotPlan& plan) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double area = lot.area;
+  double perimeter = 0.0;
+  geo::for_each_edge(lot.shape, [&](geo::Vec2 a, geo::Vec2 b) { perimeter += geo::distance(a, b); });
+  const double diagonal = std::hypot(lot.box.width(), lot.box.height());
+  double total = 0.0;
+  for (std::size_t k = 0; k < plan.layers.size(); ++k) {
+    const Params p = layer_params(plan, k);
+    const double disc = kPi * std::max(p[Param::mu], 0.1) * std::max(p[Param::mu], 0.1);
+    switch (plan.layers[k].strategy) {
+      case Strategy::random:
+        total += area / disc;
+        break;
+      case Strategy::boundary:
+        total += std::min(area, perimeter * std::max(0.0, p[Param::beta])) / disc;
+        break;
+      case Strategy::cluster:
+        total +=
+            std::min(area, std::max(0.0, std::round(p[Param::pi])) * kPi * p[Param::kappa] * p[Param::kappa]) / disc;
+        break;
+      case Strategy::equidistant:
+        total += area / disc;
+        break;
+      case Strategy::single:
+        total += 1.0;
+        break;
+      case Strategy::regular:
+        total += diagonal * diagonal / std::max(p[Param::omega] * p[Param::omega], 1e-6);
+        break;
+    }
+  }
+  return std::isfinite(total) ? total : std::numeric_limits<double>::infinity();
 }
 
 namespace {
@@ -144,6 +201,23 @@ std::vector<Plant> place_lot(const Lot& lot, const LotPlan& plan, const std::vec
 std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector<LotPlan>& plans,
                                              const SpeciesCatalogue& catalogue, const PlacementOptions& options,
                                              Progress& progress) {
+  // The work, estimated before any of it is done.
+  double total = 0.0, most = -1.0;
+  std::size_t largest = 0;
+  for (std::size_t l = 0; l < site.lots.size(); ++l) {
+    const double n = estimate_plants(site.lots[l], plans[l]);
+    total += n;
+    if (n > most) most = n, largest = l;
+  }
+  if (!(total <= options.max_plants)) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "about %.3g plants to place (%.3g in this lot, %zu lots in all): more than the limit of %.0f "
+                  "(--max-plants)",
+                  total, most, site.lots.size(), options.max_plants);
+    throw InputError(
+        site.lots[largest].where.empty() ? "lot '" + site.lots[largest].id + "'" : site.lots[largest].where, buf);
+  }
   const std::vector<std::vector<std::uint32_t>> near = buildings_near_lots(site, plans);
   std::vector<std::vector<Plant>> out(site.lots.size());
   progress.begin("place", site.lots.size());

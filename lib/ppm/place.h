@@ -41,9 +41,14 @@ struct Plant {
   double age = 0.0, height = 0.0, crown_radius = 0.0, pruning = 1.0;
 };
 
+// The most plants place_plants places unless told otherwise: about 30 s
+// and 4 GB of output on two cores (estimate_plants).
+inline constexpr double kDefaultMaxPlants = 1.0e6;
+
 struct PlacementOptions {
   std::uint64_t seed = 1;
   bool context = true;  // apply eq. 5.4 (lots with xi > 0)
+  double max_plants = kDefaultMaxPlants;  // estimate_plants over all lots; more is an InputError
 };
 
 // Throws InputError for species ids that are not in the catalogue.
@@ -53,7 +58,16 @@ std::vector<LotPlan> plan_lots(const Site& site, const Presets& presets, const S
 // The parameters of one layer of a plan.
 Params layer_params(const LotPlan& plan, std::size_t layer);
 
-// One vector of plants per lot, in lot order.
+// An upper estimate of the samples the lot's layers place (before tau
+// thins them), from its area alone: area / (pi mu^2) for random and
+// equidistant layers, the band (perimeter x beta) or the cluster discs
+// (pi x pi kappa^2) over pi mu^2 for boundary and cluster layers, the
+// lattice cells over the lot's box for regular ones, 1 for single.
+double estimate_plants(const Lot& lot, const LotPlan& plan);
+
+// One vector of plants per lot, in lot order. Throws InputError naming the
+// largest lot, before any work, when estimate_plants over all lots passes
+// options.max_plants.
 std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector<LotPlan>& plans,
                                              const SpeciesCatalogue& catalogue, const PlacementOptions& options,
                                              Progress& progress);

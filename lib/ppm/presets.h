@@ -39,11 +39,17 @@ struct Presets {
   const ZoneSettings& zone(const std::string& name) const { return zones.at(name); }
 };
 
-// Builds the presets; `where` names the source for messages. Throws
-// InputError for a malformed file or out-of-range values, UsageError for a
-// malformed --set.
+// Builds the presets; `user_where` and `builtin_where` name the sources for
+// messages. Both documents are checked member by member before they are
+// merged: an object of "defaults" and "zones" (known zone names), each with
+// "layers", "ppm" (Table 5.1 names and ranges), "envelope" (walls, doors,
+// windows, lot_edge: metres in [0, 100]) and "species" (a list of ids), and
+// "about" anywhere. Throws InputError naming the file, zone and member for a
+// wrong type, an unknown name or an out-of-range value, UsageError for a
+// malformed --set (not NAME=VALUE, an unknown name, a value that is not a
+// finite number in range).
 Presets make_presets(const nlohmann::json& builtin, const nlohmann::json* user, const std::string& user_where,
-                     const std::vector<std::string>& sets);
+                     const std::vector<std::string>& sets, const std::string& builtin_where = "configs/zones.json");
 
 // Parses a strategy value as found in lots and presets: a name, a list of
 // names, or a list of {"strategy": name, "ppm": {...}} objects.

@@ -44,7 +44,11 @@ std::string render_preview(const Site& site, const std::vector<LotPlan>& plans,
       ++species_count[p.species];
       ++total;
     }
-  const int legend_rows = static_cast<int>(species_count.size() + 2) / 3;
+  // The legend shows at most kLegendEntries species (a catalogue of
+  // thousands must not grow the image), the rest as a count.
+  constexpr std::size_t kLegendEntries = 24;
+  const std::size_t shown = std::min(species_count.size(), kLegendEntries);
+  const int legend_rows = static_cast<int>(shown + (species_count.size() > shown ? 1 : 0) + 2) / 3;
   const int footer = 56 + 26 * legend_rows;
   io::Canvas canvas(world, options.max_side, 24, footer, {255, 255, 255});
 
@@ -102,6 +106,12 @@ std::string render_preview(const Site& site, const std::vector<LotPlan>& plans,
   int k = 0;
   const int col_w = std::max(180, (canvas.width() - 48) / 3);
   for (const auto& [s, n] : species_count) {
+    if (static_cast<std::size_t>(k) == shown) {
+      const int x = 24 + (k % 3) * col_w, y = y0 + 56 + (k / 3) * 26;
+      std::snprintf(line, sizeof line, "and %zu more species", species_count.size() - shown);
+      canvas.text(x + 20, y, line, {20, 20, 20}, 13);
+      break;
+    }
     const Species& sp = catalogue.species[static_cast<std::size_t>(s)];
     const int x = 24 + (k % 3) * col_w, y = y0 + 56 + (k / 3) * 26;
     canvas.fill_rect_px(x, y - 12, x + 14, y + 2, {sp.colour[0], sp.colour[1], sp.colour[2]});

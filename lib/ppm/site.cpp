@@ -16,6 +16,10 @@ using Json = nlohmann::json;
 
 namespace {
 
+// Local metres beyond this are on no map (the Earth is 4e7 m round); such
+// coordinates would overflow areas and grids.
+constexpr double kMaxCoordinate = 1.0e8;
+
 std::vector<geo::Vec2> parse_openings(const Json& v, const geo::Projection& projection, const std::string& where,
                                       const char* name) {
   std::vector<geo::Vec2> out;
@@ -24,6 +28,8 @@ std::vector<geo::Vec2> parse_openings(const Json& v, const geo::Projection& proj
     if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
       throw InputError(where, std::string("\"") + name + "\" must be a list of [x, y] positions");
     out.push_back(projection.forward(p[0].get<double>(), p[1].get<double>()));
+    if (!(std::fabs(out.back().x) <= kMaxCoordinate && std::fabs(out.back().y) <= kMaxCoordinate))
+      throw InputError(where, std::string("\"") + name + "\": coordinates beyond 1e8 m from the origin");
   }
   return out;
 }
@@ -38,7 +44,14 @@ geo::PointFormat input_format(const geo::Projection& projection) {
   };
 }
 
+void check_extent(const geo::Box& box, const std::string& where) {
+  if (!(std::fabs(box.min.x) <= kMaxCoordinate && std::fabs(box.min.y) <= kMaxCoordinate &&
+        std::fabs(box.max.x) <= kMaxCoordinate && std::fabs(box.max.y) <= kMaxCoordinate))
+    throw InputError(where, "coordinates beyond 1e8 m from the origin: not planar metres of a map");
+}
+
 void check_geometry(geo::MultiPolygon& shape, const std::string& where, const geo::Projection& projection) {
+  check_extent(geo::bounds(shape), where);
   for (geo::Polygon& p : shape) geo::remove_duplicate_vertices(p);
   if (const std::string problem = geo::multipolygon_problem(shape, 1e-9, input_format(projection)); !problem.empty())
     throw InputError(where, "invalid polygon: " + problem);
@@ -140,7 +153,12 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
             throw InputError(f.where, "road clearance must be a number of metres in [0, 100]");
           clearance = c.get<double>();
         }
-        for (const auto& line : f.lines) site.roads.push_back({line, clearance});
+        for (const auto& line : f.lines) {
+          geo::Box box;
+          for (geo::Vec2 p : line) box.extend(p);
+          check_extent(box, f.where);
+          site.roads.push_back({line, clearance, f.where});
+        }
       }
       else if (kind == "lot") site.lots.push_back(make_lot(f, options, projection));
       else throw InputError(f.where, "unknown kind '" + kind + "' (lot, building or road)");
@@ -153,33 +171,60 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
 
 void attach_roads(Site& site) {
   if (site.roads.empty()) return;
-  // Road segments bucketed in 100 m cells by their clearance-inflated boxes.
+  // Road segments bucketed in 100 m cells, piece by piece (pieces of at most
+  // a cell, each with its clearance-inflated box), so that a long segment
+  // costs its length, not the area of its box.
   const double cell = 100.0;
   auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
+  auto cell_of = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
   std::vector<std::pair<KeepOff, geo::Box>> segments;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  double pieces_total = 0.0;
   for (const Road& road : site.roads)
     for (std::size_t i = 0; i + 1 < road.line.size(); ++i) {
-      geo::Box b;
-      b.extend(road.line[i]);
-      b.extend(road.line[i + 1]);
-      b = b.inflated(road.clearance);
+      const geo::Vec2 a = road.line[i], b = road.line[i + 1];
+      const double pieces = std::max(1.0, std::ceil(geo::distance(a, b) / cell));
+      pieces_total += pieces;
+      if (!(pieces_total <= kMaxRoadPieces) || !std::isfinite(road.clearance) || road.clearance > 1000.0)
+        throw InputError(road.where.empty() ? std::string("roads") : road.where,
+                         "the roads are too long (more than " + std::to_string(static_cast<long>(kMaxRoadPieces / 10)) +
+                             " km in all) or not finite");
+      geo::Box whole;
+      whole.extend(a);
+      whole.extend(b);
       const auto index = static_cast<std::uint32_t>(segments.size());
-      segments.push_back({KeepOff{road.line[i], road.line[i + 1], road.clearance}, b});
-      for (long y = static_cast<long>(std::floor(b.min.y / cell)); y <= static_cast<long>(std::floor(b.max.y / cell)); ++y)
-        for (long x = static_cast<long>(std::floor(b.min.x / cell)); x <= static_cast<long>(std::floor(b.max.x / cell)); ++x)
-          grid[key(x, y)].push_back(index);
+      segments.push_back({KeepOff{a, b, road.clearance}, whole.inflated(road.clearance)});
+      const auto n = static_cast<std::size_t>(pieces);
+      for (std::size_t k = 0; k < n; ++k) {
+        geo::Box piece;
+        piece.extend(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n)));
+        piece.extend(a + (b - a) * (static_cast<double>(k + 1) / static_cast<double>(n)));
+        piece = piece.inflated(road.clearance);
+        for (long y = cell_of(piece.min.y); y <= cell_of(piece.max.y); ++y)
+          for (long x = cell_of(piece.min.x); x <= cell_of(piece.max.x); ++x) {
+            std::vector<std::uint32_t>& list = grid[key(x, y)];
+            if (list.empty() || list.back() != index) list.push_back(index);
+          }
+      }
     }
   for (Lot& lot : site.lots) {
     std::vector<std::uint32_t> near;
     const geo::Box& b = lot.box;
-    for (long y = static_cast<long>(std::floor(b.min.y / cell)); y <= static_cast<long>(std::floor(b.max.y / cell)); ++y)
-      for (long x = static_cast<long>(std::floor(b.min.x / cell)); x <= static_cast<long>(std::floor(b.max.x / cell)); ++x) {
-        const auto it = grid.find(key(x, y));
-        if (it == grid.end()) continue;
-        for (std::uint32_t s : it->second)
-          if (segments[s].second.overlaps(b)) near.push_back(s);
-      }
+    const double cells = (std::floor(b.max.x / cell) - std::floor(b.min.x / cell) + 1.0) *
+                         (std::floor(b.max.y / cell) - std::floor(b.min.y / cell) + 1.0);
+    if (!(cells <= static_cast<double>(grid.size()))) {
+      // A lot wider than the roads' grid: every segment is tested once.
+      for (std::uint32_t s = 0; s < segments.size(); ++s)
+        if (segments[s].second.overlaps(b)) near.push_back(s);
+    } else {
+      for (long y = cell_of(b.min.y); y <= cell_of(b.max.y); ++y)
+        for (long x = cell_of(b.min.x); x <= cell_of(b.max.x); ++x) {
+          const auto it = grid.find(key(x, y));
+          if (it == grid.end()) continue;
+          for (std::uint32_t s : it->second)
+            if (segments[s].second.overlaps(b)) near.push_back(s);
+        }
+    }
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
     lot.keep_off.clear();

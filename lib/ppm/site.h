@@ -44,7 +44,12 @@ struct KeepOff {
 struct Road {
   std::vector<geo::Vec2> line;
   double clearance = 3.0;
+  std::string where;  // the feature it comes from, for messages
 };
+
+// Roads are bucketed in pieces of at most 100 m; more pieces than this in
+// all (a million kilometres of road) are refused by attach_roads.
+inline constexpr double kMaxRoadPieces = 1.0e7;
 
 struct Lot {
   std::string id;
@@ -81,6 +86,9 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
                   const std::function<void(const std::string&, const std::string&)>& warn);
 
 // Gives every lot the road segments that come within their clearance of it.
+// The work goes with the length of the roads and the number of lots, never
+// with the area a long segment spans; InputError naming a road when the
+// roads are longer than kMaxRoadPieces x 100 m in all or not finite.
 void attach_roads(Site& site);
 
 // Fails when two lots share an id (ids name lots in the output).

@@ -1,8 +1,14 @@
 // coverage-infer end to end: the real binary on real and hand-made files.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "cli_util.h"
 #include "coverage/raster.h"
@@ -354,4 +360,76 @@ TEST(CoverageInferReconstruct, MapsInWebMercatorAndLonLatMeetLonLatLots) {
   EXPECT_EQ(bad.code, 1) << bad.err;
   EXPECT_NE(bad.err.find("EPSG:2056"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(t.file("bad.geojson")));
+}
+
+// ---------------------------------------------------------------------------
+// Hostile inputs that a small file cannot hold (tests/data/hostile/forestry.json
+// has the rest): FIFOs, a real tile cut in half, a list of 100,000 lines.
+namespace {
+
+const std::string kHostileForestry = std::string(GF_TEST_DATA) + "/hostile/forestry";
+
+// Runs coverage-infer under `timeout`, so that a run that waits on a FIFO
+// fails the test instead of hanging it; code 124 = it timed out.
+cli::RunResult run_bounded(const std::vector<std::string>& args, const cli::TempDir& t, int seconds = 60) {
+  cli::RunResult r;
+  std::string cmd = "GF_CONFIG_DIR='" + cli::config_dir() + "' timeout -k 5 " + std::to_string(seconds) + " '" +
+                    std::string(GF_BIN_DIR) + "/coverage-infer'";
+  for (const std::string& a : args) cmd += " '" + a + "'";
+  const std::string err = t.path().string() + ".bounded.err";
+  const int status = std::system((cmd + " </dev/null >/dev/null 2>'" + err + "'").c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = cli::read_text(err);
+  std::remove(err.c_str());
+  return r;
+}
+
+}  // namespace
+
+TEST(CoverageInferHostile, FifoImageOrWorldFileIsRefusedNotWaitedFor) {
+  cli::TempDir t;
+  // A FIFO as the image.
+  ASSERT_EQ(mkfifo(t.file("pipe.png").c_str(), 0600), 0);
+  const auto image = run_bounded({"-i", t.file("pipe.png"), "-o", t.file("map.png")}, t);
+  EXPECT_EQ(image.code, 1) << image.err;
+  EXPECT_NE(image.err.find("pipe.png: cannot read: not a regular file"), std::string::npos) << image.err;
+  // A FIFO as the world file beside a good image.
+  fs::copy_file(kHostileForestry + "/train-image.png", t.file("img.png"));
+  ASSERT_EQ(mkfifo(t.file("img.pgw").c_str(), 0600), 0);
+  const auto world = run_bounded({"-i", t.file("img.png"), "-o", t.file("map.png")}, t);
+  EXPECT_EQ(world.code, 1) << world.err;
+  EXPECT_NE(world.err.find("img.pgw: cannot read: not a regular file"), std::string::npos) << world.err;
+  // A FIFO as the training list.
+  const auto list = run_bounded({"--train-pixels", t.file("pipe.png"), "--model-out", t.file("m.yml.gz")}, t);
+  EXPECT_EQ(list.code, 1) << list.err;
+  EXPECT_FALSE(fs::exists(t.file("map.png")));
+  EXPECT_FALSE(fs::exists(t.file("m.yml.gz")));
+}
+
+TEST(CoverageInferHostile, NaipTileCutInHalfIsADecoderError) {
+  const std::string tif = shared_image("urban-tree-detection-naip/images/chico_2018_12.tif");
+  if (!fs::exists(tif)) GTEST_SKIP() << "shared imagery not found: " << tif;
+  cli::TempDir t;
+  const std::string whole = cli::read_text(tif);
+  cli::write_text(t.file("half.tif"), whole.substr(0, whole.size() / 2));
+  const auto r = run_bounded({"-i", t.file("half.tif"), "-o", t.file("map.png")}, t);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("half.tif: cannot decode the image"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t.file("map.png")));
+}
+
+TEST(CoverageInferHostile, TrainingListOfHundredThousandLinesIsRefusedAtOnce) {
+  cli::TempDir t;
+  std::string list;
+  for (int i = 0; i < 100000; ++i)
+    list += kHostileForestry + "/train-image.png " + kHostileForestry + "/train-mask.png\n";
+  cli::write_text(t.file("list.txt"), list);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_bounded({"--train-pixels", t.file("list.txt"), "--model-out", t.file("m.yml.gz")}, t);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("100000 images and masks"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-pixels"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 10.0);
+  EXPECT_FALSE(fs::exists(t.file("m.yml.gz")));
 }

@@ -6,8 +6,10 @@
 // and, when Node.js and the Khronos gltf-validator package are installed
 // (GF_GLTF_VALIDATOR_DIR = a node_modules folder holding it, or on
 // NODE_PATH), that every file has no validation errors.
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
@@ -211,3 +213,20 @@ TEST(GrowTrees, PassesTheKhronosValidator) {
 }
 
 }  // namespace
+
+// 5,000 plants on one spot: refused before any growth (the estimate of
+// growth/grow.h), with the number and the flag that raises the limit.
+TEST(GrowTreesHostile, ThousandsOfPlantsOnOneSpotAreRefusedBeforeGrowing) {
+  std::vector<Json> pile;
+  for (int i = 0; i < 5000; ++i) pile.push_back(plant("A/" + std::to_string(i), "A", "tilia_cordata", 20, 15, 5));
+  Case c(pile);
+  const auto start = std::chrono::steady_clock::now();
+  const RunResult r = c.grow(c.t.file("s.glb"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("lots.geojson: feature 0 (id 'A')"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("marker cycles"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-growth-work"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 20.0);
+  EXPECT_FALSE(std::filesystem::exists(c.t.file("s.glb")));
+}

@@ -3,6 +3,7 @@
 // check the placed plants against the contracts of lib/ppm (place.h,
 // strategies.h, free_space.h, site.h, context.h) and the thesis (SPEC.md §7).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -1344,4 +1345,61 @@ TEST(PpmPlaceRoads, RoadFeatureKeepsPlantsAway) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("a road needs a LineString"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(t.file("q.geojson")));
+}
+
+// ---------------------------------------------------------------------------
+// Hostile sizes (tests/data/hostile/forestry.json has the small files):
+// refused from the estimate before any work, or done in time.
+
+TEST(PpmPlaceHostile, LotOfAThousandSquareKilometresIsRefusedAtOnce) {
+  TempDir t;
+  const Ring ring = {{0, 0}, {31623, 0}, {31623, 31623}, {0, 31623}};
+  cli::write_text(t.file("in.geojson"),
+                  cli::feature_collection({cli::lot_feature("huge", "other", ring, nullptr, nullptr)}).dump());
+  const auto start = std::chrono::steady_clock::now();
+  const RunResult r =
+      cli::run_ppm_place({"-i", t.file("in.geojson"), "--units", "metres", "-o", t.file("o.geojson")}, t);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+  EXPECT_EQ(r.code, 1) << describe(r);
+  EXPECT_NE(r.err.find("in.geojson: feature 0 (id 'huge')"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than the limit of 1000000 (--max-plants)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t.file("o.geojson")));
+  // The flag moves the limit: a lot of 400 x 400 m (about 4,500 plants
+  // estimated) fails under a limit of 100 and passes under one of 1e5.
+  const Ring small = {{0, 0}, {400, 0}, {400, 400}, {0, 400}};
+  cli::write_text(t.file("in.geojson"),
+                  cli::feature_collection({cli::lot_feature("s", "other", small, nullptr, nullptr)}).dump());
+  EXPECT_EQ(cli::run_ppm_place(
+                {"-i", t.file("in.geojson"), "--units", "metres", "--max-plants", "100", "-o", t.file("o.geojson")}, t)
+                .code,
+            1);
+  EXPECT_EQ(cli::run_ppm_place(
+                {"-i", t.file("in.geojson"), "--units", "metres", "--max-plants", "1e5", "-o", t.file("o.geojson")}, t)
+                .code,
+            0);
+}
+
+TEST(PpmPlaceHostile, RoadOfTwoThousandKilometresIsKeptOffInTime) {
+  TempDir t;
+  const Ring ring = {{0, 0}, {60, 0}, {60, 60}, {0, 60}};
+  Json road = {{"type", "Feature"},
+               {"properties", {{"kind", "road"}, {"clearance", 4}}},
+               {"geometry", {{"type", "LineString"}, {"coordinates", {{-1.0e6, -1.0e6}, {1.0e6, 1.0e6}}}}}};
+  cli::write_text(t.file("in.geojson"),
+                  cli::feature_collection({cli::lot_feature("a", "other", ring, "random", nullptr), road}).dump());
+  const auto start = std::chrono::steady_clock::now();
+  const RunResult r =
+      cli::run_ppm_place({"-i", t.file("in.geojson"), "--units", "metres", "-o", t.file("o.geojson")}, t);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  const std::vector<Plant> plants = cli::load_plants(t.file("o.geojson"));
+  ASSERT_GT(plants.size(), 20u);
+  std::size_t both_sides[2] = {0, 0};
+  for (const Plant& p : plants) {
+    const double off = std::abs(p.p.y - p.p.x) / std::sqrt(2.0);  // distance to the line y = x
+    EXPECT_GE(off, 4.0 - cli::kTol) << p.id;
+    ++both_sides[p.p.y > p.p.x ? 1 : 0];
+  }
+  EXPECT_GT(both_sides[0], 5u);
+  EXPECT_GT(both_sides[1], 5u);
 }

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <functional>
 #include <optional>
+#include <unordered_map>
 
 #include "core/error.h"
 #include "core/output.h"
@@ -63,14 +64,48 @@ Json probabilities_json(const cov::ParamPrediction& p) {
   return j;
 }
 
-// Nearest-neighbour distances of the points, sorted (empty for fewer than two).
+// Nearest-neighbour distances of the points, sorted (empty for fewer than
+// two): through a grid of about two points a cell, so that a lot of many
+// trees costs about their number, not its square.
 std::vector<double> nn_distances(const std::vector<Vec2>& pts) {
   std::vector<double> nn;
   if (pts.size() < 2) return nn;
+  gf::geo::Box box;
+  for (Vec2 p : pts) box.extend(p);
+  const double side = std::max({box.width(), box.height(), 1e-9});
+  const auto per_side = static_cast<long>(std::clamp(std::sqrt(static_cast<double>(pts.size()) / 2.0), 1.0, 4096.0));
+  const double cell = side / static_cast<double>(per_side);
+  const long nx = std::max(1L, static_cast<long>(box.width() / cell) + 1),
+             ny = std::max(1L, static_cast<long>(box.height() / cell) + 1);
+  auto cell_of = [&](Vec2 p) {
+    return std::pair<long, long>{std::clamp(static_cast<long>((p.x - box.min.x) / cell), 0L, nx - 1),
+                                 std::clamp(static_cast<long>((p.y - box.min.y) / cell), 0L, ny - 1)};
+  };
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
   for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto [cx, cy] = cell_of(pts[i]);
+    cells[static_cast<std::size_t>(cy * nx + cx)].push_back(i);
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto [cx, cy] = cell_of(pts[i]);
     double best = 1e300;
-    for (std::size_t j = 0; j < pts.size(); ++j)
-      if (i != j) best = std::min(best, gf::geo::distance(pts[i], pts[j]));
+    // Rings of cells outwards; points beyond ring k are at least k cells away.
+    auto visit = [&](long x, long y) {
+      if (x < 0 || y < 0 || x >= nx || y >= ny) return;
+      for (std::size_t j : cells[static_cast<std::size_t>(y * nx + x)])
+        if (j != i) best = std::min(best, gf::geo::distance(pts[i], pts[j]));
+    };
+    for (long k = 0; k <= std::max(nx, ny); ++k) {
+      for (long x = cx - k; x <= cx + k; ++x) {
+        visit(x, cy - k);
+        if (k > 0) visit(x, cy + k);
+      }
+      for (long y = cy - k + 1; y <= cy + k - 1; ++y) {
+        visit(cx - k, y);
+        visit(cx + k, y);
+      }
+      if (best <= static_cast<double>(k) * cell) break;
+    }
     nn.push_back(best);
   }
   std::sort(nn.begin(), nn.end());
@@ -203,11 +238,11 @@ CLI::App* add_train_subcommand(CLI::App& app, TrainFlags& f) {
       "(lot coverage raster -> strategy, mu, sigma, tau, beta, kappa, pi), reports its figures on held-out\n"
       "pairs of another seed, and writes the model. Same seeds, same model file.");
   s->fallthrough();
-  s->add_option("--model-out", f.model, "Model file to write");
+  s->add_option("--model-out", f.model, "Model file to write")->check(gf::OutputPath);
   s->add_option("--pairs", f.pairs, "Training pairs (the thesis used 21k)")->check(CLI::Range(12, 10000000));
   s->add_option("--test-pairs", f.test_pairs, "Held-out pairs")->check(CLI::Range(1, 10000000));
   s->add_option("--test-seed", f.test_seed, "Seed of the held-out pairs (must differ from --seed)");
-  s->add_option("--report", f.report, "Also write the figures as JSON");
+  s->add_option("--report", f.report, "Also write the figures as JSON")->check(gf::OutputPath);
   return s;
 }
 
@@ -259,10 +294,16 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
       "strategy holds as many plants as trees.\n"
       "Writes the lots (and the buildings and roads of the lots file) ready for ppm-place.");
   s->fallthrough();
-  s->add_option("-i,--input", f.points, "Tree inventory: GeoJSON points (e.g. OSM natural=tree)")->required();
-  s->add_option("--lots", f.lots, "Lots GeoJSON (as for ppm-place; a lot without a zone is 'other')")->required();
-  s->add_option("-o,--output", f.output, "Lots GeoJSON to write, with strategy and ppm per lot")->required();
-  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)");
+  s->add_option("-i,--input", f.points, "Tree inventory: GeoJSON points (e.g. OSM natural=tree)")
+      ->check(gf::InputPath)
+      ->required();
+  s->add_option("--lots", f.lots, "Lots GeoJSON (as for ppm-place; a lot without a zone is 'other')")
+      ->check(gf::InputPath)
+      ->required();
+  s->add_option("-o,--output", f.output, "Lots GeoJSON to write, with strategy and ppm per lot")
+      ->check(gf::OutputPath)
+      ->required();
+  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)")->check(gf::InputPath);
   s->add_option("--where", f.where, "Use only points whose property KEY equals VALUE (KEY=VALUE)");
   s->add_option("--id-property", f.id_property, "Property holding the lot id");
   s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
@@ -273,8 +314,9 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
 void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   Inputs in = read_inputs(f, common, &f.points);
   const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
+  const std::string zones_path = gf::config_file("zones.json");
   const gf::ppm::Presets presets =
-      gf::ppm::make_presets(Json::parse(gf::read_file(gf::config_file("zones.json"))), nullptr, "", {});
+      gf::ppm::make_presets(gf::io::read_json_file(zones_path), nullptr, "", {}, zones_path);
   const gf::ppm::SpeciesCatalogue catalogue = gf::ppm::load_species(gf::config_file("species.json"));
   std::vector<Vec2> points;
   for (const gf::io::Feature& feat : gf::io::read_features(in.docs[1], in.projection)) {
@@ -286,10 +328,32 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   std::size_t used = 0;
   gf::Progress progress(common.progress_mode());
   progress.begin("fit", in.site.lots.size());
+  // The points in 100 m cells, so that each lot looks only at those near it.
+  const double cell = 100.0;
+  auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::size_t k = 0; k < points.size(); ++k)
+    grid[key(static_cast<long>(std::floor(points[k].x / cell)), static_cast<long>(std::floor(points[k].y / cell)))]
+        .push_back(static_cast<std::uint32_t>(k));
   for (const gf::ppm::Lot& lot : in.site.lots) {
+    std::vector<std::uint32_t> near;
+    const gf::geo::Box& b = lot.box;
+    const double cells = (std::floor(b.max.x / cell) - std::floor(b.min.x / cell) + 1.0) *
+                         (std::floor(b.max.y / cell) - std::floor(b.min.y / cell) + 1.0);
+    if (!(cells <= static_cast<double>(grid.size()))) {
+      for (std::size_t k = 0; k < points.size(); ++k) near.push_back(static_cast<std::uint32_t>(k));
+    } else {
+      for (long y = static_cast<long>(std::floor(b.min.y / cell)); y <= static_cast<long>(std::floor(b.max.y / cell));
+           ++y)
+        for (long x = static_cast<long>(std::floor(b.min.x / cell)); x <= static_cast<long>(std::floor(b.max.x / cell));
+             ++x)
+          if (const auto it = grid.find(key(x, y)); it != grid.end())
+            near.insert(near.end(), it->second.begin(), it->second.end());
+      std::sort(near.begin(), near.end());  // file order
+    }
     std::vector<Vec2> mine;
-    for (Vec2 p : points)
-      if (lot.box.contains(p) && gf::geo::contains(lot.shape, p)) mine.push_back(p);
+    for (std::uint32_t k : near)
+      if (lot.box.contains(points[k]) && gf::geo::contains(lot.shape, points[k])) mine.push_back(points[k]);
     used += mine.size();
     Json props = {{"id", lot.id}, {"zone", lot.zone}};
     if (lot.edge_clearance) props["edge_clearance"] = *lot.edge_clearance;
@@ -346,21 +410,27 @@ CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
       "lon/lat (EPSG:4326), Web Mercator (3857) or a WGS 84 / NAD83 / ETRS89 UTM zone (326xx, 327xx, 269xx,\n"
       "258xx); for lots given with --units metres, in the lots' own planar CRS.");
   s->fallthrough();
-  s->add_option("-i,--input", f.image, "Coverage map (one band, 0 / 255), georeferenced")->required();
-  s->add_option("--lots", f.lots, "Lots GeoJSON")->required();
-  s->add_option("-o,--output", f.output, "Lots GeoJSON to write: the covered regions with their parameters")->required();
-  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)");
+  s->add_option("-i,--input", f.image, "Coverage map (one band, 0 / 255), georeferenced")
+      ->check(gf::InputPath)
+      ->required();
+  s->add_option("--lots", f.lots, "Lots GeoJSON")->check(gf::InputPath)->required();
+  s->add_option("-o,--output", f.output, "Lots GeoJSON to write: the covered regions with their parameters")
+      ->check(gf::OutputPath)
+      ->required();
+  s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)")->check(gf::InputPath);
   s->add_option("--id-property", f.id_property, "Property holding the lot id");
   s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
   s->add_option("--units", f.units, "Coordinates of the lots: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
-  s->add_option("--preview", f.preview, "Also write a PNG: coverage tinted, lot outlines, predicted strategy per lot");
-  s->add_option("--image", f.background, "The RGB image the map was made from, as the preview's background");
+  s->add_option("--preview", f.preview, "Also write a PNG: coverage tinted, lot outlines, predicted strategy per lot")
+      ->check(gf::OutputPath);
+  s->add_option("--image", f.background, "The RGB image the map was made from, as the preview's background")
+      ->check(gf::InputPath);
   return s;
 }
 
 void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   Inputs in = read_inputs(f, common, nullptr);
-  const cov::Raster map = cov::read_raster(f.image);
+  const cov::Raster map = cov::read_raster(f.image, f.max_pixels);
   const cov::GeoReference& g = map.georef;
   if (!g.valid) throw gf::InputError(f.image, "is not georeferenced (GeoTIFF tags or a world file are needed)");
   if (g.rotated()) throw gf::InputError(f.image, "rotated georeferences are not supported");
@@ -384,7 +454,7 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   auto covered_at = [&](Vec2 lots_point) {
     const Vec2 p = to_map(lots_point);
     const double col = (p.x - g.origin_x) / g.pixel_x, row = (p.y - g.origin_y) / g.pixel_y;
-    if (col < 0 || row < 0 || col >= map.width || row >= map.height) return false;
+    if (!(col >= 0 && row >= 0 && col < map.width && row < map.height)) return false;  // NaN too
     return map.at(static_cast<int>(col), static_cast<int>(row), 0) >= 0.5f;
   };
   std::vector<Json> features;
@@ -449,7 +519,7 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(map.width) * map.height);
     cov::Raster back;
     if (!f.background.empty()) {
-      back = cov::read_raster(f.background);
+      back = cov::read_raster(f.background, f.max_pixels);
       if (back.width != map.width || back.height != map.height || back.channels < 3)
         throw gf::InputError(f.background, "must be an RGB image of the map's size");
     }

@@ -31,6 +31,7 @@ struct Flags {
   bool pixel_units = false;
   std::string model, train_pixels, model_out;  // learned models
   int model_tile = 0;
+  std::uint64_t max_pixels = cov::kMaxRasterPixels;
 };
 
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& flag) {
@@ -41,9 +42,9 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
     try {
       std::size_t used = 0;
       v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
+      if (used != part.size() || !std::isfinite(v.back())) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw gf::UsageError(flag, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
+      throw gf::UsageError(flag, "'" + text + "' is not a list of " + std::to_string(count) + " finite numbers");
     }
   }
   if (v.size() != count) throw gf::UsageError(flag, "expected " + std::to_string(count) + " comma-separated numbers");
@@ -59,8 +60,9 @@ cov::BandLayout parse_bands(const std::string& s) {
 
 // The reference mask: a one-band raster (non-zero = covered) or an RGB(A)
 // one where the pixels of `colour` are covered.
-std::vector<std::uint8_t> read_truth(const std::string& path, const std::string& colour, int width, int height) {
-  const cov::Raster t = cov::read_raster(path);
+std::vector<std::uint8_t> read_truth(const std::string& path, const std::string& colour, int width, int height,
+                                     std::uint64_t max_pixels) {
+  const cov::Raster t = cov::read_raster(path, max_pixels);
   if (t.width != width || t.height != height)
     throw gf::InputError(path, "the reference is " + std::to_string(t.width) + "x" + std::to_string(t.height) +
                                    ", the image " + std::to_string(width) + "x" + std::to_string(height));
@@ -95,7 +97,7 @@ double round6(double v) { return gf::io::round_to(v, 6); }
 // --train-pixels LIST --model-out FILE: trains the pixel model from --seed.
 void train_pixel_model(const Flags& f, gf::CommonOptions& common) {
   if (f.model_out.empty()) throw gf::UsageError("--train-pixels", "needs --model-out FILE");
-  const auto images = cov::read_training_list(f.train_pixels);
+  const auto images = cov::read_training_list(f.train_pixels, f.max_pixels);
   common.info("training on " + std::to_string(images.size()) + " images, seed " + std::to_string(common.seed));
   const cov::CoverageModel model = cov::train_pixel_classifier(images, {}, common.seed);
   model.save(f.model_out);
@@ -125,15 +127,28 @@ int main(int argc, char** argv) {
         fit_command = coverage_infer::add_fit_subcommand(app, fit_flags);
         reconstruct_command = coverage_infer::add_reconstruct_subcommand(app, fit_flags);
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")->group(io);
-        app.add_option("-o,--output", f.output,
-                       "Coverage raster: .png (+ world file when georeferenced, + .prj for WGS 84, NAD83 and ETRS89 UTM or lon/lat), "
-                       ".tif/.tiff (GeoTIFF), '-' = PNG on stdout")
+        app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")
+            ->check(gf::InputPath)
             ->group(io);
-        app.add_option("--regions", f.regions, "Also write the covered regions as GeoJSON polygons (with holes)")->group(io);
-        app.add_option("--preview", f.preview, "Also write a PNG: the image, coverage tinted, region outlines")->group(io);
+        app.add_option("-o,--output", f.output,
+                       "Coverage raster: .png (+ world file when georeferenced, + .prj for WGS 84, NAD83 and ETRS89 "
+                       "UTM or lon/lat), "
+                       ".tif/.tiff (GeoTIFF), '-' = PNG on stdout")
+            ->check(gf::OutputPath)
+            ->group(io);
+        app.add_option("--regions", f.regions, "Also write the covered regions as GeoJSON polygons (with holes)")
+            ->check(gf::OutputPath)
+            ->group(io);
+        app.add_option("--preview", f.preview, "Also write a PNG: the image, coverage tinted, region outlines")
+            ->check(gf::OutputPath)
+            ->group(io);
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
-            ->check(CLI::Range(64, 16384))->group(io);
+            ->check(CLI::Range(64, 8192))
+            ->group(io);
+        app.add_option("--max-pixels", f.max_pixels,
+                       "Refuse rasters (and training lists) of more pixels than this, checked before decoding")
+            ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
+            ->group(io);
         app.add_option("--bands", f.bands, "Band layout: auto (3 = rgb, 4 = rgbn), rgb, rgbn (4th = NIR), rgba (4th = alpha)")
             ->check(CLI::IsMember({"auto", "rgb", "rgbn", "rgba"}))->group(io);
         const std::string geo = "Georeference";
@@ -156,22 +171,30 @@ int main(int argc, char** argv) {
         app.add_option("--simplify", f.simplify, "Region outline simplification tolerance, pixels (0 = exact pixel edges)")
             ->check(CLI::Range(0.0, 100.0))->group(m);
         const std::string lm = "Learned model (instead of the index; --open/--close/--min-area still apply)";
-        app.add_option("--model", f.model,
-                       "FILE.onnx: network run by OpenCV dnn, input 1x3xHxW float RGB in [0,1] (native size, or tiles of "
-                       "--model-tile), output 1x1xHxW probability or 1xCxHxW scores (channel 1 = vegetation, softmax); "
-                       "vegetation where > 0.5. Any other file: a pixel model from --train-pixels, e.g. "
-                       "configs/coverage-pixel-dubai.yml.gz (satellite vegetation) or coverage-pixel-zurich.yml.gz (trees)")
+        app.add_option(
+               "--model", f.model,
+               "FILE.onnx: network run by OpenCV dnn, input 1x3xHxW float RGB in [0,1] (native size, or tiles of "
+               "--model-tile), output 1x1xHxW probability or 1xCxHxW scores (channel 1 = vegetation, softmax); "
+               "vegetation where > 0.5. Any other file: a pixel model from --train-pixels, e.g. "
+               "configs/coverage-pixel-dubai.yml.gz (satellite vegetation) or coverage-pixel-zurich.yml.gz (trees)")
+            ->check(gf::InputPath)
             ->group(lm);
         app.add_option("--model-tile", f.model_tile, "ONNX: run in tiles of this many pixels (0 = whole image)")
             ->check(CLI::Range(0, 16384))->group(lm);
-        app.add_option("--train-pixels", f.train_pixels,
-                       "Train a pixel model instead of mapping: LIST has lines 'IMAGE MASK [R,G,B] [WEIGHT]' (paths "
-                       "relative to LIST; R,G,B = vegetation colour of an RGB mask, else non-zero = vegetation); uses --seed")
+        app.add_option(
+               "--train-pixels", f.train_pixels,
+               "Train a pixel model instead of mapping: LIST has lines 'IMAGE MASK [R,G,B] [WEIGHT]' (paths "
+               "relative to LIST; R,G,B = vegetation colour of an RGB mask, else non-zero = vegetation); uses --seed")
+            ->check(gf::InputPath)
             ->group(lm);
-        app.add_option("--model-out", f.model_out, "Where --train-pixels writes the model (.yml.gz)")->group(lm);
+        app.add_option("--model-out", f.model_out, "Where --train-pixels writes the model (.yml.gz)")
+            ->check(gf::OutputPath)
+            ->group(lm);
         const std::string ev = "Evaluation";
         app.add_option("--truth", f.truth,
-                       "Reference mask of the same size: print IoU and fraction error as JSON on stdout")->group(ev);
+                       "Reference mask of the same size: print IoU and fraction error as JSON on stdout")
+            ->check(gf::InputPath)
+            ->group(ev);
         app.add_option("--truth-colour", f.truth_colour,
                        "R,G,B of the covered class in an RGB reference (default: a 1-band mask, non-zero = covered)")
             ->group(ev);
@@ -179,6 +202,7 @@ int main(int argc, char** argv) {
       [&](gf::CommonOptions& common) {
         if (stats_command->parsed()) return coverage_infer::run_stats(stats_flags, common);
         if (train_command->parsed()) return coverage_infer::run_train(train_flags, common);
+        fit_flags.max_pixels = f.max_pixels;
         if (fit_command->parsed()) return coverage_infer::run_fit(fit_flags, common);
         if (reconstruct_command->parsed()) return coverage_infer::run_reconstruct(fit_flags, common);
         if (!f.train_pixels.empty()) return train_pixel_model(f, common);
@@ -212,11 +236,23 @@ int main(int argc, char** argv) {
           throw gf::UsageError("-o", "the coverage raster must be .png, .tif or .tiff");
 
         const cov::CoverageModel model = f.model.empty() ? cov::CoverageModel() : cov::CoverageModel::load(f.model);
-        cov::Raster raster = cov::read_raster(f.input);
-        if (!f.extent.empty()) {
-          const auto e = parse_numbers(f.extent, 4, "--extent");
+        const auto extent = f.extent.empty() ? std::vector<double>() : parse_numbers(f.extent, 4, "--extent");
+        if (!extent.empty() && !(extent[0] < extent[2] && extent[1] < extent[3]))
+          throw gf::UsageError("--extent", "expected minx,miny,maxx,maxy with minx < maxx and miny < maxy");
+        // The world file and .prj beside a PNG are outputs too.
+        if (f.output != "-" && ext == ".png")
+          gf::check_paths(
+              {{"-i", f.input}, {"--truth", f.truth}, {"--model", f.model}},
+              {{"-o (world file)", cov::world_file_path(f.output)}, {"-o (.prj)", cov::prj_path(f.output)}});
+        cov::Raster raster = cov::read_raster(f.input, f.max_pixels);
+        if (!extent.empty()) {
           const std::string crs = raster.georef.crs;
-          raster.georef = cov::georeference_from_extent(e[0], e[1], e[2], e[3], raster.width, raster.height);
+          try {
+            raster.georef =
+                cov::georeference_from_extent(extent[0], extent[1], extent[2], extent[3], raster.width, raster.height);
+          } catch (const gf::InputError& e) {
+            throw gf::UsageError("--extent", e.what());
+          }
           raster.georef.crs = crs;
         }
         if (!f.crs.empty()) {
@@ -275,7 +311,7 @@ int main(int argc, char** argv) {
         }
         std::string report;
         if (!f.truth.empty()) {
-          const auto truth = read_truth(f.truth, f.truth_colour, raster.width, raster.height);
+          const auto truth = read_truth(f.truth, f.truth_colour, raster.width, raster.height, f.max_pixels);
           const cov::MaskScore s = cov::score_mask(result.mask, truth);
           const Json j = {{"iou", round6(s.iou)},
                           {"predicted_fraction", round6(s.predicted_fraction)},

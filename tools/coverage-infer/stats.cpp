@@ -42,14 +42,20 @@ std::vector<WindowLot> read_lots(const gf::io::GeoJsonDocument& doc, const gf::g
   std::vector<WindowLot> lots;
   for (const gf::io::Feature& f : gf::io::read_features(doc, projection)) {
     if (f.polygons.empty()) continue;
-    const std::string kind = f.properties.value("kind", std::string("lot"));
-    if (kind != "lot") continue;  // buildings and roads of a lots file
+    auto text = [&](const char* key, const char* fallback) {
+      if (!f.properties.contains(key) || f.properties[key].is_null()) return std::string(fallback);
+      if (!f.properties[key].is_string())
+        throw gf::InputError(f.where, std::string("\"") + key + "\" must be a string");
+      return f.properties[key].get<std::string>();
+    };
+    if (text("kind", "lot") != "lot") continue;  // buildings and roads of a lots file
     WindowLot lot;
     lot.id = f.id.empty() ? "lot-" + std::to_string(f.index) : f.id;
-    lot.zone = f.properties.value("zone", std::string("other"));
+    lot.zone = text("zone", "other");
     lot.shape = f.polygons;
     lot.box = gf::geo::bounds(lot.shape);
     lot.area = gf::geo::area(lot.shape);
+    if (!(lot.area > 0.0) || !std::isfinite(lot.area)) throw gf::InputError(f.where, "a lot has no area");
     lots.push_back(std::move(lot));
   }
   if (lots.empty()) throw gf::InputError(doc.path, "no lot polygons to use as the window");
@@ -64,7 +70,12 @@ std::vector<Vec2> uniform_points(const std::vector<const WindowLot*>& lots, std:
   for (const WindowLot* l : lots) cumulative.push_back(total += l->area);
   std::vector<Vec2> out;
   out.reserve(n);
+  // A lot that its box hardly covers (a sliver) could take long to hit; the
+  // draws are bounded (far beyond what any real lot needs).
+  std::size_t misses = 0;
   while (out.size() < n) {
+    if (misses > 1000 * (n + 100))
+      throw gf::InputError(lots.front()->id, "cannot draw uniform points in the lots (slivers of no width?)");
     const double u = rng.uniform() * total;
     const WindowLot& lot = *lots[std::min<std::size_t>(
         lots.size() - 1, static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()))];
@@ -74,6 +85,7 @@ std::vector<Vec2> uniform_points(const std::vector<const WindowLot*>& lots, std:
         out.push_back(p);
         break;
       }
+      ++misses;
     }
   }
   return out;
@@ -128,12 +140,17 @@ CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
       "distances and the Clark-Evans index (Donnelly's edge correction), overall, per lot and per zone;\n"
       "optionally compared with another point set and with uniform random points of the same count.");
   s->fallthrough();  // the common flags (--seed, -v, ...) stay with the tool
-  s->add_option("-i,--input", f.points, "Points GeoJSON (plants of ppm-place, or surveyed trees)")->required();
-  s->add_option("--lots", f.lots, "Lots GeoJSON: the observation window (buildings and roads in it are ignored)")
+  s->add_option("-i,--input", f.points, "Points GeoJSON (plants of ppm-place, or surveyed trees)")
+      ->check(gf::InputPath)
       ->required();
-  s->add_option("-o,--output", f.output, "Statistics JSON to write ('-' = standard output)")->required();
-  s->add_option("--plot", f.plot, "Also write a PNG of g(r), L(r) - r and the NN-distance CDF");
-  s->add_option("--compare", f.compare, "A second points GeoJSON to compare with (same window)");
+  s->add_option("--lots", f.lots, "Lots GeoJSON: the observation window (buildings and roads in it are ignored)")
+      ->check(gf::InputPath)
+      ->required();
+  s->add_option("-o,--output", f.output, "Statistics JSON to write ('-' = standard output)")
+      ->check(gf::OutputPath)
+      ->required();
+  s->add_option("--plot", f.plot, "Also write a PNG of g(r), L(r) - r and the NN-distance CDF")->check(gf::OutputPath);
+  s->add_option("--compare", f.compare, "A second points GeoJSON to compare with (same window)")->check(gf::InputPath);
   s->add_option("--compare-label", f.compare_label, "Its name in the JSON and the plot");
   s->add_flag("--uniform", f.uniform, "Also compare with uniform random points of the same count (seeded by --seed)");
   s->add_flag("--by-zone", f.by_zone, "Also give statistics per zone (the lots' \"zone\" property)");
@@ -141,7 +158,7 @@ CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
   s->add_option("--min-points", f.min_points, "Per-lot statistics for lots with at least this many points")
       ->check(CLI::Range(2, 1000000));
   s->add_option("--r-max", f.r_max, "Largest distance of the curves, metres (0 = automatic)")->check(CLI::Range(0.0, 1e5));
-  s->add_option("--bins", f.bins, "Radial bins of the curves")->check(CLI::Range(1, 100000));
+  s->add_option("--bins", f.bins, "Radial bins of the curves")->check(CLI::Range(1, 10000));
   s->add_option("--units", f.units, "Coordinates: lonlat (WGS84 degrees) or metres (planar)")
       ->check(CLI::IsMember({"lonlat", "metres"}));
   return s;

@@ -48,6 +48,7 @@ struct FitFlags {
   std::string points, image, lots, output, model, id_property, where, preview, background;
   std::string units = "lonlat";
   bool skip_invalid = false;
+  std::uint64_t max_pixels = 0;  // the tool's --max-pixels
 };
 CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& flags);
 CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& flags);

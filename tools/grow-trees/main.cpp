@@ -9,6 +9,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -41,6 +43,7 @@ struct Flags {
   bool skip_invalid = false;
   int threads = 0;
   int preview_size = 1200;
+  double max_growth_work = gf::growth::kDefaultMaxMarkerCycles;
 };
 
 std::string with_suffix(const std::string& path, const std::string& suffix) {
@@ -61,35 +64,53 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Plants GeoJSON (as written by ppm-place)")->required()->group(io);
-        app.add_option("--lots", f.lots, "Lots GeoJSON (e.g. ppm-place --lots-output; may hold buildings)")
+        app.add_option("-i,--input", f.input, "Plants GeoJSON (as written by ppm-place)")
+            ->check(gf::InputPath)
             ->required()
             ->group(io);
-        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (kind: building, height in m)")->group(io);
-        app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output)")->required()->group(io);
+        app.add_option("--lots", f.lots, "Lots GeoJSON (e.g. ppm-place --lots-output; may hold buildings)")
+            ->check(gf::InputPath)
+            ->required()
+            ->group(io);
+        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (kind: building, height in m)")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output)")
+            ->check(gf::OutputPath)
+            ->required()
+            ->group(io);
         app.add_option("--lod", f.lod,
                        "Level of detail: full, reduced, billboard, points, or all (full to -o, the others to "
                        "SCENE-reduced.glb, SCENE-billboard.glb, SCENE-points.glb)")
             ->check(CLI::IsMember({"full", "reduced", "billboard", "points", "all"}))
             ->group(io);
         app.add_option("--skeleton-json", f.skeleton_json, "Also write the skeletons (nodes, parents, radii) as JSON")
+            ->check(gf::OutputPath)
             ->group(io);
         app.add_option("--preview", f.preview,
                        "Also write a PNG: the grown lots with their buildings, ray-traced (Embree)")
+            ->check(gf::OutputPath)
             ->group(io);
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
-            ->check(CLI::Range(64, 16384))
+            ->check(CLI::Range(64, 4096))
             ->group(io);
         app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
             ->check(CLI::IsMember({"lonlat", "metres"}))
             ->group(io);
         const std::string gr = "Growth";
-        app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")->group(gr);
+        app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")
+            ->check(gf::InputPath)
+            ->group(gr);
         app.add_option("--only", f.only, "Grow only these lots (comma-separated lot ids)")->group(gr);
         app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")
             ->group(gr);
         app.add_flag("--skip-invalid", f.skip_invalid,
                      "Skip a bad plant, lot or building with a warning instead of failing")
+            ->group(gr);
+        app.add_option("--max-growth-work", f.max_growth_work,
+                       "Refuse a lot whose growth would take more than this many marker cycles (attraction "
+                       "markers x growth cycles; 1e8 take about 10 s on two cores)")
+            ->check(CLI::PositiveNumber)
             ->group(gr);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))
@@ -100,6 +121,14 @@ int main(int argc, char** argv) {
           if (f.lod == "all") throw gf::UsageError("", "--lod all writes several files: give -o SCENE.glb");
           common.quiet = true;
         }
+        if (f.lod == "all")  // the files written beside -o are outputs too
+          gf::check_paths({{"-i", f.input}, {"--lots", f.lots}, {"--buildings", f.buildings}, {"--species", f.species}},
+                          {{"-o", f.output},
+                           {"--skeleton-json", f.skeleton_json},
+                           {"--preview", f.preview},
+                           {"-o (reduced)", with_suffix(f.output, "-reduced")},
+                           {"-o (billboard)", with_suffix(f.output, "-billboard")},
+                           {"-o (points)", with_suffix(f.output, "-points")}});
         std::unique_ptr<tbb::global_control> threads;
         if (f.threads > 0)
           threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
@@ -130,6 +159,7 @@ int main(int argc, char** argv) {
         if (site.lots.empty()) throw gf::InputError(f.lots, "no lots");
 
         gf::growth::GrowthOptions growth_options;
+        growth_options.max_marker_cycles = f.max_growth_work;
         const gf::growth::PlantsInputOptions plants_options{growth_options.max_age, common.seed, f.skip_invalid};
         const auto by_lot = gf::growth::read_plants(gf::io::read_features(plants_doc, projection), site, catalogue,
                                                     plants_options, warn);
@@ -174,6 +204,26 @@ int main(int argc, char** argv) {
         std::size_t plant_count = 0;
         for (std::size_t l : lots) plant_count += by_lot[l].size();
         common.info("growing " + std::to_string(plant_count) + " plants in " + std::to_string(lots.size()) + " lots");
+        // Each lot's plants and parameters, and its work checked before any lot grows.
+        std::vector<std::vector<gf::growth::GrowthPlant>> lot_plants(lots.size());
+        std::vector<std::vector<gf::growth::GrowthParams>> lot_params(lots.size());
+        double most_work = 0.0;
+        char work_line[160] = "none";
+        for (std::size_t k = 0; k < lots.size(); ++k) {
+          for (const gf::growth::PlantInput& p : by_lot[lots[k]]) {
+            lot_plants[k].push_back(p.plant);
+            lot_params[k].push_back(params[static_cast<std::size_t>(p.species)]);
+          }
+          const auto work = gf::growth::estimate_growth(lot_plants[k], lot_params[k], growth_options);
+          if (const std::string problem = gf::growth::growth_work_problem(work, growth_options); !problem.empty())
+            throw gf::InputError(site.lots[lots[k]].where, problem);
+          if (work.marker_cycles > most_work) {
+            most_work = work.marker_cycles;
+            std::snprintf(work_line, sizeof work_line, "%.3g marker cycles (%.3g markers, %.3g voxels)",
+                          work.marker_cycles, work.markers, work.voxels);
+          }
+        }
+        common.info(std::string("growth work of the largest lot: ") + work_line);
         std::vector<std::vector<gf::growth::Skeleton>> skeletons(lots.size());
         std::vector<std::vector<gf::growth::TreeMeshes>> meshes(lots.size());
         gf::Progress progress(common.progress_mode());
@@ -181,13 +231,7 @@ int main(int argc, char** argv) {
         tbb::parallel_for(std::size_t{0}, lots.size(), [&](std::size_t k) {
           const auto& in = by_lot[lots[k]];
           if (in.empty()) return;
-          std::vector<gf::growth::GrowthPlant> plants;
-          std::vector<gf::growth::GrowthParams> per_plant;
-          for (const gf::growth::PlantInput& p : in) {
-            plants.push_back(p.plant);
-            per_plant.push_back(params[static_cast<std::size_t>(p.species)]);
-          }
-          skeletons[k] = gf::growth::grow_lot(plants, obstacles[k], per_plant, growth_options);
+          skeletons[k] = gf::growth::grow_lot(lot_plants[k], obstacles[k], lot_params[k], growth_options);
           if (skeletons[k].size() != in.size())
             throw gf::InputError(site.lots[lots[k]].where, "growth returned a different number of plants");
           for (std::size_t i = 0; i < in.size(); ++i) {

@@ -31,6 +31,7 @@ struct Flags {
   int threads = 0;
   int preview_size = 1600;
   double road_clearance = 5.0;
+  double max_plants = gf::ppm::kDefaultMaxPlants;
 };
 
 void print_params() {
@@ -119,29 +120,52 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Lots GeoJSON (may also hold the buildings)")->group(io);
-        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (polygons; height, doors, windows)")->group(io);
-        app.add_option("--osm-highways", f.osm_highways, "OSM highways GeoJSON: street blocks become lots")->group(io);
-        app.add_option("--osm-areas", f.osm_areas, "OSM landuse/leisure areas GeoJSON: zones of the blocks")->group(io);
-        app.add_option("--osm-buildings", f.osm_buildings, "OSM buildings GeoJSON")->group(io);
+        app.add_option("-i,--input", f.input, "Lots GeoJSON (may also hold the buildings)")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (polygons; height, doors, windows)")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("--osm-highways", f.osm_highways, "OSM highways GeoJSON: street blocks become lots")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("--osm-areas", f.osm_areas, "OSM landuse/leisure areas GeoJSON: zones of the blocks")
+            ->check(gf::InputPath)
+            ->group(io);
+        app.add_option("--osm-buildings", f.osm_buildings, "OSM buildings GeoJSON")->check(gf::InputPath)->group(io);
         app.add_option("--road-clearance", f.road_clearance,
                        "With --osm-highways: metres kept free on each side of a road centre line")
             ->check(CLI::Range(0.0, 50.0))->group(io);
-        app.add_option("-o,--output", f.output, "Plants GeoJSON to write ('-' = standard output)")->required()->group(io);
-        app.add_option("--preview", f.preview, "Also write a top-down PNG of lots, envelopes and plants")->group(io);
+        app.add_option("-o,--output", f.output, "Plants GeoJSON to write ('-' = standard output)")
+            ->check(gf::OutputPath)
+            ->required()
+            ->group(io);
+        app.add_option("--preview", f.preview, "Also write a top-down PNG of lots, envelopes and plants")
+            ->check(gf::OutputPath)
+            ->group(io);
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
-            ->check(CLI::Range(64, 16384))->group(io);
+            ->check(CLI::Range(64, 8192))
+            ->group(io);
         app.add_option("--lots-output", f.lots_output,
-                       "Also write the lots as placed (zone, layers, smoothed ppm), the buildings and roads")->group(io);
+                       "Also write the lots as placed (zone, layers, smoothed ppm), the buildings and roads")
+            ->check(gf::OutputPath)
+            ->group(io);
         app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
             ->check(CLI::IsMember({"lonlat", "metres"}))->group(io);
         const std::string pl = "Placement";
-        app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")->group(pl);
+        app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")
+            ->check(gf::InputPath)
+            ->group(pl);
         app.add_option("--default-zone", f.default_zone, "Zone for lots that have none (default: such a lot is an error)")
             ->check(CLI::IsMember({"residential", "commercial", "industrial", "street", "other"}))->group(pl);
         app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")->group(pl);
         app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")->group(pl);
         app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")->group(pl);
+        app.add_option("--max-plants", f.max_plants,
+                       "Refuse inputs that would need more plants than this (estimated from the lots' areas and mu "
+                       "before any work)")
+            ->check(CLI::Range(1.0, 1e12))
+            ->group(pl);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))->group(pl);
         app.add_flag_callback("--help-params", [] {
@@ -165,8 +189,8 @@ int main(int argc, char** argv) {
         const std::string zones_path = gf::config_file("zones.json");
         const Json builtin = gf::io::read_json_file(zones_path);
         const Json user = common.config.empty() ? Json() : gf::io::read_json_file(common.config);
-        const gf::ppm::Presets presets =
-            gf::ppm::make_presets(builtin, common.config.empty() ? nullptr : &user, common.config, common.sets);
+        const gf::ppm::Presets presets = gf::ppm::make_presets(builtin, common.config.empty() ? nullptr : &user,
+                                                               common.config, common.sets, zones_path);
         const gf::ppm::SpeciesCatalogue catalogue =
             gf::ppm::load_species(f.species.empty() ? gf::config_file("species.json") : f.species);
 
@@ -203,6 +227,7 @@ int main(int argc, char** argv) {
         gf::ppm::PlacementOptions options;
         options.seed = common.seed;
         options.context = !f.no_context;
+        options.max_plants = f.max_plants;
         const auto plans = gf::ppm::plan_lots(site, presets, catalogue, options);
         gf::Progress progress(common.progress_mode());
         const auto plants = gf::ppm::place_plants(site, plans, catalogue, options, progress);
