@@ -943,7 +943,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"bad_building_doors.geojson", {"doors", "'house'"}},
                       BadCase{"no_zone.geojson", {"zone", "--default-zone"}},
                       BadCase{"mixed_one_bad.geojson", {"bad-bowtie"}},
-                      BadCase{"does_not_exist.geojson", {"cannot open"}}),
+                      BadCase{"does_not_exist.geojson", {"no such file"}}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string name = info.param.file.substr(0, info.param.file.find('.'));
       for (char& c : name)
