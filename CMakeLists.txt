@@ -6,12 +6,15 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+option(GF_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz)" OFF)
+# The fuzz build has no build type: it sets its own flags (-O1 -g, below).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND NOT GF_FUZZ)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(GF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GF_BUILD_TESTS "Build the tests" ON)
+option(GF_WERROR "Treat compiler warnings as errors (CI sets it)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -19,6 +22,9 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(GF_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports -Wrestrict inside std::string's own copy at -O3 (GCC bug 105329).
@@ -27,6 +33,17 @@ endif()
 if(GF_SANITIZE)
   # vptr checks fire inside CGAL's own halfedge downcasts; the rest of UBSan stays on.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GF_FUZZ needs clang: CC=clang CXX=clang++ cmake -S . -B build-fuzz -DGF_FUZZ=ON")
+  endif()
+  # Coverage hooks for libFuzzer, ASan and UBSan everywhere (UB aborts, so the
+  # fuzzer sees it); the harnesses add libFuzzer's main (tests/fuzz). vptr as
+  # in GF_SANITIZE; _GLIBCXX_ASSERTIONS checks operator[] of std containers.
+  add_compile_options(-O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize=vptr -fno-sanitize-recover=undefined -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -52,4 +69,7 @@ add_subdirectory(tools)
 if(GF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GF_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

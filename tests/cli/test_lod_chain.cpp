@@ -226,7 +226,7 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
     }
     return out;
   };
-  for (const std::vector<std::string> region :
+  for (const std::vector<std::string>& region :
        {std::vector<std::string>{"--region-box", "0,-1,0,12.5,1,10"},
         std::vector<std::string>{"--region-elements",
                                  "left_0_0,left_0_1,left_0_2,left_0_3,left_0_4,left_1_0,left_1_1,"
