@@ -18,10 +18,12 @@
 #                                   Rotterdam and Delft models
 #   make CITIES=berlin MODELS=      only Berlin
 #   make -j2                        the same bytes; a second make does nothing
+#   make GROUP_FLAGS="--t-s 0.8"    extra gestalt-group flags (e.g. to see what a setting moves)
 BIN      ?= ../../build/tools
 OUT      ?= out
 SEED     ?= 7
 GROW_ONLY ?= block-0,block-1
+GROUP_FLAGS ?=
 SHARED   ?= $(or $(GF_SHARED_DATA),../../../shared/data)
 MEASURE  ?= ../../scripts/measure
 NODE_PATH ?= $(or $(GF_GLTF_VALIDATOR_DIR),../../build/node-tools/node_modules)
@@ -88,7 +90,7 @@ $(foreach p,$(PARCELS),$(eval $(call parcels,$(p),$(parcels_$(p)))))
 define shapes
 $(OUT)/$(1)/groups.json: $(2)
 	mkdir -p $(OUT)/$(1)
-	$(MEASURE) $(OUT)/$(1)/group.time.json $(BIN)/gestalt-group -i $$< -o $$@ --preview $(OUT)/$(1)/groups.png -q
+	$(MEASURE) $(OUT)/$(1)/group.time.json $(BIN)/gestalt-group -i $$< -o $$@ --preview $(OUT)/$(1)/groups.png -q $(GROUP_FLAGS)
 $(OUT)/$(1)/abstract.glb: $(OUT)/$(1)/groups.json
 	$(MEASURE) $(OUT)/$(1)/abstract.time.json $(BIN)/abstract -i $(2) -g $$< -o $$@ --report $(OUT)/$(1)/abstract.json -q
 $(OUT)/$(1)/lod.lod.json: $(OUT)/$(1)/groups.json
