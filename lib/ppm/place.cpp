@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
@@ -228,7 +230,52 @@ std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector
     progress.advance();
   });
   progress.finish();
+  if (options.spacing_across_lots) resolve_across_lots(site, out);
   return out;
+}
+
+void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plants) {
+  double r_max = 0;
+  for (const auto& lot : plants)
+    for (const Plant& p : lot) r_max = std::max(r_max, p.radius);
+  if (!(r_max > 0)) return;
+  // Lots by id (then file order): who keeps a contested spot.
+  std::vector<std::size_t> order(plants.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return site.lots[a].id < site.lots[b].id; });
+  const double cell = 2 * r_max;
+  auto key = [&](double x, double y) {
+    return std::pair<long long, long long>{static_cast<long long>(std::floor(x / cell)),
+                                           static_cast<long long>(std::floor(y / cell))};
+  };
+  std::map<std::pair<long long, long long>, std::vector<std::pair<std::size_t, std::size_t>>>
+      kept;  // cell -> (lot, plant)
+  for (const std::size_t l : order) {
+    std::vector<Plant> stays;
+    for (std::size_t i = 0; i < plants[l].size(); ++i) {
+      const Plant& p = plants[l][i];
+      const auto [cx, cy] = key(p.position.x, p.position.y);
+      bool clash = false;
+      for (long long dx = -1; dx <= 1 && !clash; ++dx)
+        for (long long dy = -1; dy <= 1 && !clash; ++dy) {
+          const auto it = kept.find({cx + dx, cy + dy});
+          if (it == kept.end()) continue;
+          for (const auto& [other, j] : it->second) {
+            if (other == l) continue;
+            const Plant& q = plants[other][j];
+            if (std::hypot(p.position.x - q.position.x, p.position.y - q.position.y) < p.radius + q.radius) {
+              clash = true;
+              break;
+            }
+          }
+        }
+      if (clash) continue;
+      kept[{cx, cy}].emplace_back(l, stays.size());
+      stays.push_back(p);
+    }
+    plants[l] = std::move(stays);
+  }
 }
 
 }  // namespace gf::ppm

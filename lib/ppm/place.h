@@ -9,7 +9,8 @@
 // Determinism: a lot's plants depend only on its geometry, the buildings
 // near it, its (smoothed) parameters and the seed: the lot's random stream
 // is derived from the seed and the lot id. Lots run in parallel (TBB); the
-// result does not depend on the thread count.
+// result does not depend on the thread count. Then plants too close to a
+// neighbouring lot's are dropped (resolve_across_lots), by lot id.
 #pragma once
 
 #include <cstdint>
@@ -49,6 +50,7 @@ struct PlacementOptions {
   std::uint64_t seed = 1;
   bool context = true;  // apply eq. 5.4 (lots with xi > 0)
   double max_plants = kDefaultMaxPlants;  // estimate_plants over all lots; more is an InputError
+  bool spacing_across_lots = true;        // resolve_across_lots after placement
 };
 
 // Throws InputError for species ids that are not in the catalogue.
@@ -71,6 +73,14 @@ double estimate_plants(const Lot& lot, const LotPlan& plan);
 std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector<LotPlan>& plans,
                                              const SpeciesCatalogue& catalogue, const PlacementOptions& options,
                                              Progress& progress);
+
+// The spacing rule |x - y| >= r(x) + r(y) between plants of different lots
+// (within a lot it holds by construction): lots are visited in the order of
+// their ids (file order on ties), each keeping its plants but those closer
+// to a plant another lot kept before it. Sequential and by id, so the result
+// depends neither on the thread count nor on the order of the lots in the
+// file; a lot with the smaller id wins a contested spot.
+void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plants);
 
 // Buildings whose envelope may reach into each lot (indices into site.buildings).
 std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans);

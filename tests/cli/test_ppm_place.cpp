@@ -1403,3 +1403,65 @@ TEST(PpmPlaceHostile, RoadOfTwoThousandKilometresIsKeptOffInTime) {
   EXPECT_GT(both_sides[0], 5u);
   EXPECT_GT(both_sides[1], 5u);
 }
+
+// Spacing across lot lines (issue: two trees of adjacent lots 0.68 m apart
+// where the rule asks 4 m): four lots meeting at a corner, no edge clearance,
+// dense random plants. By default no pair of plants of different lots is
+// closer than r(x) + r(y); with --independent-lots many are (the test would
+// see a pass that did nothing). The lots' order in the file changes nothing.
+TEST(PpmPlaceAcrossLots, NoPairOfNeighboursBreaksTheSpacingRule) {
+  TempDir t;
+  auto lot = [](const std::string& id, double x, double y) {
+    return Json{
+        {"type", "Feature"},
+        {"properties",
+         {{"id", id},
+          {"zone", "residential"},
+          {"strategy", "random"},
+          {"edge_clearance", 0},
+          {"ppm", {{"mu", 2.0}, {"sigma", 0.3}, {"tau", 1}}}}},
+        {"geometry",
+         {{"type", "Polygon"},
+          {"coordinates",
+           Json::array({Json::array({Json::array({x, y}), Json::array({x + 30, y}), Json::array({x + 30, y + 30}),
+                                     Json::array({x, y + 30}), Json::array({x, y})})})}}}};
+  };
+  const Json forward = {
+      {"type", "FeatureCollection"},
+      {"features", Json::array({lot("a", 0, 0), lot("b", 30, 0), lot("c", 0, 30), lot("d", 30, 30)})}};
+  Json backward = forward;
+  std::reverse(backward["features"].begin(), backward["features"].end());
+  const std::string in_f = write_input(t, "forward.geojson", forward),
+                    in_b = write_input(t, "backward.geojson", backward);
+  auto across = [](const std::vector<cli::Plant>& plants) {
+    int n = 0;
+    for (std::size_t i = 0; i < plants.size(); ++i)
+      for (std::size_t j = i + 1; j < plants.size(); ++j)
+        if (plants[i].lot_id != plants[j].lot_id &&
+            std::hypot(plants[i].p.x - plants[j].p.x, plants[i].p.y - plants[j].p.y) <
+                plants[i].radius + plants[j].radius - 2e-3)  // the output rounds to the millimetre
+          ++n;
+    return n;
+  };
+  ASSERT_EQ(place(t, in_f, t.file("f.geojson"), {"--seed", "3"}).code, 0);
+  ASSERT_EQ(place(t, in_b, t.file("b.geojson"), {"--seed", "3"}).code, 0);
+  ASSERT_EQ(place(t, in_f, t.file("i.geojson"), {"--seed", "3", "--independent-lots"}).code, 0);
+  const auto f = cli::load_plants(t.file("f.geojson")), b = cli::load_plants(t.file("b.geojson")),
+             ind = cli::load_plants(t.file("i.geojson"));
+  EXPECT_EQ(across(f), 0);
+  EXPECT_GT(across(ind), 10) << "the lots alone already keep apart: the test shows nothing";
+  EXPECT_GT(f.size(), ind.size() * 8 / 10) << "too many plants dropped";
+  // The same plants whatever the lots' order (as sets: the file order differs).
+  auto key = [](const std::vector<cli::Plant>& plants) {
+    std::vector<std::tuple<std::string, long, long>> k;
+    for (const auto& p : plants) k.emplace_back(p.lot_id, std::lround(p.p.x * 1000), std::lround(p.p.y * 1000));
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  EXPECT_EQ(key(f), key(b));
+  // Lot "a" (the smallest id) keeps every plant it had alone.
+  std::size_t a_alone = 0, a_now = 0;
+  for (const auto& p : ind) a_alone += p.lot_id == "a";
+  for (const auto& p : f) a_now += p.lot_id == "a";
+  EXPECT_EQ(a_now, a_alone);
+}
