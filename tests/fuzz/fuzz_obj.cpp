@@ -1,0 +1,6 @@
+// OBJ models through mesh::read_model (its own parser, mesh/formats.h parse_obj).
+#include "model_file.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return gf::fuzz::read_model_file(data, size, ".obj");
+}
