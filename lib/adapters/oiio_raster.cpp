@@ -452,6 +452,14 @@ Raster read_raster(const std::string& path, std::uint64_t max_pixels) {
     throw InputError(path, "the image is " + std::to_string(r.width) + " x " + std::to_string(r.height) + " = " +
                                std::to_string(pixels) + " pixels, more than the limit of " +
                                std::to_string(max_pixels) + " (--max-pixels)");
+  // Values, too: the decoded image is held as floats, four bytes a value,
+  // allocated before decoding (8 bands of 10^8 pixels would be 3.2 GB).
+  if (pixels * static_cast<std::uint64_t>(r.channels) > 4 * max_pixels)
+    throw InputError(path, "the image is " + std::to_string(r.width) + " x " + std::to_string(r.height) + " x " +
+                               std::to_string(r.channels) +
+                               " bands = " + std::to_string(pixels * static_cast<std::uint64_t>(r.channels)) +
+                               " values, more than 4 x the limit of " + std::to_string(max_pixels) +
+                               " pixels (--max-pixels)");
   if (spec.depth > 1 || spec.full_depth > 1) throw InputError(path, "volume images are not supported");
   r.channel_names = spec.channelnames;
   r.data.resize(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(r.channels));

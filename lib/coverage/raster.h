@@ -75,8 +75,9 @@ struct Raster {
 // beside the image (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld).
 // Throws InputError naming the path (or the world file) for: a path that is
 // not a regular file (a FIFO, /dev/zero: refused before it is opened); an
-// unreadable, unknown or empty raster; more than max_pixels pixels or
-// kMaxRasterBands bands (checked from the header, before decoding); any
+// unreadable, unknown or empty raster; more than max_pixels pixels,
+// kMaxRasterBands bands or 4 x max_pixels values (pixels x bands: the
+// floats are allocated before decoding; checked from the header); any
 // decoder error (a strip beyond the end of the file, an unknown
 // compression, a file cut short); a non-finite pixel value; GeoTIFF tags or
 // a world file that georeference_problem refuses (a NaN or zero pixel
