@@ -283,6 +283,59 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
   EXPECT_FALSE(fs::exists(tmp.file("bad.lod.json")));
 }
 
+// A region that holds the windows of the bundled building but not its walls:
+// many of its windows sit in holes of their walls, which abstracting them
+// would fill (as the chain without a region does). Every wall, roof and door
+// stays line for line in every level; the windows alone are abstracted.
+TEST(LodChain, RegionLeavesTheWallsTheWindowsSitIn) {
+  cli::TempDir tmp;
+  std::string windows;
+  std::istringstream labels(
+      cli::read_text(std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.labels.csv"));
+  std::set<std::string> window_names;
+  for (std::string line; std::getline(labels, line);) {
+    const auto comma = line.find(',');
+    if (line.find(",Window,") == std::string::npos) continue;
+    window_names.insert(line.substr(0, comma));
+    windows += line.substr(0, comma) + "\n";
+  }
+  ASSERT_EQ(window_names.size(), 99u);
+  cli::write_text(tmp.file("windows.txt"), windows);
+  // Each part's lines (vertices and faces; faces are relative, so a part's lines stand alone).
+  auto parts = [&](const std::string& file) {
+    std::map<std::string, std::string> out;
+    std::string current;
+    std::istringstream in(cli::read_text(file));
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g ", 0) == 0) current = line.substr(2);
+      if (line.rfind("v ", 0) == 0 || line.rfind("f ", 0) == 0) out[current] += line + "\n";
+    }
+    return out;
+  };
+  auto chain = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"-i", kBundled,       "-o",       tmp.file(name), "--levels",
+                                  "2",  "--no-metrics", "--format", "obj"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = cli::run_tool("lod-chain", args, tmp);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return cli::read_json(tmp.file(name + ".lod.json"));
+  };
+  auto changed_outside = [&](const std::string& name, std::size_t level) {
+    const auto before = parts(tmp.file(name + "-lod0.obj")),
+               after = parts(tmp.file(name + "-lod" + std::to_string(level) + ".obj"));
+    int n = 0;
+    for (const auto& [part, lines] : before)
+      if (!window_names.count(part) && (!after.count(part) || after.at(part) != lines)) ++n;
+    return n;
+  };
+  const Json free = chain("free", {});
+  EXPECT_GT(changed_outside("free", 1), 0) << "without a region no wall is filled: the test shows nothing";
+  const Json region = chain("region", {"--region-elements", "@" + tmp.file("windows.txt")});
+  ASSERT_GE(region["levels"].size(), 2u);
+  EXPECT_LT(region["levels"][1]["elements"].get<int>(), 116) << "the windows were not abstracted";
+  for (std::size_t k = 1; k < region["levels"].size(); ++k) EXPECT_EQ(changed_outside("region", k), 0) << "level " << k;
+}
+
 // --directions (Fig. 3.20): a square 6 x 6 window grid summarized along the
 // horizontal keeps its 6 rows and loses columns, along the vertical the other
 // way round; a list gives one direction per level.
