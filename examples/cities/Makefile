@@ -6,6 +6,7 @@
 #   fitted-plants.geojson          plants of the fitted lots (ppm-place)
 #   stats.json                     point statistics of those plants against the real trees and
 #                                  uniform points, per zone (coverage-infer stats --compare)
+#   preset-stats.json              the same for the plants of the zone presets (plants.geojson)
 #   trees.glb                      the trees of GROW_ONLY grown into a scene (grow-trees)
 #   trees.validation.json          the Khronos glTF validator on it (skipped without Node.js)
 # Parcels (Cambridge, MA; with ../shared only): plants.geojson of the parcels as lots.
@@ -51,7 +52,7 @@ CITIES  ?= $(patsubst city_%,%,$(filter city_%,$(.VARIABLES)))
 PARCELS ?= $(patsubst parcels_%,%,$(filter parcels_%,$(.VARIABLES)))
 MODELS  ?= $(patsubst model_%,%,$(filter model_%,$(.VARIABLES)))
 
-forest_files := plants.geojson fitted-plants.geojson stats.json trees.validation.json
+forest_files := plants.geojson fitted-plants.geojson stats.json preset-stats.json trees.validation.json
 all: $(foreach c,$(CITIES),$(addprefix $(OUT)/$(c)/,$(forest_files))) \
      $(foreach p,$(PARCELS),$(OUT)/$(p)/plants.geojson) \
      $(foreach m,$(MODELS),$(OUT)/$(m)/lod.lod.json $(OUT)/$(m)/abstract.glb)
@@ -70,6 +71,9 @@ $(OUT)/$(1)/fitted-plants.geojson: $(OUT)/$(1)/fitted.geojson
 $(OUT)/$(1)/stats.json: $(OUT)/$(1)/fitted-plants.geojson $(OUT)/$(1)/lots.geojson $(2)/trees.geojson
 	$(MEASURE) $(OUT)/$(1)/stats.time.json $(BIN)/coverage-infer stats -i $(2)/trees.geojson \
 	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label fitted --uniform --by-zone -o $$@ -q
+$(OUT)/$(1)/preset-stats.json: $(OUT)/$(1)/plants.geojson $(OUT)/$(1)/lots.geojson $(2)/trees.geojson
+	$(MEASURE) $(OUT)/$(1)/preset-stats.time.json $(BIN)/coverage-infer stats -i $(2)/trees.geojson \
+	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label presets --by-zone -o $$@ -q
 $(OUT)/$(1)/trees.glb: $(OUT)/$(1)/fitted-plants.geojson $(OUT)/$(1)/lots.geojson
 	$(MEASURE) $(OUT)/$(1)/grow.time.json $(BIN)/grow-trees -i $$< --lots $(OUT)/$(1)/lots.geojson \
 	  --only $(GROW_ONLY) -o $$@ --seed $(SEED) -q
