@@ -588,12 +588,13 @@ struct Reader {
   }
 
   void check_limits(const Tally& total) const {
-    const auto over = [&](std::uint64_t have, std::uint64_t limit, const char* what) {
+    const auto over = [&](std::uint64_t have, std::uint64_t limit, const char* what, const std::string& flag = "") {
       if (have > limit)
         throw InputError(where, "the node hierarchy expands to " + count_text(have) + " " + what +
-                                    ", more than the limit of " + std::to_string(limit));
+                                    ", more than the limit of " + std::to_string(limit) +
+                                    (flag.empty() ? std::string() : " (" + flag + ")"));
     };
-    over(total.instances, options.max_elements, "primitive instances");
+    over(total.instances, options.max_elements, "primitive instances", options.max_elements_flag);
     over(total.nodes, options.max_node_instances, "node instances");
     over(total.vertices, options.max_vertices, "vertices");
     over(total.triangles, options.max_triangles, "triangles");

@@ -55,7 +55,9 @@ struct ObjBuilder {
     if (fresh) {
       if (model.elements.size() >= limits.max_elements)
         throw InputError(where + ":" + std::to_string(line_no),
-                         "more than " + std::to_string(limits.max_elements) + " o/g names (the limit of elements)");
+                         "more than " + std::to_string(limits.max_elements) + " o/g names (the limit of elements" +
+                             (limits.max_elements_flag.empty() ? std::string() : ", " + limits.max_elements_flag) +
+                             ")");
       Element e;
       e.name = name;
       model.elements.push_back(std::move(e));

@@ -124,6 +124,7 @@ struct ReadOptions {
   // that is not a regular file.
   bool allow_external_uris = false;
   std::uint64_t max_elements = 1'000'000;         // glTF primitive instances after expanding the nodes; OBJ o/g names
+  std::string max_elements_flag;                  // the tool's flag that raises max_elements, named in its message
   std::uint64_t max_node_instances = 10'000'000;  // glTF node instances visited while expanding (repeats counted)
   std::uint64_t max_vertices = 100'000'000;       // the whole model as read, before welding (~2.4 GB of positions)
   std::uint64_t max_triangles = 100'000'000;      // the whole model, polygons fan-triangulated

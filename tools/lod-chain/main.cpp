@@ -274,6 +274,8 @@ int main(int argc, char** argv) {
         std::optional<gf::mesh::UpGuess> up_guess;
         gf::mesh::ReadOptions read;
         read.allow_external_uris = f.allow_external_uris;
+        read.max_elements = f.max_elements;  // refused before a node graph is expanded
+        read.max_elements_flag = "--max-elements";
         gf::mesh::Model model = gf::mesh::read_model(
             f.input, read, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
             gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
