@@ -310,8 +310,9 @@ void check_paths(const std::vector<PathUse>& inputs, const std::vector<PathUse>&
     }
     const std::string target = follow_links(o.path);
     struct stat st {};
-    if (stat(target.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw WriteError(o.path, "is a folder");
-    const bool through = stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+    const bool exists = stat(target.c_str(), &st) == 0;
+    if (exists && S_ISDIR(st.st_mode)) throw WriteError(o.path, "is a folder");
+    const bool through = exists && !S_ISREG(st.st_mode);
     if (!through) {
       const std::string folder = folder_of(target);
       struct stat fst {};

@@ -23,10 +23,10 @@
 #include "abstraction/printing.h"
 #include "abstraction/sketch.h"
 #include "abstraction/transfer.h"
-#include "core/rng.h"
 #include "core/error.h"
 #include "core/output.h"
 #include "core/paths.h"
+#include "core/rng.h"
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/intent.h"
@@ -35,6 +35,7 @@
 #include "mesh/descriptors.h"
 #include "mesh/labels.h"
 #include "mesh/read.h"
+#include "mesh/read_flags.h"
 #include "mesh/write.h"
 
 namespace {
@@ -49,7 +50,8 @@ struct Flags {
   int threads = 0;
   bool transfer = false;
   double print_scale = 0, min_feature_mm = 0;
-  bool watertight = false, allow_external_uris = false;
+  bool watertight = false;
+  gf::mesh::ReadOptions read;  // --allow-external-uris
   CLI::Option* min_feature_opt = nullptr;
   std::string category, strokes;
   int alternatives = 0;
@@ -302,10 +304,7 @@ int main(int argc, char** argv) {
                        "is read anyway. New parts take their members' most common label")
             ->check(gf::InputPath)
             ->group(io);
-        app.add_flag("--allow-external-uris", f.allow_external_uris,
-                     "Follow glTF buffer URIs outside the model's folder (absolute paths, file: URIs, ../); by default "
-                     "they are refused")
-            ->group(io);
+        gf::mesh::add_external_uris_flag(app, f.read, io);
         const std::string m = "Intent";
         app.add_option("--strength", f.strength,
                        "How far the automatic abstraction goes, 0 (nothing) to 1: summaries keep "
@@ -391,10 +390,8 @@ int main(int argc, char** argv) {
         const gf::gestalt::GroupsFile groups = gf::gestalt::read_groups(f.groups);
         const auto mode =
             gf::mesh::parse_element_mode(groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
-        gf::mesh::ReadOptions read;
-        read.allow_external_uris = f.allow_external_uris;
         gf::mesh::Model model =
-            gf::mesh::read_model(f.input, read, mode, gf::mesh::parse_up_choice(groups.parameters.up));
+            gf::mesh::read_model(f.input, f.read, mode, gf::mesh::parse_up_choice(groups.parameters.up));
         gf::gestalt::check_groups_match_model(groups, model, f.groups);
         if (!f.labels.empty()) gf::mesh::apply_labels_csv(model, f.labels);
         for (const auto& e : model.elements)

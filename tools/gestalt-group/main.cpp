@@ -16,6 +16,7 @@
 #include "gestalt/settings.h"
 #include "io/geojson.h"
 #include "mesh/read.h"
+#include "mesh/read_flags.h"
 
 namespace {
 
@@ -29,8 +30,7 @@ struct Flags {
   int views = 64, rays = 256, k = 6;
   double t_p = 0, t_s = 0.9;
   bool no_visibility = false;
-  std::size_t max_elements = 50000;
-  bool allow_external_uris = false;
+  gf::mesh::ReadOptions read;  // --allow-external-uris, --max-elements
 };
 
 }  // namespace
@@ -62,10 +62,7 @@ int main(int argc, char** argv) {
                        "and windows, see lib/mesh/up.h; -v prints the choice, parameters.up records it), y (IFC and "
                        "AC3D exports) or z (CityGML, CityJSON); glTF is always y up")
             ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
-        app.add_flag("--allow-external-uris", f.allow_external_uris,
-                     "Follow glTF buffer URIs outside the model's folder (absolute paths, file: URIs, ../); by default "
-                     "they are refused")
-            ->group(io);
+        gf::mesh::add_external_uris_flag(app, f.read, io);
         const std::string m = "Method";
         f.k_opt = app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
             ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
@@ -90,12 +87,9 @@ int main(int argc, char** argv) {
                        "[x,y,z]}, the output's frame): dominance from that view only (thesis 3.7.3)")
             ->check(gf::InputPath)
             ->group(m);
-        app.add_option("--max-elements", f.max_elements,
-                       "Refuse models with more elements (grouping time grows faster than the count: 50,000 take "
-                       "about a minute on one core)")
-            ->check(CLI::PositiveNumber)
-            ->capture_default_str()
-            ->group(m);
+        gf::mesh::add_max_elements_flag(app, f.read, m,
+                                        "Refuse models with more elements (grouping time grows faster than the count: "
+                                        "50,000 take about a minute on one core)");
         app.add_flag("--no-visibility", f.no_visibility,
                      "Skip ray casting: every A = 0 and every dominance = 0 (geometry and similarity alone decide)")
             ->group(m);
@@ -105,17 +99,11 @@ int main(int argc, char** argv) {
         if (f.output == "-") common.quiet = true;
         const auto mode = gf::mesh::parse_element_mode(f.elements == "auto" ? "automatic" : f.elements);
         std::optional<gf::mesh::UpGuess> up_guess;
-        gf::mesh::ReadOptions read;
-        read.allow_external_uris = f.allow_external_uris;
-        read.max_elements = f.max_elements;  // refused before a node graph is expanded
-        read.max_elements_flag = "--max-elements";
-        const gf::mesh::Model model = gf::mesh::read_model(f.input, read, mode, gf::mesh::parse_up_choice(f.up),
+        const gf::mesh::Model model = gf::mesh::read_model(f.input, f.read, mode, gf::mesh::parse_up_choice(f.up),
                                                            gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
         const std::size_t n = model.elements.size();
-        if (n > f.max_elements)
-          throw gf::InputError(f.input, "has " + std::to_string(n) + " elements, more than --max-elements " +
-                                            std::to_string(f.max_elements) + " (raise it for a big job)");
+        gf::mesh::check_element_count(model, f.read, f.input);
         if (n < 2)
           throw gf::InputError(f.input, "has " + std::to_string(n) +
                                             " element: nothing to group (try --elements components to split it)");

@@ -33,6 +33,7 @@
 #include "lod/preview.h"
 #include "mesh/labels.h"
 #include "mesh/read.h"
+#include "mesh/read_flags.h"
 #include "mesh/write.h"
 
 namespace {
@@ -45,8 +46,9 @@ struct Flags {
                                      camera, region_box, region_elements, directions = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
-  std::size_t target_elements = 0, target_triangles = 0, samples = 50000, max_elements = 50000;
-  bool no_metrics = false, preview = false, allow_external_uris = false;
+  std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
+  bool no_metrics = false, preview = false;
+  gf::mesh::ReadOptions read;  // --allow-external-uris, --max-elements
 };
 
 double r6(double v) { return gf::io::round_to(v, 6); }
@@ -195,10 +197,7 @@ int main(int argc, char** argv) {
                        "Without -g: up axis of an OBJ, PLY or OFF file, as gestalt-group (auto: decided from the model, "
                        "-v prints the choice); with -g the groups file's; glTF is always y up")
             ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
-        app.add_option("--max-elements", f.max_elements, "Refuse models with more elements (as gestalt-group)")
-            ->check(CLI::PositiveNumber)
-            ->capture_default_str()
-            ->group(io);
+        gf::mesh::add_max_elements_flag(app, f.read, io, "Refuse models with more elements (as gestalt-group)");
         app.add_option("--labels", f.labels,
                        "CSV with a class label per element (columns group and label, or ifc_class)")
             ->check(gf::InputPath)
@@ -209,10 +208,7 @@ int main(int argc, char** argv) {
                        "cannot see are abstracted first; level 0 is grouped again unless -g was made with a camera")
             ->check(gf::InputPath)
             ->group(io);
-        app.add_flag("--allow-external-uris", f.allow_external_uris,
-                     "Follow glTF buffer URIs outside the model's folder (absolute paths, file: URIs, ../); by default "
-                     "they are refused")
-            ->group(io);
+        gf::mesh::add_external_uris_flag(app, f.read, io);
         const std::string rg = "Region (at most one)";
         auto* box = app.add_option("--region-box", f.region_box,
                                    "x0,y0,z0,x1,y1,z1 in the file's coordinates: only elements whose box centre lies "
@@ -272,18 +268,11 @@ int main(int argc, char** argv) {
         }
         // A groups file holds the axis the model was grouped with, y or z.
         std::optional<gf::mesh::UpGuess> up_guess;
-        gf::mesh::ReadOptions read;
-        read.allow_external_uris = f.allow_external_uris;
-        read.max_elements = f.max_elements;  // refused before a node graph is expanded
-        read.max_elements_flag = "--max-elements";
         gf::mesh::Model model = gf::mesh::read_model(
-            f.input, read, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
+            f.input, f.read, gf::mesh::parse_element_mode(elements == "auto" ? "automatic" : elements),
             gf::mesh::parse_up_choice(up), gf::mesh::default_weld_tolerance, &up_guess);
         if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
-        if (model.elements.size() > f.max_elements)
-          throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
-                                            " elements, more than --max-elements " + std::to_string(f.max_elements) +
-                                            " (raise it for a big job)");
+        gf::mesh::check_element_count(model, f.read, f.input);
         if (model.elements.size() < 2)
           throw gf::InputError(f.input, "has " + std::to_string(model.elements.size()) +
                                             " element: nothing to abstract (try --elements components)");
