@@ -22,6 +22,32 @@ namespace fs = std::filesystem;
 
 const std::string kBundled = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
 
+// A level OBJ's parts by group name: the centre of its vertices and its own
+// lines (v, and f, whose indices the writer makes relative, so a part's
+// lines stand alone).
+struct ObjPart {
+  double centre[3] = {0, 0, 0};
+  int vertices = 0;
+  std::string v_lines, f_lines;
+};
+std::map<std::string, ObjPart> obj_parts(const std::string& file) {
+  std::map<std::string, ObjPart> out;
+  std::string current;
+  std::istringstream in(cli::read_text(file));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("g ", 0) == 0) current = line.substr(2);
+    ObjPart& part = out[current];
+    if (line.rfind("f ", 0) == 0) part.f_lines += line + "\n";
+    if (line.rfind("v ", 0) != 0) continue;
+    part.v_lines += line + "\n";
+    double p[3] = {0, 0, 0};
+    std::istringstream(line.substr(2)) >> p[0] >> p[1] >> p[2];
+    for (int k = 0; k < 3; ++k) part.centre[k] += (p[k] - part.centre[k]) / (part.vertices + 1);
+    ++part.vertices;
+  }
+  return out;
+}
+
 // The properties every chain must have (issue: levels, steps, triangles, silhouettes, distances).
 // strict: the issue's level count and step size too. looks: the silhouette
 // and distance bounds (off only where a known gap is written down below).
@@ -158,19 +184,9 @@ TEST(LodChain, CameraKeepsWhatItSeesAndAbstractsTheHiddenSide) {
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = cli::run_tool("lod-chain", args, tmp);
     EXPECT_EQ(r.code, 0) << r.err;
-    std::map<std::string, std::pair<double, int>> parts;  // name -> (sum of y, vertices)
-    std::string current;
-    std::istringstream in(cli::read_text(tmp.file(name + "-lod1.obj")));
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("g ", 0) == 0) current = line.substr(2);
-      if (line.rfind("v ", 0) != 0 || current == "wall") continue;
-      std::istringstream v(line.substr(2));
-      double x = 0, y = 0;
-      v >> x >> y;
-      parts[current].first += y, ++parts[current].second;
-    }
     int front = 0, back = 0;
-    for (const auto& [part, sum] : parts) (sum.first / sum.second < 0.15 ? front : back) += 1;
+    for (const auto& [part, p] : obj_parts(tmp.file(name + "-lod1.obj")))
+      if (part != "wall" && p.vertices > 0) (p.centre[1] < 0.15 ? front : back) += 1;
     return std::make_pair(front, back);
   };
   const auto [front_f, back_f] = sides("front", {"--camera", tmp.file("from-front.json")});
@@ -218,12 +234,8 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
   // Each part's vertex lines, by name.
   auto parts = [&](const std::string& file) {
     std::map<std::string, std::string> out;
-    std::string current;
-    std::istringstream in(cli::read_text(file));
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("g ", 0) == 0) current = line.substr(2);
-      if (line.rfind("v ", 0) == 0) out[current] += line + "\n";
-    }
+    for (const auto& [name, p] : obj_parts(file))
+      if (p.vertices > 0) out[name] = p.v_lines;
     return out;
   };
   for (const std::vector<std::string>& region :
@@ -301,15 +313,11 @@ TEST(LodChain, RegionLeavesTheWallsTheWindowsSitIn) {
   }
   ASSERT_EQ(window_names.size(), 99u);
   cli::write_text(tmp.file("windows.txt"), windows);
-  // Each part's lines (vertices and faces; faces are relative, so a part's lines stand alone).
+  // Each part's lines (vertices and faces).
   auto parts = [&](const std::string& file) {
     std::map<std::string, std::string> out;
-    std::string current;
-    std::istringstream in(cli::read_text(file));
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("g ", 0) == 0) current = line.substr(2);
-      if (line.rfind("v ", 0) == 0 || line.rfind("f ", 0) == 0) out[current] += line + "\n";
-    }
+    for (const auto& [name, p] : obj_parts(file))
+      if (p.vertices > 0 || !p.f_lines.empty()) out[name] = p.v_lines + p.f_lines;
     return out;
   };
   auto chain = [&](const std::string& name, std::vector<std::string> extra) {
@@ -351,20 +359,10 @@ TEST(LodChain, DirectionsChooseTheLatticeAxisPerLevel) {
   cli::write_text(tmp.file("grid.obj"), obj.str());
   // Distinct window centres across (x) and up (z) in a level file.
   auto spread = [&](const std::string& file) {
-    std::map<std::string, std::array<double, 4>> sums;  // x, z, count
-    std::string current;
-    std::istringstream in(cli::read_text(file));
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("g ", 0) == 0) current = line.substr(2);
-      if (line.rfind("v ", 0) != 0 || current == "wall") continue;
-      double x = 0, y = 0, z = 0;
-      std::istringstream(line.substr(2)) >> x >> y >> z;
-      auto& s = sums[current];
-      s[0] += x, s[1] += z, s[2] += 1;
-    }
     std::set<long> xs, zs;
-    for (const auto& [name, s] : sums)
-      xs.insert(std::lround(100 * s[0] / s[2])), zs.insert(std::lround(100 * s[1] / s[2]));
+    for (const auto& [name, p] : obj_parts(file))
+      if (name != "wall" && p.vertices > 0)
+        xs.insert(std::lround(100 * p.centre[0])), zs.insert(std::lround(100 * p.centre[2]));
     return std::make_pair(xs.size(), zs.size());
   };
   auto chain = [&](const std::string& name, const std::string& directions, int levels) {
