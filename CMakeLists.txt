@@ -62,6 +62,9 @@ find_package(embree 3 REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(Boost REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)
+# Coordinate systems (adapters/proj_crs.cpp) and GIS formats (adapters/gdal_*.cpp).
+find_package(PROJ CONFIG REQUIRED)
+find_package(GDAL CONFIG REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(tools)

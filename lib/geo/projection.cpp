@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 #include "core/error.h"
@@ -40,33 +41,100 @@ Vec2 utm_forward(double lon, double lat, int zone, bool north) {
 
 }  // namespace
 
-Vec2 Projection::forward(double lon, double lat) const {
-  if (units_ == Units::metres) return {lon, lat};
-  // One northing convention for the whole data set even if it crosses the equator.
-  return utm_forward(lon, lat, zone_, north_);
+Projection Projection::for_crs(const Crs& source, const Crs& output, const std::optional<Crs>& work, double lon,
+                               double lat) {
+  Projection p = work ? Projection() : for_lonlat(lon, lat);
+  p.units_ = Units::lonlat;
+  p.source_name_ = source.identifier().value_or(source.name());
+  if (!output.is_wgs84_lonlat()) p.output_crs_ = output;
+  p.output_as_input_ = output.equivalent(source) || (output.is_wgs84_lonlat() && source.is_wgs84_lonlat());
+  if (!source.is_wgs84_lonlat()) {
+    if (const std::optional<Box> area = source.area_of_use()) {
+      // A margin: parcels a little beyond the declared area are common and
+      // project well; points a degree away are a wrong CRS, not a parcel.
+      constexpr double margin = 1.0;
+      p.area_ = area->inflated(margin);
+    }
+  }
+  if (work) {
+    if (work->geographic() || std::abs(work->metres_per_unit() - 1.0) > 1e-12)
+      throw UsageError("--work-crs", "the work CRS must be a projected CRS in metres, not " + work->name());
+    p.in_ = std::make_shared<CrsTransform>(source, *work);
+    p.out_ = std::make_shared<CrsTransform>(*work, output);
+    p.work_ = std::make_shared<CrsTransform>(*work, Crs::wgs84_lonlat());
+    p.zone_ = 0;
+    return p;
+  }
+  if (!source.is_wgs84_lonlat()) p.in_ = std::make_shared<CrsTransform>(source, Crs::wgs84_lonlat());
+  if (!output.is_wgs84_lonlat()) p.out_ = std::make_shared<CrsTransform>(Crs::wgs84_lonlat(), output);
+  return p;
 }
 
-Vec2 Projection::reverse(Vec2 p) const {
-  if (units_ == Units::metres) return p;
+Projection Projection::planar(const Crs& crs) {
+  Projection p;
+  p.output_crs_ = crs;
+  p.source_name_ = crs.identifier().value_or(crs.name());
+  return p;
+}
+
+Vec2 Projection::forward(double x, double y) const {
+  if (units_ == Units::metres) return {x, y};
+  if (work_) return in_->forward({x, y});
+  const Vec2 ll = in_ ? in_->forward({x, y}) : Vec2{x, y};
+  if (area_ && !area_->contains(ll)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "point (%.10g, %.10g) lies at lon/lat (%.5f, %.5f), outside the area of use of ", x,
+                  y, ll.x, ll.y);
+    throw InputError("projection", buf + source_name_ + ": the coordinates are not in that CRS");
+  }
+  // One northing convention for the whole data set even if it crosses the equator.
+  return utm_forward(ll.x, ll.y, zone_, north_);
+}
+
+namespace {
+
+Vec2 utm_reverse(Vec2 p, int zone, bool north) {
   double lat = 0, lon = 0;
   double y = p.y;
-  bool north = north_;
-  if (zone_ != 0 && y < 0 && north_) {
+  if (zone != 0 && y < 0 && north) {
     y += 10000000.0;
     north = false;
   }
   try {
-    GeographicLib::UTMUPS::Reverse(zone_, north, p.x, y, lat, lon);
+    GeographicLib::UTMUPS::Reverse(zone, north, p.x, y, lat, lon);
   } catch (const GeographicLib::GeographicErr& e) {
     throw InputError("projection", std::string("point cannot be converted back to lon/lat: ") + e.what());
   }
   return {lon, lat};
 }
 
+}  // namespace
+
+Vec2 Projection::reverse(Vec2 p) const {
+  if (units_ == Units::metres) return p;
+  if (work_) return out_->forward(p);
+  const Vec2 ll = utm_reverse(p, zone_, north_);
+  return out_ ? out_->forward(ll) : ll;
+}
+
+Vec2 Projection::lonlat(Vec2 p) const {
+  if (units_ == Units::metres) throw InputError("projection", "planar metres have no lon/lat");
+  if (work_) return work_->forward(p);
+  return utm_reverse(p, zone_, north_);
+}
+
+bool Projection::output_geographic() const {
+  if (units_ == Units::metres) return false;
+  return !output_crs_ || output_crs_->geographic();
+}
+
 std::string Projection::describe() const {
-  if (units_ == Units::metres) return "local metres";
-  if (zone_ == 0) return std::string("UPS ") + (north_ ? "north" : "south") + " (WGS84)";
-  return "UTM zone " + std::to_string(zone_) + (north_ ? "N" : "S") + " (WGS84)";
+  if (units_ == Units::metres) return output_crs_ ? "planar " + source_name_ + " (no projection)" : "local metres";
+  if (work_) return source_name_ + " via " + in_->to().identifier().value_or(in_->to().name());
+  std::string frame = zone_ == 0 ? std::string("UPS ") + (north_ ? "north" : "south") + " (WGS84)"
+                                 : "UTM zone " + std::to_string(zone_) + (north_ ? "N" : "S") + " (WGS84)";
+  if (in_ || out_) frame = source_name_ + " via " + frame;
+  return frame;
 }
 
 std::optional<int> epsg_code(const std::string& crs) {

@@ -58,8 +58,9 @@ Json scene_frame(const geo::Projection& projection, geo::Vec2 origin, std::uint6
                 {"origin_northing", origin.y},
                 {"seed", seed}};
   if (projection.units() == geo::Units::lonlat) {
-    const geo::Vec2 ll = projection.reverse(origin);
-    frame["utm_zone"] = std::to_string(projection.zone()) + (projection.north() ? "N" : "S");
+    const geo::Vec2 ll = projection.lonlat(origin);
+    if (projection.zone() != 0)
+      frame["utm_zone"] = std::to_string(projection.zone()) + (projection.north() ? "N" : "S");
     frame["origin_lon"] = io::round_to(ll.x, 9);
     frame["origin_lat"] = io::round_to(ll.y, 9);
   }

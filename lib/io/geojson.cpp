@@ -1,9 +1,11 @@
 #include "io/geojson.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/error.h"
 #include "core/output.h"
@@ -73,6 +75,15 @@ GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) 
   }
   if (!doc.root.contains("features") || !doc.root["features"].is_array())
     throw InputError(path, "FeatureCollection without a \"features\" array");
+  if (doc.root.contains("crs") && !doc.root["crs"].is_null()) {
+    // The 2008 GeoJSON "crs" member, which GDAL still writes for data not in
+    // WGS 84: {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::2249"}}.
+    const Json& c = doc.root["crs"];
+    if (!c.is_object() || c.value("type", "") != "name" || !c.contains("properties") || !c["properties"].is_object() ||
+        !c["properties"].contains("name") || !c["properties"]["name"].is_string())
+      throw InputError(path, "the \"crs\" member must be {\"type\": \"name\", \"properties\": {\"name\": CRS}}");
+    doc.crs = c["properties"]["name"].get<std::string>();
+  }
   std::size_t i = 0;
   for (const Json& f : doc.root["features"]) {
     if (!f.is_object() || f.value("type", "") != "Feature")
@@ -147,7 +158,11 @@ struct Converter {
       throw InputError(where, "a position must be an array of at least two numbers");
     const double x = p[0].get<double>(), y = p[1].get<double>();
     if (!std::isfinite(x) || !std::isfinite(y)) throw InputError(where, "non-finite coordinate");
-    return projection.forward(x, y);
+    try {
+      return projection.forward(x, y);
+    } catch (const InputError& e) {
+      throw InputError(where, e.what());
+    }
   }
 
   std::vector<geo::Vec2> positions(const Json& a) const {
@@ -230,14 +245,83 @@ std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projec
   return out;
 }
 
-geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units) {
-  if (units == geo::Units::metres) return geo::Projection();
+namespace {
+
+// The CRS the documents state, all the same, or --crs; nullopt when none does.
+std::optional<geo::Crs> stated_crs(const std::vector<const GeoJsonDocument*>& docs, const CrsOptions& options) {
+  std::optional<geo::Crs> flag;
+  if (!options.crs.empty()) flag = geo::Crs::parse(options.crs, "--crs");
+  std::optional<geo::Crs> found;
+  const GeoJsonDocument* found_in = nullptr;
+  for (const GeoJsonDocument* d : docs) {
+    if (d->crs.empty()) continue;
+    const geo::Crs c = geo::Crs::parse(d->crs, d->path);
+    if (flag && !c.equivalent(*flag) && !(c.is_wgs84_lonlat() && flag->is_wgs84_lonlat()))
+      throw InputError(d->path, "the file's CRS (" + c.name() + ") disagrees with --crs (" + flag->name() + ")");
+    if (found && !c.equivalent(*found) && !(c.is_wgs84_lonlat() && found->is_wgs84_lonlat()))
+      throw InputError(d->path, "the file's CRS (" + c.name() + ") differs from that of " + found_in->path + " (" +
+                                    found->name() + "); give all inputs in one CRS");
+    if (!found) found = c, found_in = d;
+  }
+  return flag ? flag : found;
+}
+
+}  // namespace
+
+geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
+                                  const CrsOptions& options) {
+  const std::optional<geo::Crs> source = stated_crs(docs, options);
+  if (units == geo::Units::metres) {
+    if (!options.work_crs.empty() || !options.output_crs.empty())
+      throw UsageError("--units", "planar metres are not projected: --work-crs and --output-crs need a CRS");
+    return source ? geo::Projection::planar(*source) : geo::Projection();
+  }
   geo::Box box;
   for (const GeoJsonDocument* d : docs) box.extend(coordinate_bounds(*d));
-  if (box.empty()) return geo::Projection::for_lonlat(0.0, 0.0);
-  if (box.min.x < -180.0 || box.max.x > 180.0 || box.min.y < -90.0 || box.max.y > 90.0)
-    throw InputError(docs.front()->path, "coordinates are outside lon/lat range; for data in metres use --units metres");
-  return geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y));
+  const bool plain = (!source || source->is_wgs84_lonlat()) && options.work_crs.empty() && options.output_crs.empty();
+  if (plain) {
+    if (box.empty()) return geo::Projection::for_lonlat(0.0, 0.0);
+    if (box.min.x < -180.0 || box.max.x > 180.0 || box.min.y < -90.0 || box.max.y > 90.0)
+      throw InputError(docs.front()->path,
+                       "coordinates are outside lon/lat range; for data in another CRS name it with --crs, for data "
+                       "in metres use --units metres");
+    return geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y));
+  }
+  const geo::Crs in = source ? *source : geo::Crs::wgs84_lonlat();
+  const geo::Crs out = options.output_crs.empty() ? in : geo::Crs::parse(options.output_crs, "--output-crs");
+  std::optional<geo::Crs> work;
+  if (!options.work_crs.empty()) work = geo::Crs::parse(options.work_crs, "--work-crs");
+  geo::Vec2 centre{0.0, 0.0};
+  if (!box.empty()) {
+    const geo::Vec2 c{0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)};
+    try {
+      centre = in.is_wgs84_lonlat() ? c : geo::CrsTransform(in, geo::Crs::wgs84_lonlat()).forward(c);
+    } catch (const InputError& e) {
+      throw InputError(docs.front()->path, std::string("the data's centre is not in ") + in.name() + ": " + e.what());
+    }
+  }
+  if (!(centre.y >= -90.0 && centre.y <= 90.0 && centre.x >= -180.0 && centre.x <= 180.0))
+    throw InputError(docs.front()->path,
+                     "the data's centre is outside lon/lat range: the coordinates are not in " + in.name());
+  return geo::Projection::for_crs(in, out, work, centre.x, centre.y);
+}
+
+int output_decimals(const GeoJsonDocument& first, const geo::Projection& projection) {
+  const bool degrees = projection.units() == geo::Units::lonlat && projection.output_geographic();
+  const int floor = degrees ? 7 : 3;
+  if (!projection.output_as_input()) return floor + 1;
+  return std::clamp(coordinate_decimals(first), floor, 12);
+}
+
+Json crs_member(const geo::Projection& projection) {
+  const std::optional<geo::Crs>& crs = projection.output_crs();
+  if (!crs || crs->is_wgs84_lonlat()) return nullptr;
+  std::string name = crs->wkt();
+  if (const std::optional<std::string> id = crs->identifier()) {
+    const auto colon = id->find(':');
+    name = "urn:ogc:def:crs:" + id->substr(0, colon) + "::" + id->substr(colon + 1);
+  }
+  return {{"type", "name"}, {"properties", {{"name", name}}}};
 }
 
 double round_to(double v, int decimals) {
@@ -274,8 +358,10 @@ Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& 
   return {{"type", "MultiPolygon"}, {"coordinates", all}};
 }
 
-std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator) {
-  std::string out = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n\"features\":[\n";
+std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator, const Json& crs) {
+  std::string out = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n";
+  if (!crs.is_null()) out += "\"crs\":" + crs.dump() + ",\n";
+  out += "\"features\":[\n";
   for (std::size_t i = 0; i < features.size(); ++i) {
     out += features[i].dump();
     out += i + 1 < features.size() ? ",\n" : "\n";

@@ -27,6 +27,10 @@ using Json = nlohmann::json;
 struct GeoJsonDocument {
   std::string path;
   Json root;
+  // The CRS the file states (a PROJ definition: the legacy "crs" member's
+  // name, or what GDAL read for other formats); empty when it states none,
+  // which RFC 7946 reads as WGS 84 lon/lat.
+  std::string crs;
 };
 
 // Any JSON file (a configuration, a camera); InputError naming the path for
@@ -61,10 +65,29 @@ struct Feature {
 // (GeometryCollection) and malformed coordinates throw InputError.
 std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projection& projection);
 
-// Projection for a set of documents: UTM of their common bounds' centre,
-// or identity when `units` is metres. Throws InputError when lon/lat data
-// is out of range.
-geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units);
+// The CRS flags of the forestry tools (PROJ definitions; empty: not given).
+struct CrsOptions {
+  std::string crs;         // --crs: the inputs' CRS; a file stating another is an error
+  std::string work_crs;    // --work-crs: the work frame instead of the UTM zone of the centre
+  std::string output_crs;  // --output-crs: the outputs' CRS instead of the inputs'
+};
+
+// Projection for a set of documents: from their CRS (stated by the files or
+// --crs; WGS 84 lon/lat when neither states one) to the UTM zone of their
+// common bounds' centre, output in the input's CRS; identity when `units`
+// is metres. Throws InputError when lon/lat data is out of range, files
+// state different CRSs, or one disagrees with --crs.
+geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
+                                  const CrsOptions& crs = {});
+
+// Decimals for output coordinates: the input's precision (never coarser than
+// 1 cm in degrees or 1 mm in metres or feet) when output is in the input's
+// CRS, else 8 for degrees and 4 for projected units (1 mm and 0.1 mm).
+int output_decimals(const GeoJsonDocument& first, const geo::Projection& projection);
+
+// The legacy GeoJSON "crs" member naming the projection's output CRS, which
+// GDAL and QGIS read; null for WGS 84 lon/lat and unknown planar metres.
+Json crs_member(const geo::Projection& projection);
 
 // Rounds to `decimals` places (a value that prints short and exact).
 double round_to(double v, int decimals);
@@ -73,7 +96,9 @@ double round_to(double v, int decimals);
 Json point_geometry(geo::Vec2 p, const geo::Projection& projection, int decimals);
 Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& projection, int decimals);
 
-// Serialises a FeatureCollection: {"type", "features", "generator"}; one feature per line.
-std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator);
+// Serialises a FeatureCollection: {"type", "features", "generator"} and
+// "crs" when `crs` is not null; one feature per line.
+std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator,
+                                    const Json& crs = nullptr);
 
 }  // namespace gf::io

@@ -34,12 +34,12 @@ std::vector<geo::Vec2> parse_openings(const Json& v, const geo::Projection& proj
   return out;
 }
 
-// Positions in messages are given in the file's own coordinates.
+// Positions in messages are given in the output's coordinates (the file's own unless --output-crs).
 geo::PointFormat input_format(const geo::Projection& projection) {
   return [&projection](geo::Vec2 p) {
     const geo::Vec2 q = projection.reverse(p);
     char buf[96];
-    std::snprintf(buf, sizeof buf, projection.units() == geo::Units::lonlat ? "(%.7f, %.7f)" : "(%.3f, %.3f)", q.x, q.y);
+    std::snprintf(buf, sizeof buf, projection.output_geographic() ? "(%.7f, %.7f)" : "(%.3f, %.3f)", q.x, q.y);
     return std::string(buf);
   };
 }

@@ -66,13 +66,15 @@ RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scr
   return run_tool("ppm-place", args, scratch);
 }
 
-RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch) {
+namespace {
+
+// Runs `cmd` followed by the quoted `args`.
+RunResult run_command(std::string cmd, const std::vector<std::string>& args, const TempDir& scratch) {
   // stdout/stderr captures live next to (not inside) the scratch folder so
   // that "nothing was written to the output folder" can be checked.
   static int counter = 0;
   const std::string base = scratch.path().string() + ".run" + std::to_string(++counter);
   const std::string out = base + ".out", err = base + ".err";
-  std::string cmd = "GF_CONFIG_DIR=" + shell_quote(config_dir()) + " " + shell_quote(std::string(GF_BIN_DIR) + "/" + tool);
   for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
   RunResult r;
   r.command = cmd;
@@ -84,6 +86,18 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
   std::remove(out.c_str());
   std::remove(err.c_str());
   return r;
+}
+
+}  // namespace
+
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch) {
+  return run_command(
+      "GF_CONFIG_DIR=" + shell_quote(config_dir()) + " " + shell_quote(std::string(GF_BIN_DIR) + "/" + tool), args,
+      scratch);
+}
+
+RunResult run_program(const std::string& program, const std::vector<std::string>& args, const TempDir& scratch) {
+  return run_command(shell_quote(program), args, scratch);
 }
 
 void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,

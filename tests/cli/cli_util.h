@@ -53,6 +53,8 @@ class TempDir {
 RunResult run_ppm_place(const std::vector<std::string>& args, const TempDir& scratch);
 // The same for any tool of the project (GF_BIN_DIR/TOOL).
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const TempDir& scratch);
+// The same for a program found on PATH (ogr2ogr, ogrinfo).
+RunResult run_program(const std::string& program, const std::vector<std::string>& args, const TempDir& scratch);
 
 // OBJ text of a box [x, x+sx] x [y, y+sy] x [z, z+sz] as group `name`, six
 // outward quads; `base` is the next 1-based vertex index (advanced by 8).

@@ -1,6 +1,7 @@
 // ppm-place: fills city lots with plants by procedural placement models
-// (thesis 5.3-5.4). Reads lots and buildings (GeoJSON) or OpenStreetMap
-// layers, writes one GeoJSON point per plant and optionally a preview PNG.
+// (thesis 5.3-5.4). Reads lots and buildings (GeoJSON, GeoPackage, Shapefile,
+// FlatGeobuf, in any CRS) or OpenStreetMap layers, writes one point per plant
+// in the inputs' CRS and optionally a preview PNG.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include "core/paths.h"
 #include "core/tool.h"
 #include "io/geojson.h"
+#include "io/gis_flags.h"
+#include "io/vector.h"
 #include "ppm/osm.h"
 #include "ppm/place.h"
 #include "ppm/preview.h"
@@ -23,6 +26,7 @@ struct Flags {
   std::string input, buildings, output, preview, lots_output;
   std::string osm_buildings, osm_areas, osm_highways;
   std::string units = "lonlat";
+  gf::io::GisFlags gis;
   std::string default_zone;
   std::string species;
   std::string id_property;
@@ -120,10 +124,11 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Lots GeoJSON (may also hold the buildings)")
+        app.add_option("-i,--input", f.input,
+                       "Lots: GeoJSON, GeoPackage, Shapefile, FlatGeobuf (may also hold the buildings)")
             ->check(gf::InputPath)
             ->group(io);
-        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (polygons; height, doors, windows)")
+        app.add_option("--buildings", f.buildings, "Buildings (polygons; height, doors, windows), any vector format")
             ->check(gf::InputPath)
             ->group(io);
         app.add_option("--osm-highways", f.osm_highways, "OSM highways GeoJSON: street blocks become lots")
@@ -136,7 +141,8 @@ int main(int argc, char** argv) {
         app.add_option("--road-clearance", f.road_clearance,
                        "With --osm-highways: metres kept free on each side of a road centre line")
             ->check(CLI::Range(0.0, 50.0))->group(io);
-        app.add_option("-o,--output", f.output, "Plants GeoJSON to write ('-' = standard output)")
+        app.add_option("-o,--output", f.output,
+                       "Plants to write, format by extension or --format ('-' = GeoJSON on standard output)")
             ->check(gf::OutputPath)
             ->required()
             ->group(io);
@@ -150,8 +156,14 @@ int main(int argc, char** argv) {
                        "Also write the lots as placed (zone, layers, smoothed ppm), the buildings and roads")
             ->check(gf::OutputPath)
             ->group(io);
-        app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
-            ->check(CLI::IsMember({"lonlat", "metres"}))->group(io);
+        app.add_option("--units", f.units,
+                       "Coordinates of the inputs: lonlat (in their CRS, WGS 84 lon/lat by default) or metres "
+                       "(planar, taken as they are)")
+            ->check(CLI::IsMember({"lonlat", "metres"}))
+            ->group(io);
+        gf::io::add_gis_flags(app, f.gis, io,
+                              "Layer of the lots in a file with several (default: the only one, or 'lots'); other "
+                              "inputs use the layer named buildings, highways or areas");
         const std::string pl = "Placement";
         app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")
             ->check(gf::InputPath)
@@ -184,6 +196,9 @@ int main(int argc, char** argv) {
         if (!osm && (!f.osm_areas.empty() || !f.osm_buildings.empty()))
           throw gf::UsageError("", "--osm-areas and --osm-buildings need --osm-highways");
         if (f.output == "-") common.quiet = true;
+        const gf::io::VectorFormat output_format = gf::io::output_vector_format(f.output, f.gis.format);
+        const gf::io::VectorFormat lots_format =
+            f.lots_output.empty() ? output_format : gf::io::output_vector_format(f.lots_output, f.gis.format);
         auto warn = [&](const std::string& where, const std::string& what) { common.warn(where, what); };
         std::unique_ptr<tbb::global_control> threads;
         if (f.threads > 0)
@@ -200,15 +215,19 @@ int main(int argc, char** argv) {
 
         // Inputs, all in one frame.
         std::vector<gf::io::GeoJsonDocument> docs;
-        for (const std::string* path : {&f.input, &f.buildings, &f.osm_highways, &f.osm_areas, &f.osm_buildings})
-          if (!path->empty()) docs.push_back(gf::io::load_geojson(*path));
+        const std::pair<const std::string*, const char*> inputs[] = {{&f.input, "lots"},
+                                                                     {&f.buildings, "buildings"},
+                                                                     {&f.osm_highways, "highways"},
+                                                                     {&f.osm_areas, "areas"},
+                                                                     {&f.osm_buildings, "buildings"}};
+        for (const auto& [path, role] : inputs)
+          if (!path->empty())
+            docs.push_back(gf::io::load_vector(*path, {"", path == &f.input ? f.gis.layer : "", role}));
         std::vector<const gf::io::GeoJsonDocument*> doc_ptrs;
         for (const auto& d : docs) doc_ptrs.push_back(&d);
         const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
-        const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units);
-        // The input's precision, but never coarser than 1 cm (lon/lat) or 1 mm (metres).
-        const int decimals = std::clamp(gf::io::coordinate_decimals(docs.front()),
-                                        units == gf::geo::Units::lonlat ? 7 : 3, 12);
+        const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units, f.gis.crs);
+        const int decimals = gf::io::output_decimals(docs.front(), projection);
         common.info("frame: " + projection.describe() + ", output with " + std::to_string(decimals) + " decimals");
 
         gf::ppm::Site site;
@@ -246,14 +265,17 @@ int main(int argc, char** argv) {
                                 {"args", common.command_line}, {"seed", common.seed},
                                 {"frame", projection.describe()}};
         gf::OutputSet outputs;
-        outputs.add(f.output, gf::io::dump_feature_collection(features, generator));
+        const Json crs = gf::io::crs_member(projection);
+        gf::io::add_vector_output(outputs, f.output, gf::io::dump_feature_collection(features, generator, crs),
+                                  output_format, warn);
         if (!f.lots_output.empty()) {
           std::vector<Json> lots;
           for (std::size_t l = 0; l < site.lots.size(); ++l)
             lots.push_back(lot_feature(site.lots[l], plans[l], projection, decimals));
           for (const auto& b : site.buildings) lots.push_back(building_feature(b, projection, decimals));
           for (const auto& r : site.roads) lots.push_back(road_feature(r, projection, decimals));
-          outputs.add(f.lots_output, gf::io::dump_feature_collection(lots, generator));
+          gf::io::add_vector_output(outputs, f.lots_output, gf::io::dump_feature_collection(lots, generator, crs),
+                                    lots_format, warn);
         }
         if (!f.preview.empty()) {
           gf::ppm::PreviewOptions po;

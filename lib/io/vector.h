@@ -1,0 +1,64 @@
+// Vector files in the formats GIS users hold: GeoJSON (read and written
+// here, io/geojson.h), and through GDAL (adapters/gdal_vector.cpp) GeoJSON
+// Text Sequences, GeoPackage, Shapefile and FlatGeobuf.
+//
+// Every format is read into the GeoJSON document the tools already work
+// from, in the file's own coordinates and with the file's CRS recorded, and
+// written from the tools' GeoJSON features, so that formats differ only
+// here. GDAL sees only bytes we read ourselves (the same checks as any input:
+// regular files, size cap) and writes into memory; the files then go out
+// through OutputSet like every other output, all or nothing.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/output.h"
+#include "io/geojson.h"
+
+namespace gf::io {
+
+enum class VectorFormat { geojson, geojsonseq, gpkg, shapefile, flatgeobuf };
+
+// The names --format takes, for --help: "geojson, geojsonseq, gpkg, shapefile, flatgeobuf".
+std::string vector_format_names();
+// `name` (a --format value, any case; empty: by the extension of `path`:
+// .gpkg, .shp, .fgb, .geojsons/.geojsonl/.geojsonseq; anything else is
+// GeoJSON). UsageError for an unknown name.
+VectorFormat vector_format(const std::string& path, const std::string& name);
+// The same for an output, checked before any work: UsageError when
+// standard output ("-") is asked for in a format other than GeoJSON.
+VectorFormat output_vector_format(const std::string& path, const std::string& name);
+
+struct VectorReadOptions {
+  std::string format;  // as vector_format's `name`
+  // The layer of a file with several (GeoPackage); empty: the only layer, or
+  // the one named `role` when there are several.
+  std::string layer;
+  std::string role;  // "lots", "buildings", ... (see `layer`)
+};
+
+// Reads one layer of a vector file. InputError naming the file for a file
+// that is not of its format, a missing layer, a Shapefile without its .shx
+// or .dbf, an unreadable CRS.
+GeoJsonDocument load_vector(const std::string& path, const VectorReadOptions& options = {});
+
+using WarnFn = std::function<void(const std::string& where, const std::string& what)>;
+
+// Queues the file(s) of a FeatureCollection (`text` as dump_feature_collection
+// makes it, with its "crs" member when not WGS 84) for `path` in `format`: one
+// file, or for a Shapefile the .shp with its .shx, .dbf, .prj and .cpg.
+// GDAL's warnings (e.g. Shapefile field names cut to 10 characters) go to
+// `warn`. Byte-identical for the same features.
+void add_vector_output(OutputSet& outputs, const std::string& path, const std::string& text, VectorFormat format,
+                       const WarnFn& warn);
+
+namespace detail {
+// The GDAL side, for formats other than GeoJSON.
+GeoJsonDocument gdal_read(const std::string& path, VectorFormat format, const VectorReadOptions& options);
+std::vector<std::pair<std::string, std::string>> gdal_write(const std::string& path, const std::string& geojson,
+                                                            VectorFormat format, const WarnFn& warn);
+}  // namespace detail
+
+}  // namespace gf::io
