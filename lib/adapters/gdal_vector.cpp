@@ -10,7 +10,9 @@
 #include <ogr_api.h>
 #include <ogr_srs_api.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <filesystem>
 #include <mutex>
 
@@ -85,7 +87,7 @@ class MemDir {
   // Puts `bytes` in the folder as `name`; returns its path.
   std::string put(const std::string& name, std::string bytes) {
     const std::string p = path_ + "/" + name;
-    // GDAL takes its own copy: the buffer must outlive the file.
+    // GDAL takes the buffer (TRUE) and frees it with VSIFree with the file.
     auto* data = static_cast<GByte*>(VSIMalloc(bytes.size() ? bytes.size() : 1));
     if (!data) throw InputError(name, "out of memory");
     std::copy(bytes.begin(), bytes.end(), data);
@@ -216,18 +218,34 @@ Json geometry_json(OGRGeometryH g, const std::string& where) {
   return j;
 }
 
-std::string layer_crs(OGRLayerH layer) {
+// The layer's CRS as a PROJ definition; "" for none or a local (engineering)
+// CRS, which is what planar data of no known CRS is written with.
+std::string layer_crs(OGRLayerH layer, const std::string& path) {
   OGRSpatialReferenceH srs = OGR_L_GetSpatialRef(layer);
-  if (!srs) return "";
-  char* wkt = nullptr;
+  if (!srs || OSRIsLocal(srs)) return "";
+  char* text = nullptr;
   const char* options[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
-  if (OSRExportToWktEx(srs, &wkt, options) != OGRERR_NONE || !wkt) {
-    CPLFree(wkt);
-    return "";
+  if (OSRExportToWktEx(srs, &text, options) != OGRERR_NONE || !text) {
+    CPLFree(text);
+    text = nullptr;
+    if (OSRExportToPROJJSON(srs, &text, nullptr) != OGRERR_NONE || !text) {
+      CPLFree(text);
+      throw InputError(path, "the layer's CRS cannot be read");
+    }
   }
-  std::string s = wkt;
-  CPLFree(wkt);
+  std::string s = text;
+  CPLFree(text);
   return s;
+}
+
+// The name of a planar CRS of unknown kind: metres east and north.
+constexpr const char* kLocalMetres =
+    "LOCAL_CS[\"unknown planar metres\",UNIT[\"metre\",1],AXIS[\"Easting\",EAST],AXIS[\"Northing\",NORTH]]";
+
+bool same_name_ignoring_case(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
 }
 
 }  // namespace
@@ -302,7 +320,8 @@ GeoJsonDocument gdal_read(const std::string& path, VectorFormat format, const Ve
 
   GeoJsonDocument doc;
   doc.path = path;
-  doc.crs = layer_crs(layer);
+  doc.crs = layer_crs(layer, path);
+  doc.unstated_is_wgs84 = false;
   doc.root = {{"type", "FeatureCollection"}, {"features", Json::array()}};
   OGRFeatureDefnH defn = OGR_L_GetLayerDefn(layer);
   bool has_id_field = false;
@@ -332,7 +351,7 @@ GeoJsonDocument gdal_read(const std::string& path, VectorFormat format, const Ve
 }
 
 std::vector<std::pair<std::string, std::string>> gdal_write(const std::string& path, const std::string& geojson,
-                                                            VectorFormat format, const WarnFn& warn) {
+                                                            bool crs, VectorFormat format, const WarnFn& warn) {
   const fs::path target(path);
   const std::string name = target.filename().string();
   const std::string stem = target.stem().string();
@@ -359,6 +378,10 @@ std::vector<std::pair<std::string, std::string>> gdal_write(const std::string& p
   args.AddString(driver_name(format));
   args.AddString("-nln");
   args.AddString(stem.c_str());
+  if (!crs) {  // else GDAL would take the GeoJSON for WGS 84
+    args.AddString("-a_srs");
+    args.AddString(kLocalMetres);
+  }
   if (format == VectorFormat::shapefile) {
     args.AddString("-lco");
     args.AddString("ENCODING=UTF-8");

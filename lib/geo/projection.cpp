@@ -79,16 +79,24 @@ Projection Projection::planar(const Crs& crs) {
 
 Vec2 Projection::forward(double x, double y) const {
   if (units_ == Units::metres) return {x, y};
-  if (work_) return in_->forward({x, y});
+  if (work_) {
+    const Vec2 w = in_->forward({x, y});
+    if (area_) check_area(x, y, work_->forward(w));
+    return w;
+  }
   const Vec2 ll = in_ ? in_->forward({x, y}) : Vec2{x, y};
-  if (area_ && !area_->contains(ll)) {
+  if (area_) check_area(x, y, ll);
+  // One northing convention for the whole data set even if it crosses the equator.
+  return utm_forward(ll.x, ll.y, zone_, north_);
+}
+
+void Projection::check_area(double x, double y, Vec2 ll) const {
+  if (!area_->contains(ll)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "point (%.10g, %.10g) lies at lon/lat (%.5f, %.5f), outside the area of use of ", x,
                   y, ll.x, ll.y);
     throw InputError("projection", buf + source_name_ + ": the coordinates are not in that CRS");
   }
-  // One northing convention for the whole data set even if it crosses the equator.
-  return utm_forward(ll.x, ll.y, zone_, north_);
 }
 
 namespace {
@@ -121,6 +129,11 @@ Vec2 Projection::lonlat(Vec2 p) const {
   if (units_ == Units::metres) throw InputError("projection", "planar metres have no lon/lat");
   if (work_) return work_->forward(p);
   return utm_reverse(p, zone_, north_);
+}
+
+int Projection::utm_epsg() const {
+  if (units_ == Units::metres || work_ || zone_ == 0) return 0;
+  return (north_ ? 32600 : 32700) + zone_;
 }
 
 bool Projection::output_geographic() const {

@@ -54,6 +54,11 @@ class Projection {
   std::string describe() const;
   int zone() const { return zone_; }
   bool north() const { return north_; }
+  // Whether the work frame is a --work-crs rather than a UTM/UPS zone.
+  bool custom_work_crs() const { return work_ != nullptr; }
+  // The EPSG code of the work frame when it is a WGS 84 UTM zone (326zz,
+  // 327zz), else 0 (UPS, a --work-crs, planar metres).
+  int utm_epsg() const;
   // The CRS of the output coordinates when it is not plain WGS 84 lon/lat
   // (nor unknown planar metres); writers name it in their files.
   const std::optional<Crs>& output_crs() const { return output_crs_; }
@@ -63,6 +68,9 @@ class Projection {
   bool output_as_input() const { return output_as_input_; }
 
  private:
+  // InputError unless (lon, lat) `ll` of input point (x, y) is in area_.
+  void check_area(double x, double y, Vec2 ll) const;
+
   Units units_ = Units::metres;
   int zone_ = 0;
   bool north_ = true;

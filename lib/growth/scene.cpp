@@ -59,7 +59,7 @@ Json scene_frame(const geo::Projection& projection, geo::Vec2 origin, std::uint6
                 {"seed", seed}};
   if (projection.units() == geo::Units::lonlat) {
     const geo::Vec2 ll = projection.lonlat(origin);
-    if (projection.zone() != 0)
+    if (!projection.custom_work_crs())
       frame["utm_zone"] = std::to_string(projection.zone()) + (projection.north() ? "N" : "S");
     frame["origin_lon"] = io::round_to(ll.x, 9);
     frame["origin_lat"] = io::round_to(ll.y, 9);

@@ -77,18 +77,23 @@ GeoJsonDocument parse_geojson(const std::string& text, const std::string& path) 
     throw InputError(path, "FeatureCollection without a \"features\" array");
   if (doc.root.contains("crs") && !doc.root["crs"].is_null()) {
     // The 2008 GeoJSON "crs" member, which GDAL still writes for data not in
-    // WGS 84: {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::2249"}}.
+    // WGS 84: {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::2249"}},
+    // or the older {"type": "EPSG", "properties": {"code": 2249}}.
     const Json& c = doc.root["crs"];
-    if (!c.is_object() || c.value("type", "") != "name" || !c.contains("properties") || !c["properties"].is_object() ||
-        !c["properties"].contains("name") || !c["properties"]["name"].is_string())
+    const Json none;
+    const Json& props =
+        c.is_object() && c.contains("properties") && c["properties"].is_object() ? c["properties"] : none;
+    const std::string type = c.is_object() ? c.value("type", "") : "";
+    if (type == "name" && props.contains("name") && props["name"].is_string())
+      doc.crs = props["name"].get<std::string>();
+    else if (type == "EPSG" && props.contains("code") && props["code"].is_number_integer())
+      doc.crs = "EPSG:" + std::to_string(props["code"].get<long long>());
+    else if (type == "link")
+      throw InputError(path,
+                       "the \"crs\" member links to a file, which is not read: name the CRS with --crs and drop "
+                       "the member");
+    else
       throw InputError(path, "the \"crs\" member must be {\"type\": \"name\", \"properties\": {\"name\": CRS}}");
-    doc.crs = c["properties"]["name"].get<std::string>();
-  }
-  std::size_t i = 0;
-  for (const Json& f : doc.root["features"]) {
-    if (!f.is_object() || f.value("type", "") != "Feature")
-      throw InputError(path + ": feature " + std::to_string(i), "not a GeoJSON Feature object");
-    ++i;
   }
   return doc;
 }
@@ -247,63 +252,93 @@ std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projec
 
 namespace {
 
-// The CRS the documents state, all the same, or --crs; nullopt when none does.
-std::optional<geo::Crs> stated_crs(const std::vector<const GeoJsonDocument*>& docs, const CrsOptions& options) {
+// Each document's CRS, as choose_projections says.
+std::vector<geo::Crs> source_crss(const std::vector<const GeoJsonDocument*>& docs, const CrsOptions& options) {
   std::optional<geo::Crs> flag;
   if (!options.crs.empty()) flag = geo::Crs::parse(options.crs, "--crs");
-  std::optional<geo::Crs> found;
-  const GeoJsonDocument* found_in = nullptr;
+  std::vector<std::optional<geo::Crs>> stated;
+  std::optional<geo::Crs> first_stated;
   for (const GeoJsonDocument* d : docs) {
-    if (d->crs.empty()) continue;
-    const geo::Crs c = geo::Crs::parse(d->crs, d->path);
-    if (flag && !c.equivalent(*flag) && !(c.is_wgs84_lonlat() && flag->is_wgs84_lonlat()))
-      throw InputError(d->path, "the file's CRS (" + c.name() + ") disagrees with --crs (" + flag->name() + ")");
-    if (found && !c.equivalent(*found) && !(c.is_wgs84_lonlat() && found->is_wgs84_lonlat()))
-      throw InputError(d->path, "the file's CRS (" + c.name() + ") differs from that of " + found_in->path + " (" +
-                                    found->name() + "); give all inputs in one CRS");
-    if (!found) found = c, found_in = d;
+    std::optional<geo::Crs> c;
+    if (!d->crs.empty())
+      c = geo::Crs::parse(d->crs, d->path);
+    else if (d->unstated_is_wgs84 && !flag)
+      c = geo::Crs::wgs84_lonlat();
+    if (c && flag && !c->equivalent(*flag) && !(c->is_wgs84_lonlat() && flag->is_wgs84_lonlat()))
+      throw InputError(d->path, "the file's CRS (" + c->name() + ") disagrees with --crs (" + flag->name() + ")");
+    if (c && !first_stated && !d->crs.empty()) first_stated = c;
+    stated.push_back(c);
   }
-  return flag ? flag : found;
+  const geo::Crs fallback = flag ? *flag : first_stated ? *first_stated : geo::Crs::wgs84_lonlat();
+  std::vector<geo::Crs> out;
+  for (const auto& c : stated) out.push_back(c ? *c : fallback);
+  return out;
 }
 
 }  // namespace
 
-geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
-                                  const CrsOptions& options) {
-  const std::optional<geo::Crs> source = stated_crs(docs, options);
+std::vector<geo::Projection> choose_projections(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
+                                                const CrsOptions& options) {
   if (units == geo::Units::metres) {
     if (!options.work_crs.empty() || !options.output_crs.empty())
       throw UsageError("--units", "planar metres are not projected: --work-crs and --output-crs need a CRS");
-    return source ? geo::Projection::planar(*source) : geo::Projection();
+    // Taken as they are; a CRS the first file states labels the output.
+    const geo::Projection p = !docs.empty() && !docs.front()->crs.empty()
+                                  ? geo::Projection::planar(geo::Crs::parse(docs.front()->crs, docs.front()->path))
+                                  : geo::Projection();
+    return std::vector<geo::Projection>(docs.size(), p);
   }
-  geo::Box box;
-  for (const GeoJsonDocument* d : docs) box.extend(coordinate_bounds(*d));
-  const bool plain = (!source || source->is_wgs84_lonlat()) && options.work_crs.empty() && options.output_crs.empty();
+  const std::vector<geo::Crs> sources = source_crss(docs, options);
+  const bool plain =
+      std::all_of(sources.begin(), sources.end(), [](const geo::Crs& c) { return c.is_wgs84_lonlat(); }) &&
+      options.work_crs.empty() && options.output_crs.empty();
   if (plain) {
-    if (box.empty()) return geo::Projection::for_lonlat(0.0, 0.0);
+    geo::Box box;
+    for (const GeoJsonDocument* d : docs) box.extend(coordinate_bounds(*d));
+    if (box.empty()) return std::vector<geo::Projection>(docs.size(), geo::Projection::for_lonlat(0.0, 0.0));
     if (box.min.x < -180.0 || box.max.x > 180.0 || box.min.y < -90.0 || box.max.y > 90.0)
       throw InputError(docs.front()->path,
                        "coordinates are outside lon/lat range; for data in another CRS name it with --crs, for data "
                        "in metres use --units metres");
-    return geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y));
+    return std::vector<geo::Projection>(
+        docs.size(), geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)));
   }
-  const geo::Crs in = source ? *source : geo::Crs::wgs84_lonlat();
-  const geo::Crs out = options.output_crs.empty() ? in : geo::Crs::parse(options.output_crs, "--output-crs");
-  std::optional<geo::Crs> work;
-  if (!options.work_crs.empty()) work = geo::Crs::parse(options.work_crs, "--work-crs");
-  geo::Vec2 centre{0.0, 0.0};
-  if (!box.empty()) {
-    const geo::Vec2 c{0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)};
+  // The common centre in lon/lat: every document's bounds, corner by corner.
+  geo::Box lonlat;
+  for (std::size_t k = 0; k < docs.size(); ++k) {
+    const geo::Box b = coordinate_bounds(*docs[k]);
+    if (b.empty()) continue;
+    const geo::Vec2 corners[4] = {b.min, {b.max.x, b.min.y}, b.max, {b.min.x, b.max.y}};
     try {
-      centre = in.is_wgs84_lonlat() ? c : geo::CrsTransform(in, geo::Crs::wgs84_lonlat()).forward(c);
+      if (sources[k].is_wgs84_lonlat()) {
+        for (geo::Vec2 c : corners) lonlat.extend(c);
+      } else {
+        const geo::CrsTransform to_lonlat(sources[k], geo::Crs::wgs84_lonlat());
+        for (geo::Vec2 c : corners) lonlat.extend(to_lonlat.forward(c));
+      }
     } catch (const InputError& e) {
-      throw InputError(docs.front()->path, std::string("the data's centre is not in ") + in.name() + ": " + e.what());
+      throw InputError(docs[k]->path, std::string("the data are not in ") + sources[k].name() + ": " + e.what());
     }
   }
+  geo::Vec2 centre{0.0, 0.0};
+  if (!lonlat.empty()) centre = {0.5 * (lonlat.min.x + lonlat.max.x), 0.5 * (lonlat.min.y + lonlat.max.y)};
   if (!(centre.y >= -90.0 && centre.y <= 90.0 && centre.x >= -180.0 && centre.x <= 180.0))
-    throw InputError(docs.front()->path,
-                     "the data's centre is outside lon/lat range: the coordinates are not in " + in.name());
-  return geo::Projection::for_crs(in, out, work, centre.x, centre.y);
+    throw InputError(docs.front()->path, "the data's centre is outside lon/lat range: the coordinates are not in " +
+                                             sources.front().name());
+  const geo::Crs out =
+      options.output_crs.empty() ? sources.front() : geo::Crs::parse(options.output_crs, "--output-crs");
+  std::optional<geo::Crs> work;
+  if (!options.work_crs.empty()) work = geo::Crs::parse(options.work_crs, "--work-crs");
+  std::vector<geo::Projection> projections;
+  for (const geo::Crs& source : sources)
+    projections.push_back(geo::Projection::for_crs(source, out, work, centre.x, centre.y));
+  return projections;
+}
+
+geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
+                                  const CrsOptions& crs) {
+  if (docs.empty()) return units == geo::Units::metres ? geo::Projection() : geo::Projection::for_lonlat(0.0, 0.0);
+  return choose_projections(docs, units, crs).front();
 }
 
 int output_decimals(const GeoJsonDocument& first, const geo::Projection& projection) {
@@ -318,8 +353,11 @@ Json crs_member(const geo::Projection& projection) {
   if (!crs || crs->is_wgs84_lonlat()) return nullptr;
   std::string name = crs->wkt();
   if (const std::optional<std::string> id = crs->identifier()) {
+    // The short name only where it means the same (not for a CRS with its
+    // own datum shift attached, which the registry's entry lacks).
     const auto colon = id->find(':');
-    name = "urn:ogc:def:crs:" + id->substr(0, colon) + "::" + id->substr(colon + 1);
+    const std::string urn = "urn:ogc:def:crs:" + id->substr(0, colon) + "::" + id->substr(colon + 1);
+    if (geo::Crs::parse(urn, "crs").wkt() == geo::Crs::parse(crs->wkt(), "crs").wkt()) name = urn;
   }
   return {{"type", "name"}, {"properties", {{"name", name}}}};
 }

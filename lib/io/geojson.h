@@ -31,6 +31,9 @@ struct GeoJsonDocument {
   // name, or what GDAL read for other formats); empty when it states none,
   // which RFC 7946 reads as WGS 84 lon/lat.
   std::string crs;
+  // Whether a missing CRS means WGS 84 lon/lat (GeoJSON), rather than one
+  // not known (a Shapefile without its .prj: taken as the other inputs').
+  bool unstated_is_wgs84 = true;
 };
 
 // Any JSON file (a configuration, a camera); InputError naming the path for
@@ -72,11 +75,16 @@ struct CrsOptions {
   std::string output_crs;  // --output-crs: the outputs' CRS instead of the inputs'
 };
 
-// Projection for a set of documents: from their CRS (stated by the files or
-// --crs; WGS 84 lon/lat when neither states one) to the UTM zone of their
-// common bounds' centre, output in the input's CRS; identity when `units`
-// is metres. Throws InputError when lon/lat data is out of range, files
-// state different CRSs, or one disagrees with --crs.
+// Projections for a set of documents, one each, into one work frame: the
+// UTM zone of their common bounds' centre (or --work-crs), from each
+// document's CRS (--crs, else the one it states, else WGS 84 lon/lat for
+// GeoJSON and the other inputs' for a file of unknown CRS), with output in
+// the first document's CRS (or --output-crs). Identity for every document
+// when `units` is metres. Throws InputError when lon/lat data is out of
+// range or a file states a CRS other than --crs.
+std::vector<geo::Projection> choose_projections(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
+                                                const CrsOptions& crs = {});
+// The first of choose_projections, for a single document.
 geo::Projection choose_projection(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
                                   const CrsOptions& crs = {});
 

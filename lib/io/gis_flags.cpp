@@ -23,7 +23,8 @@ CLI::Validator crs_validator(const std::string& flag) {
 
 }  // namespace
 
-void add_gis_flags(CLI::App& app, GisFlags& flags, const std::string& group, const std::string& layer_help) {
+void add_gis_flags(CLI::App& app, GisFlags& flags, const std::string& group, GisOutputs outputs,
+                   const std::string& layer_help) {
   app.add_option("--crs", flags.crs.crs,
                  "CRS of the inputs (EPSG:n, WKT, PROJJSON, PROJ string) where the files state none; a file stating "
                  "another is an error (default: the files' own, else WGS 84 lon/lat)")
@@ -33,21 +34,23 @@ void add_gis_flags(CLI::App& app, GisFlags& flags, const std::string& group, con
                  "Projected CRS in metres to work in (default: the UTM zone of the data's centre)")
       ->check(crs_validator("--work-crs"))
       ->group(group);
-  app.add_option("--output-crs", flags.crs.output_crs, "CRS of the outputs (default: the inputs')")
-      ->check(crs_validator("--output-crs"))
-      ->group(group);
-  app.add_option("--format", flags.format,
-                 "Format of the vector outputs: " + vector_format_names() +
-                     " (default: by extension: .gpkg, .shp, .fgb, .geojsons; else GeoJSON)")
-      ->check([](const std::string& v) -> std::string {
-        try {
-          (void)vector_format("", v);
-        } catch (const Error& e) {
-          return e.what();
-        }
-        return "";
-      })
-      ->group(group);
+  if (outputs.crs)
+    app.add_option("--output-crs", flags.crs.output_crs, "CRS of the outputs (default: the inputs')")
+        ->check(crs_validator("--output-crs"))
+        ->group(group);
+  if (outputs.format)
+    app.add_option("--format", flags.format,
+                   "Format of the vector outputs: " + vector_format_names() +
+                       " (default: by extension: .gpkg, .shp, .fgb, .geojsons; else GeoJSON)")
+        ->check([](const std::string& v) -> std::string {
+          try {
+            (void)vector_format("", v);
+          } catch (const Error& e) {
+            return e.what();
+          }
+          return "";
+        })
+        ->group(group);
   if (!layer_help.empty()) app.add_option("--layer", flags.layer, layer_help)->group(group);
 }
 

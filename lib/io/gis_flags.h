@@ -19,8 +19,15 @@ struct GisFlags {
   std::string layer;   // the main input's layer
 };
 
-// --crs, --work-crs, --output-crs, --format and (when `layer_help` is not
-// empty) --layer. CRS values are checked when parsed.
-void add_gis_flags(CLI::App& app, GisFlags& flags, const std::string& group, const std::string& layer_help);
+// Which of the output flags a tool takes.
+struct GisOutputs {
+  bool crs = false;     // --output-crs (the tool writes every coordinate it outputs)
+  bool format = false;  // --format (the tool writes vector files)
+};
+
+// --crs, --work-crs, the output flags asked for, and (when `layer_help` is
+// not empty) --layer. CRS values are checked when parsed.
+void add_gis_flags(CLI::App& app, GisFlags& flags, const std::string& group, GisOutputs outputs,
+                   const std::string& layer_help);
 
 }  // namespace gf::io

@@ -45,6 +45,8 @@ VectorFormat output_vector_format(const std::string& path, const std::string& na
   const VectorFormat format = vector_format(path, name);
   if (path == "-" && format != VectorFormat::geojson)
     throw UsageError(path, "standard output takes GeoJSON only; name a file for other formats");
+  if (format == VectorFormat::shapefile && !ends_with(lower(path), ".shp"))
+    throw UsageError(path, "a Shapefile's name ends in .shp");
   return format;
 }
 
@@ -58,14 +60,58 @@ GeoJsonDocument load_vector(const std::string& path, const VectorReadOptions& op
   return detail::gdal_read(path, format, options);
 }
 
-void add_vector_output(OutputSet& outputs, const std::string& path, const std::string& text, VectorFormat format,
+namespace {
+
+// The families a Shapefile keeps apart: 1 points, 2 lines, 3 polygons.
+int geometry_family(const Json& feature) {
+  if (!feature.contains("geometry") || !feature["geometry"].is_object()) return 0;
+  const std::string t = feature["geometry"].value("type", "");
+  if (t == "Point" || t == "MultiPoint") return 1;
+  if (t == "LineString" || t == "MultiLineString") return 2;
+  if (t == "Polygon" || t == "MultiPolygon") return 3;
+  return 0;
+}
+
+}  // namespace
+
+void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
+                       const Json& generator, const geo::Projection& projection, VectorFormat format,
                        const WarnFn& warn) {
-  if (format == VectorFormat::geojson) {
-    outputs.add(path, text);
-    return;
+  const Json crs = crs_member(projection);
+  switch (format) {
+    case VectorFormat::geojson:
+      outputs.add(path, dump_feature_collection(features, generator, crs));
+      return;
+    case VectorFormat::geojsonseq: {
+      if (!crs.is_null())
+        throw UsageError(path, "GeoJSON text sequences are WGS 84 lon/lat (RFC 8142): write " +
+                                   projection.output_crs()->name() +
+                                   " to another format, or add --output-crs EPSG:4326");
+      std::string text;
+      for (const Json& f : features) text += f.dump() + "\n";
+      outputs.add(path, std::move(text));
+      return;
+    }
+    default:
+      break;
   }
   if (path == "-") throw UsageError(path, "standard output takes GeoJSON only; name a file for other formats");
-  for (auto& [name, bytes] : detail::gdal_write(path, text, format, warn)) outputs.add(name, std::move(bytes));
+  if (format == VectorFormat::shapefile) {
+    if (!ends_with(lower(path), ".shp")) throw UsageError(path, "a Shapefile's name ends in .shp");
+    int family = 0;
+    for (const Json& f : features) {
+      const int k = geometry_family(f);
+      if (k && family && k != family)
+        throw UsageError(path,
+                         "a Shapefile holds one kind of geometry, and this output mixes points, lines or "
+                         "polygons (lots, buildings and roads): write it as a GeoPackage");
+      if (k) family = k;
+    }
+  }
+  const bool known_crs = projection.units() == geo::Units::lonlat || projection.output_crs().has_value();
+  for (auto& [name, bytes] :
+       detail::gdal_write(path, dump_feature_collection(features, generator, crs), known_crs, format, warn))
+    outputs.add(name, std::move(bytes));
 }
 
 }  // namespace gf::io

@@ -46,19 +46,25 @@ GeoJsonDocument load_vector(const std::string& path, const VectorReadOptions& op
 
 using WarnFn = std::function<void(const std::string& where, const std::string& what)>;
 
-// Queues the file(s) of a FeatureCollection (`text` as dump_feature_collection
-// makes it, with its "crs" member when not WGS 84) for `path` in `format`: one
+// Queues the file(s) of a FeatureCollection for `path` in `format`, its
+// coordinates in the projection's output CRS, which the file names: one
 // file, or for a Shapefile the .shp with its .shx, .dbf, .prj and .cpg.
-// GDAL's warnings (e.g. Shapefile field names cut to 10 characters) go to
-// `warn`. Byte-identical for the same features.
-void add_vector_output(OutputSet& outputs, const std::string& path, const std::string& text, VectorFormat format,
+// GeoJSON (with the "crs" member when not WGS 84) and GeoJSON text
+// sequences (one feature a line; WGS 84 or planar only, as RFC 8142 says)
+// are written here, the others by GDAL. GDAL's warnings (e.g. Shapefile
+// field names cut to 10 characters) go to `warn`. Byte-identical for the
+// same features. UsageError for a Shapefile whose features mix points,
+// lines and polygons, or whose name does not end in .shp.
+void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
+                       const Json& generator, const geo::Projection& projection, VectorFormat format,
                        const WarnFn& warn);
 
 namespace detail {
-// The GDAL side, for formats other than GeoJSON.
+// The GDAL side, for formats other than GeoJSON. `geojson` is the
+// FeatureCollection's text; `crs` is false for planar data of no known CRS.
 GeoJsonDocument gdal_read(const std::string& path, VectorFormat format, const VectorReadOptions& options);
 std::vector<std::pair<std::string, std::string>> gdal_write(const std::string& path, const std::string& geojson,
-                                                            VectorFormat format, const WarnFn& warn);
+                                                            bool crs, VectorFormat format, const WarnFn& warn);
 }  // namespace detail
 
 }  // namespace gf::io

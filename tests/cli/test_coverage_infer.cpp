@@ -348,18 +348,77 @@ TEST(CoverageInferReconstruct, MapsInWebMercatorAndLonLatMeetLonLatLots) {
       }
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k], veg[k], 0.00002) << c.crs << " side " << k;  // about 2 m
   }
-  // A CRS that lon/lat cannot be related to: a clear error, no file.
-  gf::coverage::GeoReference swiss;
-  swiss.valid = true;
-  swiss.crs = "EPSG:2056";
-  swiss.origin_x = 2600000, swiss.origin_y = 1200000;
-  swiss.pixel_x = 1, swiss.pixel_y = -1;
-  cli::write_text(t.file("swiss.tif"), gf::coverage::encode_coverage(std::vector<std::uint8_t>(16, 0), 4, 4, swiss, "x.tif"));
-  const auto bad = cli::run_tool("coverage-infer", {"reconstruct", "-i", t.file("swiss.tif"), "--lots", t.file("lots.geojson"),
-                                                    "-o", t.file("bad.geojson")}, t);
+  // A map whose CRS is not known: a clear error, no file.
+  gf::coverage::GeoReference unknown;
+  unknown.valid = true;
+  unknown.origin_x = 2600000, unknown.origin_y = 1200000;
+  unknown.pixel_x = 1, unknown.pixel_y = -1;
+  cli::write_text(t.file("unknown.tif"),
+                  gf::coverage::encode_coverage(std::vector<std::uint8_t>(16, 0), 4, 4, unknown, "x.tif"));
+  const auto bad = cli::run_tool(
+      "coverage-infer",
+      {"reconstruct", "-i", t.file("unknown.tif"), "--lots", t.file("lots.geojson"), "-o", t.file("bad.geojson")}, t);
   EXPECT_EQ(bad.code, 1) << bad.err;
-  EXPECT_NE(bad.err.find("EPSG:2056"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("CRS is unknown"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(t.file("bad.geojson")));
+}
+
+// swisstopo's approximate formulas between WGS 84 and LV95 (EPSG:2056),
+// about 1 m: an independent check of what PROJ does for the Zurich maps.
+gf::geo::Vec2 lv95_from_wgs84(double lon, double lat) {
+  const double p = (lat * 3600.0 - 169028.66) / 10000.0, l = (lon * 3600.0 - 26782.5) / 10000.0;
+  return {2600072.37 + 211455.93 * l - 10938.51 * l * p - 0.36 * l * p * p - 44.54 * l * l * l,
+          1200147.07 + 308807.95 * p + 3745.25 * l * l + 76.63 * p * p - 194.56 * l * l * p + 119.79 * p * p * p};
+}
+gf::geo::Vec2 wgs84_from_lv95(double e, double n) {
+  const double y = (e - 2600000.0) / 1e6, x = (n - 1200000.0) / 1e6;
+  const double l = 2.6779094 + 4.728982 * y + 0.791484 * y * x + 0.1306 * y * x * x - 0.0436 * y * y * y;
+  const double p =
+      16.9023892 + 3.238272 * x - 0.270978 * y * y - 0.002528 * x * x - 0.0447 * y * y * x - 0.0140 * x * x * x;
+  return {l * 100.0 / 36.0, p * 100.0 / 36.0};
+}
+
+// A coverage map in the Swiss LV95 grid, the CRS of the Zurich imagery,
+// meets lon/lat lots: the covered box comes back where the map shows it,
+// within the approximate formulas' metre and a pixel.
+TEST(CoverageInferReconstruct, MapInSwissLv95MeetsLonLatLots) {
+  constexpr double lon0 = 8.5417, lat0 = 47.3769;  // Zurich
+  const double veg[4] = {lon0 - 0.0003, lat0 - 0.0002, lon0 + 0.0001, lat0 + 0.0002};
+  cli::TempDir t;
+  cli::write_text(t.file("lots.geojson"),
+                  lot_fc({{lon0 - 0.0006, lat0 - 0.00045, lon0 + 0.0006, lat0 + 0.00045}}).dump());
+  gf::coverage::GeoReference g;
+  g.valid = true;
+  g.crs = "EPSG:2056";
+  const gf::geo::Vec2 sw = lv95_from_wgs84(lon0 - 0.001, lat0 - 0.001),
+                      ne = lv95_from_wgs84(lon0 + 0.001, lat0 + 0.001);
+  const double pixel = 0.5;
+  g.origin_x = std::floor(sw.x), g.origin_y = std::ceil(ne.y);
+  g.pixel_x = pixel, g.pixel_y = -pixel;
+  const int w = static_cast<int>((ne.x - g.origin_x) / pixel), h = static_cast<int>((g.origin_y - sw.y) / pixel);
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+  for (int row = 0; row < h; ++row)
+    for (int col = 0; col < w; ++col) {
+      const gf::geo::Vec2 ll = wgs84_from_lv95(g.origin_x + (col + 0.5) * pixel, g.origin_y - (row + 0.5) * pixel);
+      if (ll.x >= veg[0] && ll.x <= veg[2] && ll.y >= veg[1] && ll.y <= veg[3])
+        mask[static_cast<std::size_t>(row) * w + col] = 255;
+    }
+  cli::write_text(t.file("map.tif"), gf::coverage::encode_coverage(mask, w, h, g, t.file("map.tif")));
+  const auto r = cli::run_tool(
+      "coverage-infer",
+      {"reconstruct", "-i", t.file("map.tif"), "--lots", t.file("lots.geojson"), "-o", t.file("v.geojson")}, t);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json v = cli::read_json(t.file("v.geojson"));
+  ASSERT_GT(v["features"].size(), 0u);
+  double box[4] = {1e300, 1e300, -1e300, -1e300};
+  for (const Json& f : v["features"])
+    for (const Json& p : f["geometry"]["coordinates"][0]) {
+      box[0] = std::min(box[0], p[0].get<double>()), box[1] = std::min(box[1], p[1].get<double>());
+      box[2] = std::max(box[2], p[0].get<double>()), box[3] = std::max(box[3], p[1].get<double>());
+    }
+  // 0.00003 degrees: 2.3 m east-west, 3.3 m north-south; a wrong datum or
+  // axis order is hundreds of metres off.
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(box[k], veg[k], 0.00003) << "side " << k;
 }
 
 // ---------------------------------------------------------------------------

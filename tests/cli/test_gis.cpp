@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 
 #include "cli_util.h"
 
@@ -245,6 +246,85 @@ TEST(GisFormats, WorkCrsAndOutputCrs) {
   const double na = static_cast<double>(a["features"].size()), nb = static_cast<double>(b["features"].size());
   EXPECT_GT(na, 30);
   EXPECT_NEAR(nb / na, 1.0, 0.25);
+}
+
+// The whole chain in a GeoPackage: placed lots and plants written as
+// GeoPackages (nested ppm and strategy as JSON fields) grow as they are,
+// and with lots in another CRS.
+TEST(GisFormats, GrowTreesFromGeoPackages) {
+  if (!have_gdal_tools()) GTEST_SKIP() << "ogr2ogr not found (Debian: gdal-bin; scripts/install-deps installs it)";
+  TempDir t;
+  cli::write_text(t.file("block.geojson"), cambridge_block().dump());
+  ASSERT_EQ(
+      cli::run_program("ogr2ogr", {"-t_srs", "EPSG:26986", t.file("block.gpkg"), t.file("block.geojson")}, t).code, 0);
+  const RunResult place = cli::run_ppm_place(
+      {"-i", t.file("block.gpkg"), "-o", t.file("plants.gpkg"), "--lots-output", t.file("placed.gpkg")}, t);
+  ASSERT_EQ(place.code, 0) << describe(place);
+  EXPECT_NE(ogrinfo(t.file("placed.gpkg"), t).find("ppm: String(JSON)"), std::string::npos);
+  const RunResult grow = cli::run_tool(
+      "grow-trees",
+      {"-i", t.file("plants.gpkg"), "--lots", t.file("placed.gpkg"), "--lod", "points", "-o", t.file("scene.glb")}, t);
+  ASSERT_EQ(grow.code, 0) << describe(grow);
+  const std::string glb = cli::read_text(t.file("scene.glb"));
+  const auto plants = positions(as_geojson(t.file("plants.gpkg"), t, "plants.geojson"));
+  ASSERT_GT(plants.size(), 30u);
+  for (const auto& [id, p] : plants) EXPECT_NE(glb.find("\"" + id + "\""), std::string::npos) << id;
+  // Inputs in different CRSs meet in one frame: the GeoPackage plants
+  // (EPSG:26986) grow in the GeoJSON lots (lon/lat) they were placed in.
+  const RunResult mixed = cli::run_tool(
+      "grow-trees",
+      {"-i", t.file("plants.gpkg"), "--lots", t.file("block.geojson"), "--lod", "points", "-o", t.file("mixed.glb")},
+      t);
+  ASSERT_EQ(mixed.code, 0) << describe(mixed);
+  const std::string mixed_glb = cli::read_text(t.file("mixed.glb"));
+  for (const auto& [id, p] : plants) EXPECT_NE(mixed_glb.find("\"" + id + "\""), std::string::npos) << id;
+}
+
+// Planar metres of no known CRS are written as such (an engineering CRS),
+// never labelled WGS 84; GeoJSON text sequences are one feature a line and
+// WGS 84 only; a Shapefile holds one kind of geometry.
+TEST(GisFormats, PlanarSequencesAndShapefileLimits) {
+  if (!have_gdal_tools()) GTEST_SKIP() << "ogr2ogr not found (Debian: gdal-bin; scripts/install-deps installs it)";
+  TempDir t;
+  const std::vector<std::vector<double>> ring = {{0, 0}, {40, 0}, {40, 30}, {0, 30}, {0, 0}};
+  Json planar = cli::copies_of_lot("p", 2, "residential", ring, "random", {{"mu", 1.5}});
+  planar["features"].push_back({{"type", "Feature"},
+                                {"properties", {{"kind", "road"}, {"clearance", 3.0}}},
+                                {"geometry", {{"type", "LineString"}, {"coordinates", {{-5, 15}, {45, 15}}}}}});
+  cli::write_text(t.file("planar.geojson"), planar.dump());
+  const RunResult r = cli::run_ppm_place(
+      {"-i", t.file("planar.geojson"), "--units", "metres", "-o", t.file("p.gpkg"), "--lots-output", t.file("l.gpkg")},
+      t);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  const std::string info = ogrinfo(t.file("p.gpkg"), t);
+  EXPECT_NE(info.find("unknown planar metres"), std::string::npos) << info;
+  EXPECT_EQ(info.find("WGS 84"), std::string::npos) << info;
+
+  TempDir s;
+  const RunResult shp = cli::run_ppm_place(
+      {"-i", t.file("planar.geojson"), "--units", "metres", "-o", s.file("p.shp"), "--lots-output", s.file("l.shp")},
+      s);
+  EXPECT_EQ(shp.code, 2) << describe(shp);
+  EXPECT_NE(shp.err.find("GeoPackage"), std::string::npos) << shp.err;
+  EXPECT_TRUE(s.entries().empty());
+
+  cli::write_text(t.file("block.geojson"), cambridge_block().dump());
+  const RunResult seq = cli::run_ppm_place({"-i", t.file("block.geojson"), "-o", t.file("p.geojsons")}, t);
+  ASSERT_EQ(seq.code, 0) << describe(seq);
+  std::istringstream lines(cli::read_text(t.file("p.geojsons")));
+  std::size_t n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    const Json f = Json::parse(line);
+    EXPECT_EQ(f["type"], "Feature");
+    EXPECT_LT(std::abs(f["geometry"]["coordinates"][0].get<double>() + 71.1), 0.1);
+  }
+  EXPECT_GT(n, 30u);
+  TempDir q;
+  const RunResult seq_ft =
+      cli::run_ppm_place({"-i", t.file("block.geojson"), "--output-crs", "EPSG:2249", "-o", q.file("p.geojsons")}, q);
+  EXPECT_EQ(seq_ft.code, 2) << describe(seq_ft);
+  EXPECT_NE(seq_ft.err.find("RFC 8142"), std::string::npos) << seq_ft.err;
+  EXPECT_TRUE(q.entries().empty());
 }
 
 }  // namespace

@@ -21,8 +21,10 @@
 #include "coverage/raster.h"
 #include "coverage/regions.h"
 #include "coverage/train.h"
+#include "geo/crs.h"
 #include "geo/projection.h"
 #include "io/geojson.h"
+#include "io/vector.h"
 #include "ppm/place.h"
 #include "ppm/presets.h"
 #include "ppm/site.h"
@@ -193,21 +195,24 @@ void calibrate_count(const gf::ppm::Site& lot, gf::ppm::Layer& layer, std::size_
 
 struct Inputs {
   std::vector<gf::io::GeoJsonDocument> docs;
-  gf::geo::Projection projection;
+  gf::geo::Projection projection;                // the lots' (and the output's)
+  std::vector<gf::geo::Projection> projections;  // one per document, into the same frame
   gf::ppm::Site site;
   std::vector<Json> passthrough;  // buildings and roads of the lots file, as they were
   int decimals = 7;
 };
 
 Inputs read_inputs(const FitFlags& f, gf::CommonOptions& common, const std::string* points_path) {
+  (void)gf::io::output_vector_format(f.output, f.gis.format);  // a bad output format before any work
   Inputs in;
-  in.docs.push_back(gf::io::load_geojson(f.lots));
-  if (points_path) in.docs.push_back(gf::io::load_geojson(*points_path));
+  in.docs.push_back(gf::io::load_vector(f.lots, {"", f.gis.layer, "lots"}));
+  if (points_path) in.docs.push_back(gf::io::load_vector(*points_path, {"", "", "plants"}));
   std::vector<const gf::io::GeoJsonDocument*> ptrs;
   for (const auto& d : in.docs) ptrs.push_back(&d);
   const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
-  in.projection = gf::io::choose_projection(ptrs, units);
-  in.decimals = std::clamp(gf::io::coordinate_decimals(in.docs.front()), units == gf::geo::Units::lonlat ? 7 : 3, 12);
+  in.projections = gf::io::choose_projections(ptrs, units, f.gis.crs);
+  in.projection = in.projections.front();
+  in.decimals = gf::io::output_decimals(in.docs.front(), in.projection);
   gf::ppm::SiteOptions so{"other", f.skip_invalid, f.id_property};
   gf::ppm::add_features(in.site, gf::io::read_features(in.docs.front(), in.projection), in.docs.front(), in.projection,
                         so, [&](const std::string& w, const std::string& what) { common.warn(w, what); });
@@ -222,11 +227,15 @@ Inputs read_inputs(const FitFlags& f, gf::CommonOptions& common, const std::stri
   return in;
 }
 
-std::string lots_collection(const Inputs& in, std::vector<Json> features, const gf::CommonOptions& common) {
+// Queues the lots output (with the buildings and roads of the lots file) in the format asked for.
+void add_lots_output(gf::OutputSet& out, const FitFlags& f, const Inputs& in, std::vector<Json> features,
+                     gf::CommonOptions& common) {
   for (const Json& p : in.passthrough) features.push_back(p);
   const Json generator = {{"tool", "coverage-infer"}, {"version", gf::version_string()}, {"args", common.command_line},
                           {"seed", common.seed}, {"frame", in.projection.describe()}};
-  return gf::io::dump_feature_collection(features, generator);
+  gf::io::add_vector_output(out, f.output, features, generator, in.projection,
+                            gf::io::output_vector_format(f.output, f.gis.format),
+                            [&](const std::string& w, const std::string& what) { common.warn(w, what); });
 }
 
 }  // namespace
@@ -297,17 +306,20 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
   s->add_option("-i,--input", f.points, "Tree inventory: GeoJSON points (e.g. OSM natural=tree)")
       ->check(gf::InputPath)
       ->required();
-  s->add_option("--lots", f.lots, "Lots GeoJSON (as for ppm-place; a lot without a zone is 'other')")
+  s->add_option("--lots", f.lots, "Lots (as for ppm-place, any vector format; a lot without a zone is 'other')")
       ->check(gf::InputPath)
       ->required();
-  s->add_option("-o,--output", f.output, "Lots GeoJSON to write, with strategy and ppm per lot")
+  s->add_option("-o,--output", f.output,
+                "Lots to write, with strategy and ppm per lot (format by extension or --format)")
       ->check(gf::OutputPath)
       ->required();
   s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)")->check(gf::InputPath);
   s->add_option("--where", f.where, "Use only points whose property KEY equals VALUE (KEY=VALUE)");
   s->add_option("--id-property", f.id_property, "Property holding the lot id");
   s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
-  s->add_option("--units", f.units, "Coordinates: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
+  s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres")
+      ->check(CLI::IsMember({"lonlat", "metres"}));
+  gf::io::add_gis_flags(*s, f.gis, "", {false, true}, "Layer of the lots in a file with several (default: 'lots')");
   return s;
 }
 
@@ -319,7 +331,7 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
       gf::ppm::make_presets(gf::io::read_json_file(zones_path), nullptr, "", {}, zones_path);
   const gf::ppm::SpeciesCatalogue catalogue = gf::ppm::load_species(gf::config_file("species.json"));
   std::vector<Vec2> points;
-  for (const gf::io::Feature& feat : gf::io::read_features(in.docs[1], in.projection)) {
+  for (const gf::io::Feature& feat : gf::io::read_features(in.docs[1], in.projections[1])) {
     if (feat.kind != gf::io::GeometryKind::point && feat.kind != gf::io::GeometryKind::multipoint) continue;
     if (!property_matches(feat.properties, f.where)) continue;
     points.insert(points.end(), feat.points.begin(), feat.points.end());
@@ -394,7 +406,7 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   }
   progress.finish();
   gf::OutputSet out;
-  out.add(f.output, lots_collection(in, std::move(features), common));
+  add_lots_output(out, f, in, std::move(features), common);
   out.commit();
   common.info(std::to_string(used) + " of " + std::to_string(points.size()) + " points in " +
               std::to_string(in.site.lots.size()) + " lots");
@@ -406,21 +418,24 @@ CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
       "Stencils a coverage map (255 = vegetation; e.g. from coverage-infer -o) with each lot, infers the\n"
       "lot's strategy and parameters with the learned model, and writes the covered regions of every lot\n"
       "as lots (random strategy with the inferred mu, sigma, tau) so that ppm-place plants only where the\n"
-      "image shows vegetation (thesis 5.5.1). The map must be georeferenced: for lon/lat lots in WGS 84\n"
-      "lon/lat (EPSG:4326), Web Mercator (3857) or a WGS 84 / NAD83 / ETRS89 UTM zone (326xx, 327xx, 269xx,\n"
-      "258xx); for lots given with --units metres, in the lots' own planar CRS.");
+      "image shows vegetation (thesis 5.5.1). The map must be georeferenced, in any CRS PROJ knows\n"
+      "(EPSG:2056, 3857, a UTM zone...); for lots given with --units metres, in the lots' own planar CRS.");
   s->fallthrough();
   s->add_option("-i,--input", f.image, "Coverage map (one band, 0 / 255), georeferenced")
       ->check(gf::InputPath)
       ->required();
-  s->add_option("--lots", f.lots, "Lots GeoJSON")->check(gf::InputPath)->required();
-  s->add_option("-o,--output", f.output, "Lots GeoJSON to write: the covered regions with their parameters")
+  s->add_option("--lots", f.lots, "Lots, any vector format")->check(gf::InputPath)->required();
+  s->add_option("-o,--output", f.output,
+                "Lots to write: the covered regions with their parameters (format by extension or --format)")
       ->check(gf::OutputPath)
       ->required();
   s->add_option("--model", f.model, "Parameter model (default: configs/ppm-params-model.yml.gz)")->check(gf::InputPath);
   s->add_option("--id-property", f.id_property, "Property holding the lot id");
   s->add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot with a warning");
-  s->add_option("--units", f.units, "Coordinates of the lots: lonlat or metres")->check(CLI::IsMember({"lonlat", "metres"}));
+  s->add_option("--units", f.units,
+                "Coordinates of the lots: lonlat (in their CRS, WGS 84 lon/lat by default) or metres")
+      ->check(CLI::IsMember({"lonlat", "metres"}));
+  gf::io::add_gis_flags(*s, f.gis, "", {false, true}, "Layer of the lots in a file with several (default: 'lots')");
   s->add_option("--preview", f.preview, "Also write a PNG: coverage tinted, lot outlines, predicted strategy per lot")
       ->check(gf::OutputPath);
   s->add_option("--image", f.background, "The RGB image the map was made from, as the preview's background")
@@ -434,21 +449,23 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   const cov::GeoReference& g = map.georef;
   if (!g.valid) throw gf::InputError(f.image, "is not georeferenced (GeoTIFF tags or a world file are needed)");
   if (g.rotated()) throw gf::InputError(f.image, "rotated georeferences are not supported");
-  // A point of the lots' frame in the map's coordinates. Lon/lat lots are in
-  // the UTM zone of their centre; a map in another CRS of geo::MapCrs is
-  // reached through lon/lat. Lots in --units metres share the map's CRS.
+  // A point of the lots' frame in the map's coordinates. Projected lots are
+  // in the UTM zone of their centre (or --work-crs); a map in another CRS is
+  // reached through WGS 84 lon/lat by PROJ. Lots in --units metres share the
+  // map's CRS.
   std::function<Vec2(Vec2)> to_map = [](Vec2 p) { return p; };
   if (in.projection.units() == gf::geo::Units::lonlat) {
-    const std::optional<gf::geo::MapCrs> crs = gf::geo::MapCrs::from_name(g.crs);
-    if (!crs)
-      throw gf::InputError(f.image, "its CRS (" + (g.crs.empty() ? std::string("unknown") : g.crs) +
-                                        ") cannot be related to lon/lat lots (known: EPSG:4326, 3857, 326xx, "
-                                        "327xx, 269xx, 258xx): give the lots in the map's CRS with --units metres");
-    if (!crs->same_frame(in.projection))
-      to_map = [crs = *crs, &in](Vec2 p) {
-        const Vec2 ll = in.projection.reverse(p);
-        return crs.from_lonlat(ll.x, ll.y);
-      };
+    if (g.crs.empty())
+      throw gf::InputError(f.image,
+                           "its CRS is unknown, so it cannot be related to the lots: give the lots in the "
+                           "map's CRS with --units metres");
+    const gf::geo::Crs crs = gf::geo::Crs::parse(g.crs, f.image);
+    const int utm = in.projection.utm_epsg();
+    const bool same_frame = utm != 0 && crs.equivalent(gf::geo::Crs::parse("EPSG:" + std::to_string(utm), f.image));
+    if (!same_frame) {
+      auto lonlat_to_map = std::make_shared<gf::geo::CrsTransform>(gf::geo::Crs::wgs84_lonlat(), crs);
+      to_map = [lonlat_to_map, &in](Vec2 p) { return lonlat_to_map->forward(in.projection.lonlat(p)); };
+    }
   }
   const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
   auto covered_at = [&](Vec2 lots_point) {
@@ -512,7 +529,7 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   }
   progress.finish();
   gf::OutputSet out;
-  out.add(f.output, lots_collection(in, std::move(features), common));
+  add_lots_output(out, f, in, std::move(features), common);
   if (!f.preview.empty()) {
     // Background: the RGB image when given (same size), else the map in grey.
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(map.width) * map.height * 3);

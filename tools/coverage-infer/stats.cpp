@@ -11,6 +11,7 @@
 #include "core/rng.h"
 #include "coverage/point_stats.h"
 #include "io/geojson.h"
+#include "io/vector.h"
 #include "subcommands.h"
 
 namespace coverage_infer {
@@ -159,29 +160,33 @@ CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
       ->check(CLI::Range(2, 1000000));
   s->add_option("--r-max", f.r_max, "Largest distance of the curves, metres (0 = automatic)")->check(CLI::Range(0.0, 1e5));
   s->add_option("--bins", f.bins, "Radial bins of the curves")->check(CLI::Range(1, 10000));
-  s->add_option("--units", f.units, "Coordinates: lonlat (WGS84 degrees) or metres (planar)")
+  s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres (planar)")
       ->check(CLI::IsMember({"lonlat", "metres"}));
+  gf::io::add_gis_flags(*s, f.gis, "", {}, "");
   return s;
 }
 
 void run_stats(const StatsFlags& f, gf::CommonOptions& common) {
   if (f.output == "-") common.quiet = true;
   std::vector<gf::io::GeoJsonDocument> docs;
-  docs.push_back(gf::io::load_geojson(f.points));
-  docs.push_back(gf::io::load_geojson(f.lots));
-  if (!f.compare.empty()) docs.push_back(gf::io::load_geojson(f.compare));
+  docs.push_back(gf::io::load_vector(f.points, {"", "", "plants"}));
+  docs.push_back(gf::io::load_vector(f.lots, {"", "", "lots"}));
+  if (!f.compare.empty()) docs.push_back(gf::io::load_vector(f.compare, {"", "", "plants"}));
   std::vector<const gf::io::GeoJsonDocument*> ptrs;
   for (const auto& d : docs) ptrs.push_back(&d);
-  const auto projection =
-      gf::io::choose_projection(ptrs, f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat);
+  // One frame; the lots' projection first, as the frame the curves are in.
+  std::swap(ptrs[0], ptrs[1]);
+  const auto projections = gf::io::choose_projections(
+      ptrs, f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat, f.gis.crs);
+  const gf::geo::Projection& projection = projections[0];
 
-  const std::vector<WindowLot> lots = read_lots(docs[1], projection);
+  const std::vector<WindowLot> lots = read_lots(docs[1], projections[0]);
   std::vector<const WindowLot*> all_lots;
   for (const WindowLot& l : lots) all_lots.push_back(&l);
-  const std::vector<Vec2> points = inside(read_points(docs[0], projection, f.where), all_lots);
+  const std::vector<Vec2> points = inside(read_points(docs[0], projections[1], f.where), all_lots);
   if (points.size() < 2) throw gf::InputError(f.points, "fewer than 2 points lie inside the lots");
   std::vector<Vec2> other;
-  if (!f.compare.empty()) other = inside(read_points(docs[2], projection, f.where), all_lots);
+  if (!f.compare.empty()) other = inside(read_points(docs[2], projections[2], f.where), all_lots);
 
   cov::PointStatsOptions options;
   options.r_max = f.r_max;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/tool.h"
+#include "io/gis_flags.h"
 
 namespace coverage_infer {
 
@@ -18,6 +19,7 @@ bool property_matches(const nlohmann::json& properties, const std::string& where
 struct StatsFlags {
   std::string points, lots, output, plot, compare, compare_label = "compare", where;
   std::string units = "lonlat";
+  gf::io::GisFlags gis;
   bool uniform = false;
   bool by_zone = false;
   int min_points = 10;
@@ -47,6 +49,7 @@ void run_train(const TrainFlags& flags, gf::CommonOptions& common);
 struct FitFlags {
   std::string points, image, lots, output, model, id_property, where, preview, background;
   std::string units = "lonlat";
+  gf::io::GisFlags gis;
   bool skip_invalid = false;
   std::uint64_t max_pixels = 0;  // the tool's --max-pixels
 };

@@ -26,6 +26,8 @@
 #include "growth/skeleton_json.h"
 #include "growth/tree_mesh.h"
 #include "io/geojson.h"
+#include "io/gis_flags.h"
+#include "io/vector.h"
 #include "ppm/site.h"
 #include "ppm/species.h"
 
@@ -39,6 +41,7 @@ struct Flags {
   std::string input, lots, buildings, output, skeleton_json, preview, species, only;
   std::string lod = "full";
   std::string units = "lonlat";
+  gf::io::GisFlags gis;
   std::string id_property;
   bool skip_invalid = false;
   int threads = 0;
@@ -64,15 +67,15 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Plants GeoJSON (as written by ppm-place)")
+        app.add_option("-i,--input", f.input, "Plants (as written by ppm-place), any vector format")
             ->check(gf::InputPath)
             ->required()
             ->group(io);
-        app.add_option("--lots", f.lots, "Lots GeoJSON (e.g. ppm-place --lots-output; may hold buildings)")
+        app.add_option("--lots", f.lots, "Lots (e.g. ppm-place --lots-output; may hold buildings), any vector format")
             ->check(gf::InputPath)
             ->required()
             ->group(io);
-        app.add_option("--buildings", f.buildings, "Buildings GeoJSON (kind: building, height in m)")
+        app.add_option("--buildings", f.buildings, "Buildings (kind: building, height in m), any vector format")
             ->check(gf::InputPath)
             ->group(io);
         app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output)")
@@ -94,9 +97,14 @@ int main(int argc, char** argv) {
         app.add_option("--preview-size", f.preview_size, "Longer side of the preview, pixels")
             ->check(CLI::Range(64, 4096))
             ->group(io);
-        app.add_option("--units", f.units, "Coordinates of the inputs: lonlat (WGS84 degrees) or metres (planar)")
+        app.add_option("--units", f.units,
+                       "Coordinates of the inputs: lonlat (in their CRS, WGS 84 lon/lat by default) or metres "
+                       "(planar, taken as they are)")
             ->check(CLI::IsMember({"lonlat", "metres"}))
             ->group(io);
+        gf::io::add_gis_flags(app, f.gis, io, {},
+                              "Layer of the lots in a file with several (default: the only one, or 'lots'); the "
+                              "plants and buildings use the layer named plants or buildings");
         const std::string gr = "Growth";
         app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")
             ->check(gf::InputPath)
@@ -142,26 +150,30 @@ int main(int argc, char** argv) {
 
         // Inputs, all in one frame (the lots' frame: same projection rule as ppm-place).
         std::vector<gf::io::GeoJsonDocument> docs;
-        docs.push_back(gf::io::load_geojson(f.lots));
-        if (!f.buildings.empty()) docs.push_back(gf::io::load_geojson(f.buildings));
-        const gf::io::GeoJsonDocument plants_doc = gf::io::load_geojson(f.input);
+        docs.push_back(gf::io::load_vector(f.lots, {"", f.gis.layer, "lots"}));
+        docs.push_back(gf::io::load_vector(f.input, {"", "", "plants"}));
+        if (!f.buildings.empty()) docs.push_back(gf::io::load_vector(f.buildings, {"", "", "buildings"}));
         std::vector<const gf::io::GeoJsonDocument*> doc_ptrs;
         for (const auto& d : docs) doc_ptrs.push_back(&d);
+        // One frame, each file from its own CRS (the plants' bounds lie within the lots').
         const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
-        const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units);
+        const std::vector<gf::geo::Projection> projections = gf::io::choose_projections(doc_ptrs, units, f.gis.crs);
+        const gf::geo::Projection& projection = projections.front();
         common.info("frame: " + projection.describe());
 
         gf::ppm::Site site;
         const gf::ppm::SiteOptions site_options{"other", f.skip_invalid, f.id_property};
-        for (const auto& d : docs)
-          gf::ppm::add_features(site, gf::io::read_features(d, projection), d, projection, site_options, warn);
+        for (std::size_t k = 0; k < docs.size(); ++k)
+          if (k != 1)
+            gf::ppm::add_features(site, gf::io::read_features(docs[k], projections[k]), docs[k], projection,
+                                  site_options, warn);
         gf::ppm::check_unique_lot_ids(site);
         if (site.lots.empty()) throw gf::InputError(f.lots, "no lots");
 
         gf::growth::GrowthOptions growth_options;
         growth_options.max_marker_cycles = f.max_growth_work;
         const gf::growth::PlantsInputOptions plants_options{growth_options.max_age, common.seed, f.skip_invalid};
-        const auto by_lot = gf::growth::read_plants(gf::io::read_features(plants_doc, projection), site, catalogue,
+        const auto by_lot = gf::growth::read_plants(gf::io::read_features(docs[1], projections[1]), site, catalogue,
                                                     plants_options, warn);
 
         // Lots to grow, in file order.

@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
                        "(planar, taken as they are)")
             ->check(CLI::IsMember({"lonlat", "metres"}))
             ->group(io);
-        gf::io::add_gis_flags(app, f.gis, io,
+        gf::io::add_gis_flags(app, f.gis, io, {true, true},
                               "Layer of the lots in a file with several (default: the only one, or 'lots'); other "
                               "inputs use the layer named buildings, highways or areas");
         const std::string pl = "Placement";
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
         const gf::ppm::SpeciesCatalogue catalogue =
             gf::ppm::load_species(f.species.empty() ? gf::config_file("species.json") : f.species);
 
-        // Inputs, all in one frame.
+        // Inputs, all in one frame, each from its own CRS; output in the first's.
         std::vector<gf::io::GeoJsonDocument> docs;
         const std::pair<const std::string*, const char*> inputs[] = {{&f.input, "lots"},
                                                                      {&f.buildings, "buildings"},
@@ -226,7 +226,8 @@ int main(int argc, char** argv) {
         std::vector<const gf::io::GeoJsonDocument*> doc_ptrs;
         for (const auto& d : docs) doc_ptrs.push_back(&d);
         const gf::geo::Units units = f.units == "metres" ? gf::geo::Units::metres : gf::geo::Units::lonlat;
-        const gf::geo::Projection projection = gf::io::choose_projection(doc_ptrs, units, f.gis.crs);
+        const std::vector<gf::geo::Projection> projections = gf::io::choose_projections(doc_ptrs, units, f.gis.crs);
+        const gf::geo::Projection& projection = projections.front();
         const int decimals = gf::io::output_decimals(docs.front(), projection);
         common.info("frame: " + projection.describe() + ", output with " + std::to_string(decimals) + " decimals");
 
@@ -235,13 +236,15 @@ int main(int argc, char** argv) {
         if (osm) {
           gf::ppm::OsmLayers layers;
           std::size_t k = 0;
-          layers.highways = gf::io::read_features(docs[k++], projection);
-          if (!f.osm_areas.empty()) layers.areas = gf::io::read_features(docs[k++], projection);
-          if (!f.osm_buildings.empty()) layers.buildings = gf::io::read_features(docs[k++], projection);
+          layers.highways = gf::io::read_features(docs[k], projections[k]);
+          ++k;
+          if (!f.osm_areas.empty()) layers.areas = gf::io::read_features(docs[k], projections[k]), ++k;
+          if (!f.osm_buildings.empty()) layers.buildings = gf::io::read_features(docs[k], projections[k]), ++k;
           gf::ppm::site_from_osm(site, layers, f.road_clearance, warn);
         } else {
-          for (const auto& d : docs)
-            gf::ppm::add_features(site, gf::io::read_features(d, projection), d, projection, site_options, warn);
+          for (std::size_t k = 0; k < docs.size(); ++k)
+            gf::ppm::add_features(site, gf::io::read_features(docs[k], projections[k]), docs[k], projection,
+                                  site_options, warn);
         }
         gf::ppm::attach_roads(site);
         gf::ppm::check_unique_lot_ids(site);
@@ -265,17 +268,14 @@ int main(int argc, char** argv) {
                                 {"args", common.command_line}, {"seed", common.seed},
                                 {"frame", projection.describe()}};
         gf::OutputSet outputs;
-        const Json crs = gf::io::crs_member(projection);
-        gf::io::add_vector_output(outputs, f.output, gf::io::dump_feature_collection(features, generator, crs),
-                                  output_format, warn);
+        gf::io::add_vector_output(outputs, f.output, features, generator, projection, output_format, warn);
         if (!f.lots_output.empty()) {
           std::vector<Json> lots;
           for (std::size_t l = 0; l < site.lots.size(); ++l)
             lots.push_back(lot_feature(site.lots[l], plans[l], projection, decimals));
           for (const auto& b : site.buildings) lots.push_back(building_feature(b, projection, decimals));
           for (const auto& r : site.roads) lots.push_back(road_feature(r, projection, decimals));
-          gf::io::add_vector_output(outputs, f.lots_output, gf::io::dump_feature_collection(lots, generator, crs),
-                                    lots_format, warn);
+          gf::io::add_vector_output(outputs, f.lots_output, lots, generator, projection, lots_format, warn);
         }
         if (!f.preview.empty()) {
           gf::ppm::PreviewOptions po;
