@@ -38,6 +38,14 @@ TempDir::~TempDir() {
     std::fprintf(stderr, "kept %s\n", path_.c_str());
     return;
   }
+  // Only the folder mkdtemp made for us (a guard against ever removing
+  // anything else, whatever happened to path_).
+  const std::string prefix = (fs::temp_directory_path() / "gf-cli-").string();
+  const std::string p = path_.string();
+  if (p.size() != prefix.size() + 6 || p.compare(0, prefix.size(), prefix) != 0) {
+    std::fprintf(stderr, "TempDir: not removing %s: not a folder of ours\n", p.c_str());
+    return;
+  }
   std::error_code ec;
   fs::remove_all(path_, ec);
 }

@@ -33,11 +33,41 @@ namespace fs = std::filesystem;
 
 const std::string kHostile = std::string(GF_TEST_DATA) + "/hostile";
 
+// A folder of our own under the temporary folder, removed when the process
+// ends. The removal lives in the destructor of the object that holds the
+// path: a function registered with atexit while a function-local static is
+// being built runs after that static is destroyed, and then reads a freed
+// string (which once read as "/": never again). Nothing but a folder named
+// as mkdtemp made it is ever removed.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const std::string& prefix) {
+    std::string tmpl = (fs::temp_directory_path() / (prefix + "XXXXXX")).string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed for " + tmpl);
+    path_ = tmpl;
+    prefix_ = (fs::temp_directory_path() / prefix).string();
+  }
+  ~ScratchFolder() {
+    // Only the folder mkdtemp made: below the temporary folder, named PREFIX + 6 characters.
+    if (path_.size() == prefix_.size() + 6 && path_.compare(0, prefix_.size(), prefix_) == 0 &&
+        path_.find('\0') == std::string::npos) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, prefix_;
+};
+
 // Big hostile files, written once per process into a temporary folder.
 const std::string& generated() {
+  static const ScratchFolder folder("gf-hostile-");
   static const std::string dir = [] {
-    char tmpl[] = "/tmp/gf-hostile-XXXXXX";
-    const std::string d = mkdtemp(tmpl);
+    const std::string d = folder.path();
     const int n = 100000;
     auto nest = [](int levels, const std::string& open, const std::string& inner, const std::string& close) {
       std::string s;
@@ -57,7 +87,6 @@ const std::string& generated() {
                     nest(n, R"({"type": "FeatureCollection", "features": [], "x": )", "0", "}"));
     cli::write_text(d + "/deep-config.json", nest(n, R"({"defaults": )", "{}", "}"));
     cli::write_text(d + "/deep-groups.json", nest(n, "[", "", "]"));
-    std::atexit([] { fs::remove_all(generated()); });
     return d;
   }();
   return dir;
