@@ -65,6 +65,9 @@ find_package(meshoptimizer CONFIG REQUIRED)
 # Coordinate systems (adapters/proj_crs.cpp) and GIS formats (adapters/gdal_*.cpp).
 find_package(PROJ CONFIG REQUIRED)
 find_package(GDAL CONFIG REQUIRED)
+# libtiff, which OpenImageIO and GDAL share: adapters/gdal_common.h lends
+# GDAL the library's message handlers only while GDAL works.
+find_package(TIFF REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(tools)

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "adapters/gdal_common.h"
 #include "core/error.h"
 #include "core/output.h"
 #include "io/json.h"
@@ -27,82 +28,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::mutex& gdal_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-// Registers the drivers once and fixes what would make output differ from
-// run to run (the GeoPackage's change timestamp).
-void init_gdal() {
-  static const bool done = [] {
-    GDALAllRegister();
-    CPLSetConfigOption("OGR_CURRENT_DATE", "2000-01-01T00:00:00.000Z");
-    CPLSetConfigOption("OGR_GEOJSON_MAX_OBJ_SIZE", "0");
-    CPLSetConfigOption("GDAL_HTTP_TIMEOUT", "1");
-    CPLSetConfigOption("CPL_VSIL_CURL_ALLOWED_EXTENSIONS", "none");
-    return true;
-  }();
-  (void)done;
-}
-
-// GDAL's messages while an operation runs: warnings are kept for the
-// caller, the last failure becomes the error text.
-struct Messages {
-  std::vector<std::string> warnings;
-  std::string failure;
-};
-
-void CPL_STDCALL collect(CPLErr level, CPLErrorNum, const char* msg) {
-  auto* m = static_cast<Messages*>(CPLGetErrorHandlerUserData());
-  if (!m || !msg) return;
-  if (level == CE_Warning)
-    m->warnings.emplace_back(msg);
-  else if (level >= CE_Failure)
-    m->failure = msg;
-}
-
-class Capture {
- public:
-  Capture() { CPLPushErrorHandlerEx(collect, &messages); }
-  ~Capture() { CPLPopErrorHandler(); }
-  Capture(const Capture&) = delete;
-  Capture& operator=(const Capture&) = delete;
-  Messages messages;
-  std::string why(const std::string& fallback) const { return messages.failure.empty() ? fallback : messages.failure; }
-};
-
-// A folder of /vsimem of its own, removed with everything in it.
-class MemDir {
- public:
-  MemDir() {
-    static std::atomic<unsigned> counter{0};
-    path_ = "/vsimem/gestalt-forest-" + std::to_string(counter++);
-    VSIMkdir(path_.c_str(), 0755);
-  }
-  ~MemDir() { VSIRmdirRecursive(path_.c_str()); }
-  MemDir(const MemDir&) = delete;
-  MemDir& operator=(const MemDir&) = delete;
-  const std::string& path() const { return path_; }
-  // Puts `bytes` in the folder as `name`; returns its path.
-  std::string put(const std::string& name, std::string bytes) {
-    const std::string p = path_ + "/" + name;
-    // GDAL takes the buffer (TRUE) and frees it with VSIFree with the file.
-    auto* data = static_cast<GByte*>(VSIMalloc(bytes.size() ? bytes.size() : 1));
-    if (!data) throw InputError(name, "out of memory");
-    std::copy(bytes.begin(), bytes.end(), data);
-    VSILFILE* f = VSIFileFromMemBuffer(p.c_str(), data, bytes.size(), TRUE);
-    if (!f) {
-      VSIFree(data);
-      throw InputError(name, "cannot hand the file to GDAL");
-    }
-    VSIFCloseL(f);
-    return p;
-  }
-
- private:
-  std::string path_;
-};
+// One mutex, one registration and one message capture for all of GDAL (adapters/gdal_common.h).
+std::mutex& gdal_mutex() { return gdal::mutex(); }
+void init_gdal() { gdal::init(); }
+using gdal::Capture;
+using gdal::MemDir;
 
 const char* driver_name(VectorFormat format) {
   switch (format) {

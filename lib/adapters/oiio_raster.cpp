@@ -1,16 +1,13 @@
-// Raster reading and coverage writing over OpenImageIO; the contract is in
-// coverage/raster.h. OIIO 2.4 (Debian 12) neither reads nor writes GeoTIFF
-// tags, so this file reads them from the TIFF directory itself and writes
-// coverage GeoTIFFs directly (baseline TIFF 6.0, PackBits, one strip).
+// Raster reading and PNG coverage writing over OpenImageIO; the contract is
+// in coverage/raster.h. The georeference of the file itself and coverage
+// GeoTIFFs go through GDAL (adapters/gdal_raster.cpp); world files and the
+// .prj beside them are read here.
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <optional>
 #include <sstream>
 
@@ -22,7 +19,7 @@
 #include "core/error.h"
 #include "core/output.h"
 #include "coverage/raster.h"
-#include "geo/projection.h"
+#include "geo/crs.h"
 
 namespace gf::coverage {
 
@@ -35,148 +32,11 @@ std::string lower(std::string s) {
 
 std::string extension_of(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
 
-// ---- GeoTIFF tags (GeoTIFF 1.1, OGC 19-008r4) -------------------------------
-
-constexpr std::uint16_t kModelPixelScale = 33550, kModelTiepoint = 33922, kModelTransformation = 34264,
-                        kGeoKeyDirectory = 34735;
-constexpr std::uint16_t kModelTypeKey = 1024, kRasterTypeKey = 1025, kGeographicTypeKey = 2048,
-                        kProjectedCsTypeKey = 3072;
-constexpr std::uint16_t kUserDefined = 32767;
-constexpr std::uint16_t kPixelIsPoint = 2;
 constexpr std::uint64_t kMaxWorldFileBytes = 64 * 1024;
 
-struct TiffTags {
-  std::map<std::uint16_t, std::vector<double>> values;  // numeric tags of interest, as doubles
-};
-
-// Reads the numeric tags listed in `wanted` from the first directory of a
-// classic or BigTIFF file. nullopt when the file is not a TIFF or is cut short.
-std::optional<TiffTags> read_tiff_tags(const std::string& path, const std::vector<std::uint16_t>& wanted) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  unsigned char head[16] = {};
-  if (!in.read(reinterpret_cast<char*>(head), 8)) return std::nullopt;
-  const bool little = head[0] == 'I' && head[1] == 'I';
-  if (!little && !(head[0] == 'M' && head[1] == 'M')) return std::nullopt;
-  auto uint = [&](const unsigned char* p, int n) {
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(p[little ? i : n - 1 - i]) << (8 * i);
-    return v;
-  };
-  const std::uint64_t magic = uint(head + 2, 2);
-  const bool big = magic == 43;
-  if (magic != 42 && !big) return std::nullopt;
-  std::uint64_t ifd = 0;
-  if (big) {
-    if (!in.read(reinterpret_cast<char*>(head + 8), 8)) return std::nullopt;
-    ifd = uint(head + 8, 8);
-  } else {
-    ifd = uint(head + 4, 4);
-  }
-  const int count_size = big ? 8 : 2, entry_size = big ? 20 : 12, inline_size = big ? 8 : 4;
-  unsigned char buf[8];
-  in.seekg(static_cast<std::streamoff>(ifd));
-  if (!in.read(reinterpret_cast<char*>(buf), count_size)) return std::nullopt;
-  const std::uint64_t entries = uint(buf, count_size);
-  if (entries > 4096) return std::nullopt;
-  std::vector<unsigned char> dir(entries * entry_size);
-  if (!in.read(reinterpret_cast<char*>(dir.data()), static_cast<std::streamsize>(dir.size()))) return std::nullopt;
-  TiffTags tags;
-  for (std::uint64_t e = 0; e < entries; ++e) {
-    const unsigned char* p = dir.data() + e * entry_size;
-    const auto tag = static_cast<std::uint16_t>(uint(p, 2));
-    if (std::find(wanted.begin(), wanted.end(), tag) == wanted.end()) continue;
-    const std::uint64_t type = uint(p + 2, 2);
-    const std::uint64_t count = big ? uint(p + 4, 8) : uint(p + 4, 4);
-    const int size = type == 3 ? 2 : type == 4 ? 4 : type == 12 ? 8 : type == 16 ? 8 : 0;  // SHORT LONG DOUBLE LONG8
-    if (size == 0 || count == 0 || count > 65536) continue;
-    std::vector<unsigned char> raw(count * size);
-    const unsigned char* value_field = p + (big ? 12 : 8);
-    if (raw.size() <= static_cast<std::size_t>(inline_size)) {
-      std::memcpy(raw.data(), value_field, raw.size());
-    } else {
-      in.seekg(static_cast<std::streamoff>(uint(value_field, inline_size)));
-      if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()))) return std::nullopt;
-    }
-    std::vector<double> v(count);
-    for (std::uint64_t i = 0; i < count; ++i) {
-      const std::uint64_t bits = uint(raw.data() + i * size, size);
-      if (type == 12) {
-        double d;
-        std::memcpy(&d, &bits, sizeof d);
-        v[i] = d;
-      } else {
-        v[i] = static_cast<double>(bits);
-      }
-    }
-    tags.values[tag] = std::move(v);
-  }
-  return tags;
-}
-
-GeoReference georeference_from_tiff(const std::string& path, int width, int height) {
-  GeoReference g;
-  const auto tags =
-      read_tiff_tags(path, {kModelPixelScale, kModelTiepoint, kModelTransformation, kGeoKeyDirectory});
-  if (!tags) return g;
-  const auto& v = tags->values;
-  std::map<std::uint16_t, std::uint16_t> keys;  // short-valued geokeys stored inline
-  if (auto it = v.find(kGeoKeyDirectory); it != v.end() && it->second.size() >= 4) {
-    const auto& d = it->second;
-    const std::size_t n = static_cast<std::size_t>(d[3]);
-    for (std::size_t k = 0; k < n && 4 * (k + 2) <= d.size(); ++k)
-      if (d[4 * (k + 1) + 1] == 0) keys[static_cast<std::uint16_t>(d[4 * (k + 1)])] = static_cast<std::uint16_t>(d[4 * (k + 1) + 3]);
-  }
-  auto tie = v.find(kModelTiepoint);
-  auto scale = v.find(kModelPixelScale);
-  auto matrix = v.find(kModelTransformation);
-  std::string tag;  // the tags the transform came from, for messages
-  if (matrix != v.end() && matrix->second.size() >= 16) {
-    const auto& m = matrix->second;
-    g.pixel_x = m[0];
-    g.rotation_x = m[1];
-    g.origin_x = m[3];
-    g.rotation_y = m[4];
-    g.pixel_y = m[5];
-    g.origin_y = m[7];
-    g.valid = true;
-    tag = "GeoTIFF ModelTransformation";
-  } else if (tie != v.end() && tie->second.size() >= 6 && scale != v.end() && scale->second.size() >= 2) {
-    const auto& t = tie->second;
-    const auto& s = scale->second;
-    for (double x : {s[0], s[1], t[0], t[1], t[3], t[4]})
-      if (!std::isfinite(x))
-        throw InputError(path, "GeoTIFF ModelPixelScale / ModelTiepoint: a value is not a finite number");
-    g.pixel_x = s[0];
-    g.pixel_y = -s[1];
-    g.origin_x = t[3] - t[0] * s[0];
-    g.origin_y = t[4] + t[1] * s[1];
-    g.valid = true;
-    tag = "GeoTIFF ModelPixelScale / ModelTiepoint";
-  } else if (matrix != v.end() || (scale != v.end() && tie != v.end())) {
-    throw InputError(path, "GeoTIFF georeference tags are too short");
-  }
-  if (!g.valid) return GeoReference{};
-  if (const std::string problem = georeference_problem(g, width, height); !problem.empty())
-    throw InputError(path, tag + ": " + problem);
-  if (auto it = keys.find(kRasterTypeKey); it != keys.end() && it->second == kPixelIsPoint) {
-    // The transform maps pixel centres: move the origin to the corner.
-    g.origin_x -= 0.5 * (g.pixel_x + g.rotation_x);
-    g.origin_y -= 0.5 * (g.rotation_y + g.pixel_y);
-  }
-  for (std::uint16_t key : {kProjectedCsTypeKey, kGeographicTypeKey}) {
-    auto it = keys.find(key);
-    if (it != keys.end() && it->second != 0 && it->second != kUserDefined) {
-      g.crs = "EPSG:" + std::to_string(it->second);
-      break;
-    }
-  }
-  return g;
-}
-
-// A world file's text where one lies at `path`; a world file that is a
+// The text of a world file or .prj where one lies at `path`; one that is a
 // folder, a FIFO, a device or over 64 kB is an InputError (never read).
-std::optional<std::string> world_file_text_at(const std::string& path) {
+std::optional<std::string> sidecar_text_at(const std::string& path) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) return std::nullopt;
   return read_file(path, kMaxWorldFileBytes);
@@ -199,129 +59,17 @@ std::vector<std::string> world_file_candidates(const std::string& image_path) {
   return names;
 }
 
-// ---- TIFF writing ------------------------------------------------------------
-
-// PackBits (TIFF 6.0 section 9), one row at a time.
-void packbits_row(const std::uint8_t* row, int n, std::string& out) {
-  int i = 0;
-  while (i < n) {
-    int run = 1;
-    while (i + run < n && run < 128 && row[i + run] == row[i]) ++run;
-    if (run >= 2) {
-      out.push_back(static_cast<char>(1 - run));
-      out.push_back(static_cast<char>(row[i]));
-      i += run;
-      continue;
-    }
-    int lit = 1;  // literal bytes until a run of 2 starts
-    while (i + lit < n && lit < 128 && !(i + lit + 1 < n && row[i + lit] == row[i + lit + 1])) ++lit;
-    out.push_back(static_cast<char>(lit - 1));
-    out.append(reinterpret_cast<const char*>(row + i), lit);
-    i += lit;
+// The CRS of the .prj (or .PRJ) beside an image, as PROJ reads its WKT:
+// "EPSG:n" when PROJ identifies it, else WKT 2; nullopt when there is none.
+std::optional<std::string> prj_crs(const std::string& image_path) {
+  for (const char* ext : {".prj", ".PRJ"}) {
+    const std::string prj = std::filesystem::path(image_path).replace_extension(ext).string();
+    const std::optional<std::string> text = sidecar_text_at(prj);
+    if (!text) continue;
+    const geo::Crs crs = geo::Crs::parse(*text, prj);
+    return crs.identifier().value_or(crs.wkt());
   }
-}
-
-class TiffWriter {
- public:
-  void entry(std::uint16_t tag, std::uint16_t type, std::vector<double> values) { entries_[tag] = {type, std::move(values)}; }
-
-  std::string write(const std::string& strip) {
-    // Layout: header, directory, out-of-line values, strip.
-    const std::size_t n = entries_.size() + 2;  // + StripOffsets, StripByteCounts
-    entries_[273] = {4, {0}};
-    entries_[279] = {4, {static_cast<double>(strip.size())}};
-    std::string extra;
-    const std::size_t dir_start = 8, extra_start = dir_start + 2 + n * 12 + 4;
-    std::string dir;
-    put(dir, n, 2);
-    std::size_t strip_field = 0;
-    for (auto& [tag, e] : entries_) {
-      const int size = e.type == 3 ? 2 : e.type == 4 ? 4 : 8;
-      put(dir, tag, 2);
-      put(dir, e.type, 2);
-      put(dir, e.values.size(), 4);
-      std::string data;
-      for (double v : e.values) {
-        if (e.type == 12) {
-          std::uint64_t bits;
-          std::memcpy(&bits, &v, sizeof bits);
-          put(data, bits, 8);
-        } else {
-          put(data, static_cast<std::uint64_t>(v), size);
-        }
-      }
-      if (tag == 273) strip_field = 8 + dir.size();
-      if (data.size() <= 4) {
-        data.resize(4, '\0');
-        dir += data;
-      } else {
-        if (extra.size() % 2) extra.push_back('\0');  // word alignment
-        put(dir, extra_start + extra.size(), 4);
-        extra += data;
-      }
-    }
-    put(dir, 0, 4);  // no next directory
-    std::string file = "II";
-    put(file, 42, 2);
-    put(file, dir_start, 4);
-    file += dir;
-    file += extra;
-    const std::size_t strip_start = file.size();
-    for (int i = 0; i < 4; ++i) file[strip_field + i] = static_cast<char>((strip_start >> (8 * i)) & 0xff);
-    file += strip;
-    return file;
-  }
-
- private:
-  static void put(std::string& s, std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  }
-  struct Entry {
-    std::uint16_t type;
-    std::vector<double> values;
-  };
-  std::map<std::uint16_t, Entry> entries_;  // sorted by tag, as TIFF requires
-};
-
-std::optional<int> epsg_code(const std::string& crs) {
-  const std::optional<int> code = geo::epsg_code(crs);
-  if (!code || *code >= kUserDefined) return std::nullopt;
-  return code;
-}
-
-std::string encode_geotiff(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g) {
-  std::string strip;
-  for (int y = 0; y < height; ++y) packbits_row(mask.data() + static_cast<std::size_t>(y) * width, width, strip);
-  TiffWriter t;
-  t.entry(256, 4, {static_cast<double>(width)});
-  t.entry(257, 4, {static_cast<double>(height)});
-  t.entry(258, 3, {8});
-  t.entry(259, 3, {32773});  // PackBits
-  t.entry(262, 3, {1});      // BlackIsZero
-  t.entry(277, 3, {1});
-  t.entry(278, 4, {static_cast<double>(height)});
-  t.entry(284, 3, {1});
-  if (g.valid) {
-    if (g.rotated()) {
-      t.entry(kModelTransformation, 12,
-              {g.pixel_x, g.rotation_x, 0, g.origin_x, g.rotation_y, g.pixel_y, 0, g.origin_y, 0, 0, 0, 0, 0, 0, 0, 1});
-    } else {
-      t.entry(kModelPixelScale, 12, {g.pixel_x, -g.pixel_y, 0});
-      t.entry(kModelTiepoint, 12, {0, 0, 0, g.origin_x, g.origin_y, 0});
-    }
-    std::vector<std::array<double, 2>> keys = {{kRasterTypeKey, 1}};  // PixelIsArea
-    if (auto code = epsg_code(g.crs)) {
-      // EPSG 4000-4999 are geographic 2D CRSs; the rest are taken as projected.
-      const bool geographic = *code >= 4000 && *code < 5000;
-      keys.push_back({kModelTypeKey, geographic ? 2.0 : 1.0});
-      keys.push_back({static_cast<double>(geographic ? kGeographicTypeKey : kProjectedCsTypeKey), static_cast<double>(*code)});
-    }
-    std::sort(keys.begin(), keys.end());
-    std::vector<double> dir = {1, 1, 0, static_cast<double>(keys.size())};
-    for (const auto& k : keys) dir.insert(dir.end(), {k[0], 0, 1, k[1]});
-    t.entry(kGeoKeyDirectory, 3, dir);
-  }
-  return t.write(strip);
+  return std::nullopt;
 }
 
 std::string encode_png(const std::vector<std::uint8_t>& mask, int width, int height) {
@@ -469,29 +217,34 @@ Raster read_raster(const std::string& path, std::uint64_t max_pixels) {
   const std::string error = in->has_error() ? in->geterror() : std::string();
   if (!read || !error.empty())
     throw InputError(path, "cannot decode the image" + (error.empty() ? std::string() : ": " + error));
-  const std::string format = in->format_name();
   in->close();
   for (const float v : r.data)
     if (!std::isfinite(v)) throw InputError(path, "the image holds a pixel value that is not a finite number");
-  if (format == "tiff") r.georef = georeference_from_tiff(path, r.width, r.height);
-  if (!r.georef.valid) {
-    for (const std::string& w : world_file_candidates(path)) {
-      if (auto text = world_file_text_at(w)) {
-        r.georef = parse_world_file(*text, w);
-        if (const std::string problem = georeference_problem(r.georef, r.width, r.height); !problem.empty())
-          throw InputError(w, "world file: " + problem);
-        break;
-      }
+  // The file's own georeference (GeoTIFF tags, or any format GDAL reads),
+  // else a world file, with the CRS of the .prj beside it or of the file.
+  const GeoReference own = raster_georeference(path);
+  if (own.valid) {
+    r.georef = own;
+    return r;
+  }
+  for (const std::string& w : world_file_candidates(path)) {
+    if (auto text = sidecar_text_at(w)) {
+      r.georef = parse_world_file(*text, w);
+      if (const std::string problem = georeference_problem(r.georef, r.width, r.height); !problem.empty())
+        throw InputError(w, "world file: " + problem);
+      r.georef.crs = prj_crs(path).value_or(own.crs);
+      break;
     }
   }
   return r;
 }
 
 std::string encode_coverage(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g,
-                            const std::string& path_for_format) {
+                            const std::string& path_for_format, const GeoTiffOptions& tiff) {
   if (mask.size() != static_cast<std::size_t>(width) * height) throw std::logic_error("encode_coverage: mask size");
   const std::string ext = extension_of(path_for_format);
-  if (ext == ".tif" || ext == ".tiff") return encode_geotiff(mask, width, height, g);
+  if (ext == ".tif" || ext == ".tiff") return encode_geotiff(mask, width, height, g, tiff);
+  if (tiff.cog) throw UsageError(path_for_format, "a Cloud-Optimized GeoTIFF (--cog) must be written to .tif or .tiff");
   if (ext == ".png" || path_for_format == "-") return encode_png(mask, width, height);
   throw UsageError(path_for_format, "coverage output must be .png, .tif or .tiff");
 }

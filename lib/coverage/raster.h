@@ -11,9 +11,9 @@
 // Without a georeference the default maps pixels to units of one pixel with
 // y up (x = col, y = -row), as GIS software shows an unreferenced image.
 //
-// Implemented over OpenImageIO in adapters/oiio_raster.cpp; OIIO 2.4 does not
-// read GeoTIFF tags, so those are read (and written) from the TIFF directory
-// directly.
+// Pixels are read over OpenImageIO (adapters/oiio_raster.cpp); georeferences
+// and CRSs are read, and coverage GeoTIFFs written, through GDAL
+// (adapters/gdal_raster.cpp); .prj text comes from PROJ (geo/crs.h).
 #pragma once
 
 #include <cstdint>
@@ -29,7 +29,7 @@ struct GeoReference {
   double origin_x = 0.0, origin_y = 0.0;  // world position of the top-left corner
   double pixel_x = 1.0, pixel_y = -1.0;   // world size of one pixel step along a row / down a column
   double rotation_x = 0.0, rotation_y = 0.0;  // rotation / shear terms (0 for north-up)
-  std::string crs;  // "EPSG:26911" when known, else ""
+  std::string crs;  // "EPSG:26911" when identified, else WKT 2 (geo::Crs::parse reads both); "" when unknown
 
   geo::Vec2 to_world(double col, double row) const {
     return {origin_x + col * pixel_x + row * rotation_x, origin_y + col * rotation_y + row * pixel_y};
@@ -69,23 +69,39 @@ struct Raster {
 // Reads the first image of a file (any format OpenImageIO reads: TIFF/GeoTIFF,
 // PNG, JPEG, ...). A fourth channel is returned as stored, never treated as
 // alpha (no premultiplication), so NAIP's NIR band survives. The georeference
-// comes from the GeoTIFF tags (ModelTiepoint + ModelPixelScale, or
-// ModelTransformation; PixelIsPoint is shifted half a pixel; the EPSG code
-// from the ProjectedCSType / GeographicType keys), else from a world file
-// beside the image (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld).
+// is the file's own as GDAL reads it (raster_georeference: GeoTIFF tags and
+// keys, or any other format's), else a world file beside the image
+// (.pgw/.pngw, .jgw/.jpgw, .tfw/.tifw, .wld) with the CRS of the .prj beside
+// it when there is one.
 // Throws InputError naming the path (or the world file) for: a path that is
 // not a regular file (a FIFO, /dev/zero: refused before it is opened); an
 // unreadable, unknown or empty raster; more than max_pixels pixels,
 // kMaxRasterBands bands or 4 x max_pixels values (pixels x bands: the
 // floats are allocated before decoding; checked from the header); any
 // decoder error (a strip beyond the end of the file, an unknown
-// compression, a file cut short); a non-finite pixel value; GeoTIFF tags or
-// a world file that georeference_problem refuses (a NaN or zero pixel
-// scale, an all-zero or infinite ModelTransformation); a world file that is
-// not a regular file of at most 64 kB.
+// compression, a file cut short); a non-finite pixel value; a georeference
+// that raster_georeference refuses; a world file that georeference_problem
+// refuses; a world file or .prj that is not a regular file of at most 64 kB;
+// a .prj that PROJ cannot read.
 inline constexpr std::uint64_t kMaxRasterPixels = 100'000'000;
 inline constexpr int kMaxRasterBands = 16;
 Raster read_raster(const std::string& path, std::uint64_t max_pixels = kMaxRasterPixels);
+
+// The georeference a raster file carries itself, as GDAL reads it (any GDAL
+// raster format; GeoTIFF: ModelTiepoint + ModelPixelScale or
+// ModelTransformation, PixelIsPoint shifted half a pixel to the corner, the
+// CRS from the GeoKeys), never from files beside it (no world file, .aux.xml
+// or .prj: the path is opened read-only, with no other file of its folder
+// looked at). `crs` is "AUTH:code" ("EPSG:26911") when GDAL or PROJ identify
+// the CRS, else its WKT 2; "" when the file names none (or a local CRS).
+// A georeference of ground control points is taken when they fit an affine
+// transform exactly. Not valid when the file has no georeference or GDAL
+// cannot open it. Throws InputError naming the path for one that cannot be
+// used: what georeference_problem refuses (a NaN, zero or huge pixel size or
+// origin), or control points (a tie point with a zero ModelPixelScale) that
+// give no transform; and, as read_raster, for a path that is not a regular
+// file.
+GeoReference raster_georeference(const std::string& path);
 
 // The georeference from world-file text (six numbers: A D B E C F, the
 // transform of pixel centres). Throws InputError naming `where` for fewer
@@ -99,22 +115,38 @@ std::string world_file_text(const GeoReference& g);
 // extension + "w").
 std::string world_file_path(const std::string& image_path);
 
-// The .prj text (ESRI WKT, as GIS programs read beside a world file) of an
-// "EPSG:n" CRS for the families the imagery here comes in: 4326 (WGS 84
-// lon/lat), 326zz / 327zz (WGS 84 / UTM zone zz north / south), 269zz
-// (NAD83 / UTM, zones 1-23), 258zz (ETRS89 / UTM, zones 28-38). "" for any
-// other CRS: then no .prj is written and the user names the CRS.
+// The .prj text (ESRI WKT 1, as GIS programs read beside a world file) of a
+// CRS in any form geo::Crs::parse reads ("EPSG:2249", WKT, PROJJSON); ""
+// when `crs` is empty. Throws InputError naming "CRS" when PROJ cannot read it.
 std::string prj_text(const std::string& crs);
 // "a/b.png" -> "a/b.prj".
 std::string prj_path(const std::string& image_path);
 
+// How coverage GeoTIFFs are written.
+struct GeoTiffOptions {
+  enum class Compression { deflate, packbits };
+  Compression compression = Compression::deflate;
+  // A Cloud-Optimized GeoTIFF (GDAL's COG driver: tiles of 512 pixels,
+  // overviews by nearest neighbour when the map is larger than a tile,
+  // DEFLATE only) instead of a striped GeoTIFF.
+  bool cog = false;
+};
+
+// A one-band 8-bit GeoTIFF of `mask` (w*h bytes, row by row) written by GDAL:
+// the geotransform when `g.valid` and the CRS when `g.crs` names one (any CRS
+// PROJ reads; EPSG codes as GeoKeys), with no timestamp, so the same input
+// gives the same bytes. Throws InputError naming "CRS" for a CRS PROJ cannot
+// read, UsageError for a COG with PackBits, WriteError when GDAL fails.
+std::string encode_geotiff(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g,
+                           const GeoTiffOptions& options = {});
+
 // Encodes a one-channel 8-bit mask (w*h bytes, row by row) as file bytes in
 // the format the name of `path_for_format` asks for: ".tif"/".tiff" gives a
-// GeoTIFF (PackBits, with the georeference tags when `g.valid`, and the EPSG
-// code when known), ".png" or "-" (standard output) a PNG (its georeference
-// goes in a world file: see world_file_text). Throws UsageError for any other
-// extension, WriteError when encoding fails.
+// GeoTIFF (encode_geotiff with `tiff`), ".png" or "-" (standard output) a PNG
+// (its georeference goes in a world file: see world_file_text). Throws
+// UsageError for any other extension or for a COG asked of a PNG, WriteError
+// when encoding fails.
 std::string encode_coverage(const std::vector<std::uint8_t>& mask, int width, int height, const GeoReference& g,
-                            const std::string& path_for_format);
+                            const std::string& path_for_format, const GeoTiffOptions& tiff = {});
 
 }  // namespace gf::coverage

@@ -2,10 +2,8 @@
 
 #include <GeographicLib/UTMUPS.hpp>
 
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 
 #include "core/error.h"
 
@@ -148,58 +146,6 @@ std::string Projection::describe() const {
                                  : "UTM zone " + std::to_string(zone_) + (north_ ? "N" : "S") + " (WGS84)";
   if (in_ || out_) frame = source_name_ + " via " + frame;
   return frame;
-}
-
-std::optional<int> epsg_code(const std::string& crs) {
-  if (crs.size() < 5) return std::nullopt;
-  std::string prefix = crs.substr(0, 5);
-  for (char& c : prefix) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (prefix != "epsg:") return std::nullopt;
-  try {
-    std::size_t used = 0;
-    const int code = std::stoi(crs.substr(5), &used);
-    if (used + 5 != crs.size() || code <= 0) return std::nullopt;
-    return code;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-std::optional<MapCrs> MapCrs::from_name(const std::string& crs) {
-  const std::optional<int> epsg = epsg_code(crs);
-  if (!epsg) return std::nullopt;
-  const int code = *epsg;
-  MapCrs m;
-  if (code == 4326) return m;
-  if (code == 3857) {
-    m.kind_ = Kind::web_mercator;
-    return m;
-  }
-  m.kind_ = Kind::utm;
-  if (code >= 32601 && code <= 32660) m.zone_ = code - 32600;
-  else if (code >= 32701 && code <= 32760) m.zone_ = code - 32700, m.north_ = false;
-  else if (code >= 26901 && code <= 26923) m.zone_ = code - 26900, m.datum_ = Datum::nad83;
-  else if (code >= 25828 && code <= 25838) m.zone_ = code - 25800, m.datum_ = Datum::etrs89;
-  else return std::nullopt;
-  return m;
-}
-
-Vec2 MapCrs::from_lonlat(double lon, double lat) const {
-  switch (kind_) {
-    case Kind::lonlat: return {lon, lat};
-    case Kind::web_mercator: {
-      if (!(std::abs(lat) < 85.06))
-        throw InputError("projection", "latitude " + std::to_string(lat) + " is outside Web Mercator");
-      constexpr double r = 6378137.0, deg = 3.14159265358979323846 / 180.0;
-      return {r * lon * deg, r * std::log(std::tan(3.14159265358979323846 / 4 + lat * deg / 2))};
-    }
-    case Kind::utm: break;
-  }
-  return utm_forward(lon, lat, zone_, north_);
-}
-
-bool MapCrs::same_frame(const Projection& p) const {
-  return kind_ == Kind::utm && p.units() == Units::lonlat && p.zone() == zone_ && p.north() == north_;
 }
 
 }  // namespace gf::geo

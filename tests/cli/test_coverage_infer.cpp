@@ -12,6 +12,7 @@
 
 #include "cli_util.h"
 #include "coverage/raster.h"
+#include "geo/crs.h"
 
 namespace {
 
@@ -78,6 +79,107 @@ TEST(CoverageInferMap, BadInputsExitOneAndWriteNothing) {
   const auto ext = cli::run_tool("coverage-infer", {"-i", t.file("broken.png"), "-o", t.file("out/cov.jpg")}, t);
   EXPECT_EQ(ext.code, 2);
   EXPECT_TRUE(fs::is_empty(t.file("out")));
+}
+
+// gdalinfo's report on `path` ("" when gdalinfo fails).
+std::string gdalinfo(const std::string& path, const cli::TempDir& t) {
+  const auto r = cli::run_program("gdalinfo", {"--config", "GDAL_PAM_ENABLED", "NO", path}, t);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return r.code == 0 ? r.out : "";
+}
+
+bool have_gdalinfo() { return std::system("gdalinfo --version >/dev/null 2>&1") == 0; }
+
+// Coverage GeoTIFFs are GDAL's: any CRS (an EPSG code or WKT only), a COG on
+// request, the same bytes for the same input; a .prj for any CRS.
+TEST(CoverageInferMap, GeoTiffsCarryAnyCrsAndCogIsOnRequest) {
+  const std::string img = std::string(GF_TEST_DATA) + "/hostile/forestry/train-image.png";  // 16 x 16, no georeference
+  cli::TempDir t;
+  const std::string extent = "2683000,1248000,2683008,1248008";
+  auto map = [&](const std::string& out, const std::string& crs, std::vector<std::string> more = {}) {
+    std::vector<std::string> args = {"-i", img, "-o", t.file(out), "--extent", extent, "--crs", crs};
+    args.insert(args.end(), more.begin(), more.end());
+    return cli::run_tool("coverage-infer", args, t);
+  };
+  for (const char* out : {"lv95.tif", "lv95-again.tif"}) {
+    const auto r = map(out, "EPSG:2056");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_EQ(cli::read_text(t.file("lv95.tif")), cli::read_text(t.file("lv95-again.tif")));
+  ASSERT_EQ(map("lv95-cog.tif", "EPSG:2056", {"--cog"}).code, 0);
+  ASSERT_EQ(map("lv95-cog-again.tif", "EPSG:2056", {"--cog"}).code, 0);
+  EXPECT_EQ(cli::read_text(t.file("lv95-cog.tif")), cli::read_text(t.file("lv95-cog-again.tif")));
+  EXPECT_NE(cli::read_text(t.file("lv95.tif")), cli::read_text(t.file("lv95-cog.tif")));
+  const std::string laea =
+      "PROJCRS[\"Custom LAEA Zurich\",BASEGEOGCRS[\"WGS 84\",DATUM[\"World Geodetic System 1984\",ELLIPSOID[\"WGS "
+      "84\",6378137,298.257223563]]],CONVERSION[\"LAEA\",METHOD[\"Lambert Azimuthal Equal Area\",ID[\"EPSG\",9820]],"
+      "PARAMETER[\"Latitude of natural origin\",47.37,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+      "PARAMETER[\"Longitude of natural origin\",8.54,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+      "PARAMETER[\"False easting\",0,LENGTHUNIT[\"metre\",1]],PARAMETER[\"False northing\",0,LENGTHUNIT[\"metre\",1]]],"
+      "CS[Cartesian,2],AXIS[\"easting\",east,ORDER[1],LENGTHUNIT[\"metre\",1]],"
+      "AXIS[\"northing\",north,ORDER[2],LENGTHUNIT[\"metre\",1]]]";
+  const auto l = map("laea.tif", laea, {"-v"});
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_NE(l.err.find("georeferenced in Custom LAEA Zurich"), std::string::npos) << l.err;
+  // Read back by the tools themselves: the same transform and CRS.
+  const gf::coverage::Raster back = gf::coverage::read_raster(t.file("laea.tif"));
+  ASSERT_TRUE(back.georef.valid);
+  EXPECT_DOUBLE_EQ(back.georef.origin_x, 2683000);
+  EXPECT_DOUBLE_EQ(back.georef.origin_y, 1248008);
+  EXPECT_DOUBLE_EQ(back.georef.pixel_x, 0.5);
+  EXPECT_TRUE(gf::geo::Crs::parse(back.georef.crs, "back").equivalent(gf::geo::Crs::parse(laea, "given")));
+  // A .prj for a state plane CRS in US feet beside a PNG.
+  ASSERT_EQ(map("mass.png", "EPSG:2249").code, 0);
+  EXPECT_NE(cli::read_text(t.file("mass.prj")).find("Massachusetts"), std::string::npos);
+  EXPECT_TRUE(fs::exists(t.file("mass.pgw")));
+  // --cog is for GeoTIFFs; an unknown CRS is a usage error: exit 2, nothing written.
+  cli::TempDir u;
+  const auto png_cog =
+      cli::run_tool("coverage-infer", {"-i", img, "-o", u.file("x.png"), "--extent", extent, "--cog"}, u);
+  EXPECT_EQ(png_cog.code, 2) << png_cog.err;
+  EXPECT_NE(png_cog.err.find("--cog"), std::string::npos) << png_cog.err;
+  const auto bad_crs =
+      cli::run_tool("coverage-infer", {"-i", img, "-o", u.file("x.tif"), "--extent", extent, "--crs", "EPSG:0"}, u);
+  EXPECT_EQ(bad_crs.code, 2) << bad_crs.err;
+  EXPECT_TRUE(u.entries().empty());
+
+  if (!have_gdalinfo()) GTEST_SKIP() << "gdalinfo not found (Debian: gdal-bin; scripts/install-deps installs it)";
+  const std::string info = gdalinfo(t.file("lv95.tif"), t);
+  EXPECT_NE(info.find("CH1903+ / LV95"), std::string::npos) << info;
+  EXPECT_NE(info.find("ID[\"EPSG\",2056]"), std::string::npos) << info;
+  EXPECT_NE(info.find("Origin = (2683000.000000000000000,1248008.000000000000000)"), std::string::npos) << info;
+  EXPECT_NE(info.find("COMPRESSION=DEFLATE"), std::string::npos) << info;
+  EXPECT_EQ(info.find("LAYOUT=COG"), std::string::npos) << info;
+  const std::string cog = gdalinfo(t.file("lv95-cog.tif"), t);
+  EXPECT_NE(cog.find("LAYOUT=COG"), std::string::npos) << cog;
+  EXPECT_NE(cog.find("CH1903+ / LV95"), std::string::npos) << cog;
+  const std::string custom = gdalinfo(t.file("laea.tif"), t);
+  EXPECT_NE(custom.find("Lambert Azimuthal Equal Area"), std::string::npos) << custom;
+  EXPECT_NE(custom.find("8.54"), std::string::npos) << custom;
+}
+
+// A COG larger than a tile gets overviews, and GDAL calls it a COG.
+TEST(CoverageInferMap, LargeCogHasOverviews) {
+  if (!have_gdalinfo()) GTEST_SKIP() << "gdalinfo not found (Debian: gdal-bin; scripts/install-deps installs it)";
+  cli::TempDir t;
+  const int w = 1300, h = 700;
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = ((i % w) / 9 + (i / w) / 13) % 2 ? 255 : 0;
+  gf::coverage::GeoReference g;
+  g.valid = true;
+  g.origin_x = 597000, g.origin_y = 4402000, g.pixel_x = 0.6, g.pixel_y = -0.6, g.crs = "EPSG:26910";
+  gf::coverage::GeoTiffOptions o;
+  o.cog = true;
+  cli::write_text(t.file("big.tif"), gf::coverage::encode_coverage(mask, w, h, g, t.file("big.tif"), o));
+  const std::string info = gdalinfo(t.file("big.tif"), t);
+  EXPECT_NE(info.find("LAYOUT=COG"), std::string::npos) << info;
+  EXPECT_NE(info.find("Block=512x512"), std::string::npos) << info;
+  EXPECT_NE(info.find("Overviews: 650x350"), std::string::npos) << info;
+  EXPECT_NE(info.find("NAD83 / UTM zone 10N"), std::string::npos) << info;
+  const gf::coverage::Raster r = gf::coverage::read_raster(t.file("big.tif"));
+  ASSERT_EQ(r.width, w);
+  for (std::size_t i = 0; i < mask.size(); ++i) ASSERT_EQ(std::lround(r.data[i] * 255), mask[i]) << i;
+  EXPECT_EQ(r.georef.crs, "EPSG:26910");
 }
 
 // Hand-made patterns with known answers, through the stats subcommand.
@@ -463,6 +565,22 @@ TEST(CoverageInferHostile, FifoImageOrWorldFileIsRefusedNotWaitedFor) {
   EXPECT_EQ(list.code, 1) << list.err;
   EXPECT_FALSE(fs::exists(t.file("map.png")));
   EXPECT_FALSE(fs::exists(t.file("m.yml.gz")));
+}
+
+TEST(CoverageInferHostile, FifoOrBadPrjBesideAWorldFileIsRefused) {
+  cli::TempDir t;
+  fs::copy_file(kHostileForestry + "/train-image.png", t.file("img.png"));
+  cli::write_text(t.file("img.pgw"), "0.5\n0\n0\n-0.5\n600000.25\n4400000.25\n");
+  ASSERT_EQ(mkfifo(t.file("img.prj").c_str(), 0600), 0);
+  const auto fifo = run_bounded({"-i", t.file("img.png"), "-o", t.file("map.tif")}, t);
+  EXPECT_EQ(fifo.code, 1) << fifo.err;
+  EXPECT_NE(fifo.err.find("img.prj: cannot read: not a regular file"), std::string::npos) << fifo.err;
+  fs::remove(t.file("img.prj"));
+  cli::write_text(t.file("img.prj"), "PROJCS[\"broken\"");
+  const auto bad = run_bounded({"-i", t.file("img.png"), "-o", t.file("map.tif")}, t);
+  EXPECT_EQ(bad.code, 1) << bad.err;
+  EXPECT_NE(bad.err.find("img.prj"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(t.file("map.tif")));
 }
 
 TEST(CoverageInferHostile, NaipTileCutInHalfIsADecoderError) {

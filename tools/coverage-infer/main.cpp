@@ -15,6 +15,7 @@
 #include "coverage/pixel_classifier.h"
 #include "coverage/raster.h"
 #include "coverage/regions.h"
+#include "geo/crs.h"
 #include "subcommands.h"
 
 namespace {
@@ -29,6 +30,7 @@ struct Flags {
   int open_radius = 1, close_radius = 1, min_area = 0, preview_size = 1600;
   double simplify = 0.5;
   bool pixel_units = false;
+  bool cog = false;
   std::string model, train_pixels, model_out;  // learned models
   int model_tile = 0;
   std::uint64_t max_pixels = cov::kMaxRasterPixels;
@@ -131,10 +133,13 @@ int main(int argc, char** argv) {
             ->check(gf::InputPath)
             ->group(io);
         app.add_option("-o,--output", f.output,
-                       "Coverage raster: .png (+ world file when georeferenced, + .prj for WGS 84, NAD83 and ETRS89 "
-                       "UTM or lon/lat), "
-                       ".tif/.tiff (GeoTIFF), '-' = PNG on stdout")
+                       "Coverage raster: .png (+ world file when georeferenced, + .prj when the CRS is known), "
+                       ".tif/.tiff (GeoTIFF, DEFLATE, with the georeference and any CRS), '-' = PNG on stdout")
             ->check(gf::OutputPath)
+            ->group(io);
+        app.add_flag("--cog", f.cog,
+                     "Write the .tif/.tiff as a Cloud-Optimized GeoTIFF (tiles of 512 pixels, overviews of larger "
+                     "maps)")
             ->group(io);
         app.add_option("--regions", f.regions, "Also write the covered regions as GeoJSON polygons (with holes)")
             ->check(gf::OutputPath)
@@ -153,7 +158,8 @@ int main(int argc, char** argv) {
             ->check(CLI::IsMember({"auto", "rgb", "rgbn", "rgba"}))->group(io);
         const std::string geo = "Georeference";
         app.add_option("--extent", f.extent, "minx,miny,maxx,maxy of the image in world units (replaces the file's)")->group(geo);
-        app.add_option("--crs", f.crs, "CRS of the georeference, e.g. EPSG:26911 (replaces the file's)")->group(geo);
+        app.add_option("--crs", f.crs, "CRS of the georeference, e.g. EPSG:26911 or WKT (replaces the file's)")
+            ->group(geo);
         app.add_flag("--pixel-units", f.pixel_units,
                      "Allow --regions without a georeference: coordinates in pixels (x right, y up)")->group(geo);
         const std::string m = "Method";
@@ -234,6 +240,15 @@ int main(int argc, char** argv) {
         }();
         if (f.output != "-" && ext != ".png" && ext != ".tif" && ext != ".tiff")
           throw gf::UsageError("-o", "the coverage raster must be .png, .tif or .tiff");
+        if (f.cog && ext != ".tif" && ext != ".tiff")
+          throw gf::UsageError("--cog", "a Cloud-Optimized GeoTIFF needs -o FILE.tif or FILE.tiff");
+        if (!f.crs.empty()) {
+          try {
+            gf::geo::Crs::parse(f.crs, "--crs");
+          } catch (const gf::InputError& e) {
+            throw gf::UsageError("--crs", e.what());
+          }
+        }
 
         const cov::CoverageModel model = f.model.empty() ? cov::CoverageModel() : cov::CoverageModel::load(f.model);
         const auto extent = f.extent.empty() ? std::vector<double>() : parse_numbers(f.extent, 4, "--extent");
@@ -265,9 +280,12 @@ int main(int argc, char** argv) {
                                "has no georeference (no GeoTIFF tags, no world file): give --extent minx,miny,maxx,maxy, "
                                "or --pixel-units for regions in pixel coordinates");
         const auto& g = raster.georef;
+        // A CRS given as WKT or PROJJSON is named by its name.
+        const std::string crs_name =
+            g.crs.find_first_of("[{") == std::string::npos ? g.crs : gf::geo::Crs::parse(g.crs, f.input).name();
         common.info(std::to_string(raster.width) + "x" + std::to_string(raster.height) + ", " +
                     std::to_string(raster.channels) + " bands, " +
-                    (g.valid ? "georeferenced" + (g.crs.empty() ? std::string(" (CRS unknown)") : " in " + g.crs)
+                    (g.valid ? "georeferenced" + (g.crs.empty() ? std::string(" (CRS unknown)") : " in " + crs_name)
                              : std::string("not georeferenced")));
 
         gf::Progress progress(common.progress_mode());
@@ -282,7 +300,9 @@ int main(int argc, char** argv) {
                     ", vegetation " + std::to_string(100.0 * result.vegetation_fraction) + " %");
 
         gf::OutputSet outputs;
-        outputs.add(f.output, cov::encode_coverage(result.mask, result.width, result.height, g, f.output));
+        cov::GeoTiffOptions tiff;
+        tiff.cog = f.cog;
+        outputs.add(f.output, cov::encode_coverage(result.mask, result.width, result.height, g, f.output, tiff));
         if (g.valid && f.output != "-" && ext == ".png") {
           outputs.add(cov::world_file_path(f.output), cov::world_file_text(g));
           if (const std::string prj = cov::prj_text(g.crs); !prj.empty()) outputs.add(cov::prj_path(f.output), prj + "\n");

@@ -15,6 +15,7 @@
 #include "coverage/indices.h"
 #include "coverage/raster.h"
 #include "coverage/regions.h"
+#include "geo/crs.h"
 #include "geo/validate.h"
 
 namespace {
@@ -250,7 +251,7 @@ TEST(RasterIo, GeoTiffRoundTripKeepsGeoreference) {
   fs::remove_all(dir);
 }
 
-TEST(RasterIo, PrjTextForUtmAndLonLat) {
+TEST(RasterIo, PrjTextForAnyCrs) {
   const std::string nad = prj_text("EPSG:26910");
   EXPECT_NE(nad.find("PROJCS[\"NAD_1983_UTM_Zone_10N\""), std::string::npos) << nad;
   EXPECT_NE(nad.find("\"Central_Meridian\",-123.0"), std::string::npos) << nad;
@@ -261,8 +262,150 @@ TEST(RasterIo, PrjTextForUtmAndLonLat) {
   EXPECT_NE(south.find("\"Central_Meridian\",15.0"), std::string::npos) << south;
   EXPECT_NE(prj_text("EPSG:25832").find("ETRS_1989_UTM_Zone_32N"), std::string::npos);
   EXPECT_EQ(prj_text("EPSG:4326").rfind("GEOGCS[\"GCS_WGS_1984\"", 0), 0u);
-  for (const char* other : {"EPSG:2056", "EPSG:26924", "EPSG:3857x", "", "WGS84"}) EXPECT_EQ(prj_text(other), "") << other;
+  // Beyond the UTM families: state plane in US feet, the Swiss grid, Web Mercator, a WKT-only CRS.
+  const std::string mass = prj_text("EPSG:2249");
+  EXPECT_NE(mass.find("Massachusetts"), std::string::npos) << mass;
+  EXPECT_NE(mass.find("0.3048006096"), std::string::npos) << mass;  // the US survey foot
+  EXPECT_NE(prj_text("EPSG:2056").find("CH1903+_LV95"), std::string::npos) << prj_text("EPSG:2056");
+  EXPECT_NE(prj_text("EPSG:3857").find("Mercator_Auxiliary_Sphere"), std::string::npos) << prj_text("EPSG:3857");
+  const std::string laea = prj_text(
+      "PROJCRS[\"Custom LAEA\",BASEGEOGCRS[\"WGS 84\",DATUM[\"World Geodetic System 1984\",ELLIPSOID[\"WGS 84\","
+      "6378137,298.257223563]]],CONVERSION[\"LAEA\",METHOD[\"Lambert Azimuthal Equal Area\",ID[\"EPSG\",9820]],"
+      "PARAMETER[\"Latitude of natural origin\",47.1,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+      "PARAMETER[\"Longitude of natural origin\",8.3,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+      "PARAMETER[\"False easting\",0,LENGTHUNIT[\"metre\",1]],PARAMETER[\"False northing\",0,LENGTHUNIT[\"metre\",1]]],"
+      "CS[Cartesian,2],AXIS[\"easting\",east,ORDER[1],LENGTHUNIT[\"metre\",1]],"
+      "AXIS[\"northing\",north,ORDER[2],LENGTHUNIT[\"metre\",1]]]");
+  EXPECT_NE(laea.find("Lambert_Azimuthal_Equal_Area"), std::string::npos) << laea;
+  EXPECT_NE(laea.find("\"Central_Meridian\",8.3"), std::string::npos) << laea;
+  EXPECT_EQ(prj_text(""), "");
+  EXPECT_THROW(prj_text("EPSG:3857x"), gf::InputError);
   EXPECT_EQ(fs::path(prj_path("a/b.png")).filename(), "b.prj");
+}
+
+// A custom Lambert azimuthal equal-area CRS (no EPSG code) as WKT 2.
+const char* const kCustomLaea =
+    "PROJCRS[\"Custom LAEA Zurich\",BASEGEOGCRS[\"WGS 84\",DATUM[\"World Geodetic System 1984\",ELLIPSOID[\"WGS 84\","
+    "6378137,298.257223563,LENGTHUNIT[\"metre\",1]]],PRIMEM[\"Greenwich\",0,ANGLEUNIT[\"degree\",0.0174532925199433]]],"
+    "CONVERSION[\"LAEA\",METHOD[\"Lambert Azimuthal Equal Area\",ID[\"EPSG\",9820]],"
+    "PARAMETER[\"Latitude of natural origin\",47.37,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+    "PARAMETER[\"Longitude of natural origin\",8.54,ANGLEUNIT[\"degree\",0.0174532925199433]],"
+    "PARAMETER[\"False easting\",1000000,LENGTHUNIT[\"metre\",1]],"
+    "PARAMETER[\"False northing\",2000000,LENGTHUNIT[\"metre\",1]]],"
+    "CS[Cartesian,2],AXIS[\"easting\",east,ORDER[1],LENGTHUNIT[\"metre\",1]],"
+    "AXIS[\"northing\",north,ORDER[2],LENGTHUNIT[\"metre\",1]]]";
+
+Mask stripes(int w, int h) {
+  Mask m(static_cast<std::size_t>(w) * h);
+  for (int i = 0; i < w * h; ++i) m[i] = ((i % w) / 3 + (i / w) / 5) % 2 ? 255 : 0;
+  return m;
+}
+
+TEST(RasterIo, GdalGeoTiffKeepsGeotransformAndAnyCrs) {
+  const int w = 29, h = 17;
+  const Mask m = stripes(w, h);
+  const fs::path dir = temp_dir("gdal_geotiff");
+  struct Case {
+    const char* crs;
+    double x0, y0, pixel;
+  };
+  for (const Case& c :
+       {Case{"EPSG:2056", 2683000.25, 1248100.75, 0.5}, Case{kCustomLaea, 1000123.5, 2000456.5, 0.25}}) {
+    GeoReference g;
+    g.valid = true;
+    g.origin_x = c.x0;
+    g.origin_y = c.y0;
+    g.pixel_x = c.pixel;
+    g.pixel_y = -c.pixel;
+    g.crs = c.crs;
+    for (const auto compression : {GeoTiffOptions::Compression::deflate, GeoTiffOptions::Compression::packbits}) {
+      for (const bool cog : {false, true}) {
+        if (cog && compression == GeoTiffOptions::Compression::packbits) continue;
+        GeoTiffOptions o;
+        o.compression = compression;
+        o.cog = cog;
+        const fs::path tif = dir / "map.tif";
+        const std::string bytes = encode_geotiff(m, w, h, g, o);
+        EXPECT_EQ(bytes, encode_geotiff(m, w, h, g, o)) << "the same map twice gives the same bytes";
+        write_bytes(tif, bytes);
+        const GeoReference back = raster_georeference(tif.string());
+        ASSERT_TRUE(back.valid);
+        EXPECT_DOUBLE_EQ(back.origin_x, g.origin_x);
+        EXPECT_DOUBLE_EQ(back.origin_y, g.origin_y);
+        EXPECT_DOUBLE_EQ(back.pixel_x, g.pixel_x);
+        EXPECT_DOUBLE_EQ(back.pixel_y, g.pixel_y);
+        EXPECT_EQ(back.rotation_x, 0.0);
+        EXPECT_EQ(back.rotation_y, 0.0);
+        ASSERT_FALSE(back.crs.empty());
+        EXPECT_TRUE(gf::geo::Crs::parse(back.crs, "back").equivalent(gf::geo::Crs::parse(c.crs, "given"))) << back.crs;
+        const Raster r = read_raster(tif.string());
+        ASSERT_EQ(r.channels, 1);
+        for (int i = 0; i < w * h; ++i) ASSERT_EQ(std::lround(r.data[i] * 255), m[i]) << i;
+        EXPECT_EQ(r.georef.crs, back.crs);
+      }
+    }
+  }
+  // An EPSG code comes back as the code.
+  GeoReference g;
+  g.valid = true;
+  g.origin_x = 2683000, g.origin_y = 1248100, g.pixel_x = 1, g.pixel_y = -1, g.crs = "EPSG:2056";
+  write_bytes(dir / "epsg.tif", encode_geotiff(m, w, h, g));
+  EXPECT_EQ(raster_georeference((dir / "epsg.tif").string()).crs, "EPSG:2056");
+  // Without a georeference: none comes back.
+  write_bytes(dir / "plain.tif", encode_geotiff(m, w, h, GeoReference{}));
+  EXPECT_FALSE(raster_georeference((dir / "plain.tif").string()).valid);
+  EXPECT_FALSE(read_raster((dir / "plain.tif").string()).georef.valid);
+  // DEFLATE and PackBits are different encodings of the same pixels.
+  GeoTiffOptions packbits;
+  packbits.compression = GeoTiffOptions::Compression::packbits;
+  EXPECT_NE(encode_geotiff(m, w, h, g), encode_geotiff(m, w, h, g, packbits));
+  // A COG is a GeoTIFF only, and never PackBits.
+  GeoTiffOptions cog;
+  cog.cog = true;
+  EXPECT_THROW(encode_coverage(m, w, h, g, "x.png", cog), gf::UsageError);
+  cog.compression = GeoTiffOptions::Compression::packbits;
+  EXPECT_THROW(encode_geotiff(m, w, h, g, cog), gf::UsageError);
+  // A CRS PROJ does not know is refused, not written without a CRS.
+  g.crs = "EPSG:99999999";
+  EXPECT_THROW(encode_geotiff(m, w, h, g), gf::InputError);
+  fs::remove_all(dir);
+}
+
+TEST(RasterIo, PrjBesideAWorldFiledImageGivesItsCrs) {
+  const int w = 12, h = 9;
+  const Mask m = stripes(w, h);
+  const fs::path dir = temp_dir("prj_beside");
+  GeoReference g;
+  g.valid = true;
+  g.origin_x = 775000.5, g.origin_y = 2955000.5, g.pixel_x = 2, g.pixel_y = -2;  // US survey feet
+  const fs::path png = dir / "map.png";
+  write_bytes(png, encode_coverage(m, w, h, g, png.string()));
+  write_bytes(world_file_path(png.string()), world_file_text(g));
+  EXPECT_EQ(read_raster(png.string()).georef.crs, "");  // no .prj: the CRS is unknown
+  write_bytes(prj_path(png.string()), prj_text("EPSG:2249") + "\n");
+  const Raster r = read_raster(png.string());
+  ASSERT_TRUE(r.georef.valid);
+  EXPECT_NEAR(r.georef.origin_x, g.origin_x, 1e-6);
+  ASSERT_FALSE(r.georef.crs.empty());
+  EXPECT_TRUE(gf::geo::Crs::parse(r.georef.crs, "prj").equivalent(gf::geo::Crs::parse("EPSG:2249", "epsg")))
+      << r.georef.crs;
+  // A .prj that is not a CRS is an error naming it, not a map without a CRS.
+  write_bytes(prj_path(png.string()), "GEOGCS[nonsense");
+  std::string e;
+  try {
+    read_raster(png.string());
+  } catch (const gf::InputError& err) {
+    e = err.where();
+  }
+  EXPECT_EQ(fs::path(e).filename(), "map.prj");
+  // GDAL does not take the world file beside a GeoTIFF on its own: read_raster does.
+  const fs::path tif = dir / "plain.tif";
+  write_bytes(tif, encode_geotiff(m, w, h, GeoReference{}));
+  write_bytes(world_file_path(tif.string()), world_file_text(g));
+  EXPECT_FALSE(raster_georeference(tif.string()).valid);
+  EXPECT_TRUE(read_raster(tif.string()).georef.valid);
+  EXPECT_FALSE(fs::exists(dir / "plain.tif.aux.xml"));
+  fs::remove_all(dir);
 }
 
 TEST(RasterIo, BadFilesAreInputErrors) {
