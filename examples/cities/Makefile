@@ -6,8 +6,9 @@
 #   fitted-plants.geojson          plants of the fitted lots (ppm-place)
 #   stats.json                     point statistics of those plants against the real trees and
 #                                  uniform points, per zone (coverage-infer stats --compare)
-#   preset-stats.json              the same for the plants of the zone presets (plants.geojson)
-#   trees.glb                      the trees of GROW_ONLY grown into a scene (grow-trees)
+#   preset-stats.json              the same for the plants of the zone presets (plants.geojson);
+#                                  both with street trees per 100 m and their spacing along the road
+#   trees.glb                      the trees of grow_CITY (else GROW_ONLY) grown into a scene (grow-trees)
 #   trees.validation.json          the Khronos glTF validator on it (skipped without Node.js)
 # Parcels (Cambridge, MA; with ../shared only): plants.geojson of the parcels as lots.
 # Shapes, per model: groups.json (gestalt-group), abstract.glb (abstract), lod.lod.json (lod-chain).
@@ -24,6 +25,11 @@ BIN      ?= ../../build/tools
 OUT      ?= out
 SEED     ?= 7
 GROW_ONLY ?= block-0,block-1
+# The lots grown per city (a garden and a verge; not every city has block-1).
+grow_berlin   ?= block-0,block-1,block-0-street-0
+grow_helsinki ?= block-2,block-5,block-2-street-0
+grow_monaco   ?= block-0,block-2,block-0-street-0
+grow_london   ?= block-0,block-1,block-0-street-0
 GROUP_FLAGS ?=
 SHARED   ?= $(or $(GF_SHARED_DATA),../../../shared/data)
 MEASURE  ?= ../../scripts/measure
@@ -70,13 +76,15 @@ $(OUT)/$(1)/fitted-plants.geojson: $(OUT)/$(1)/fitted.geojson
 	$(MEASURE) $(OUT)/$(1)/replace.time.json $(BIN)/ppm-place -i $$< -o $$@ --seed $(SEED) -q
 $(OUT)/$(1)/stats.json: $(OUT)/$(1)/fitted-plants.geojson $(OUT)/$(1)/lots.geojson $(2)/trees.geojson
 	$(MEASURE) $(OUT)/$(1)/stats.time.json $(BIN)/coverage-infer stats -i $(2)/trees.geojson \
-	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label fitted --uniform --by-zone -o $$@ -q
+	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label fitted --uniform --by-zone \
+	  --highways $(2)/highways.geojson -o $$@ -q
 $(OUT)/$(1)/preset-stats.json: $(OUT)/$(1)/plants.geojson $(OUT)/$(1)/lots.geojson $(2)/trees.geojson
 	$(MEASURE) $(OUT)/$(1)/preset-stats.time.json $(BIN)/coverage-infer stats -i $(2)/trees.geojson \
-	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label presets --by-zone -o $$@ -q
+	  --lots $(OUT)/$(1)/lots.geojson --compare $$< --compare-label presets --by-zone \
+	  --highways $(2)/highways.geojson -o $$@ -q
 $(OUT)/$(1)/trees.glb: $(OUT)/$(1)/fitted-plants.geojson $(OUT)/$(1)/lots.geojson
 	$(MEASURE) $(OUT)/$(1)/grow.time.json $(BIN)/grow-trees -i $$< --lots $(OUT)/$(1)/lots.geojson \
-	  --only $(GROW_ONLY) -o $$@ --seed $(SEED) -q
+	  --only $(or $(grow_$(1)),$(GROW_ONLY)) -o $$@ --seed $(SEED) -q
 $(OUT)/$(1)/trees.validation.json: $(OUT)/$(1)/trees.glb
 	if command -v node >/dev/null 2>&1; then node validate-gltf.js $$@ $$<; \
 	else echo '{"files": {}, "skipped": "Node.js not installed"}' > $$@; fi

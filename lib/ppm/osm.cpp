@@ -8,10 +8,20 @@
 
 #include "geo/street_blocks.h"
 #include "geo/validate.h"
+#include "ppm/street_lots.h"
 
 namespace gf::ppm {
 
 using Json = nlohmann::json;
+
+bool is_block_road(const Json& props) {
+  static const std::set<std::string> roads = {"motorway",     "trunk",          "primary",       "secondary",
+                                              "tertiary",     "unclassified",   "residential",   "living_street",
+                                              "pedestrian",   "service",        "motorway_link", "trunk_link",
+                                              "primary_link", "secondary_link", "tertiary_link"};
+  const Json& h = props.contains("highway") ? props["highway"] : Json();
+  return h.is_string() && roads.count(h.get<std::string>());
+}
 
 std::string zone_for_osm_tags(const Json& props) {
   const std::string landuse = props.value("landuse", "");
@@ -28,48 +38,39 @@ namespace {
 // Half the width kept free along a road of this class (0 = not a road):
 // full `road_clearance` for streets, half for service roads and lanes, 1 m
 // for footways, paths and cycleways (which do not bound blocks).
-double road_keep_off(const Json& props, double road_clearance) {
+// With street lots, a street keeps plants off its carriageway (the kerb)
+// and a crossing footway 3 m: the verge is where street trees stand.
+double road_keep_off(const Json& props, double road_clearance, bool street_lots) {
   if (!props.contains("highway") || !props["highway"].is_string()) return 0.0;
   const std::string h = props["highway"].get<std::string>();
   if (h == "service" || h == "living_street" || h == "pedestrian") return 0.5 * road_clearance;
-  if (h == "footway" || h == "path" || h == "cycleway" || h == "steps" || h == "bridleway") return 1.0;
-  return road_clearance;
-}
-
-bool is_block_road(const Json& props) {
-  static const std::set<std::string> roads = {
-      "motorway", "trunk", "primary", "secondary", "tertiary", "unclassified", "residential", "living_street",
-      "pedestrian", "service", "motorway_link", "trunk_link", "primary_link", "secondary_link", "tertiary_link"};
-  const Json& h = props.contains("highway") ? props["highway"] : Json();
-  return h.is_string() && roads.count(h.get<std::string>());
+  if (h == "footway" || h == "path" || h == "cycleway" || h == "steps" || h == "bridleway")
+    return street_lots && props.value("footway", "") == "crossing" ? 3.0 : 1.0;
+  return street_lots ? carriageway_half_width(props) : road_clearance;
 }
 
 std::optional<double> osm_height(const Json& props) {
-  auto number = [](const Json& v) -> std::optional<double> {
-    if (v.is_number()) return v.get<double>();
-    if (v.is_string()) {
-      const std::string s = v.get<std::string>();
-      char* end = nullptr;
-      const double d = std::strtod(s.c_str(), &end);
-      if (end != s.c_str()) return d;
-    }
-    return std::nullopt;
-  };
   if (props.contains("height"))
-    if (const auto h = number(props["height"]); h && *h > 0 && *h < 1000) return h;
+    if (const auto h = osm_number(props["height"]); h && *h > 0 && *h < 1000) return h;
   if (props.contains("building:levels"))
-    if (const auto l = number(props["building:levels"]); l && *l > 0 && *l < 300) return 3.0 * *l;
+    if (const auto l = osm_number(props["building:levels"]); l && *l > 0 && *l < 300) return 3.0 * *l;
   return std::nullopt;
 }
 
 }  // namespace
 
-void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
+void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance, const StreetLotOptions& street,
                    const std::function<void(const std::string&, const std::string&)>& warn) {
   std::vector<geo::Polyline> roads;
+  std::vector<StreetRoad> street_roads;
   for (const io::Feature& f : layers.highways)
     if (is_block_road(f.properties))
-      for (const auto& line : f.lines) roads.push_back(line);
+      for (const auto& line : f.lines) {
+        roads.push_back(line);
+        street_roads.push_back({line, carriageway_half_width(f.properties), takes_street_trees(f.properties),
+                                f.properties.value("highway", "") == "service"});
+      }
+  const StreetRoads street_index(std::move(street_roads));
   // An extract holds the whole ways that cross its box, so roads stick out
   // of it by different lengths and the blocks along the edge are open. A
   // frame road around the buildings (else the areas, else the roads) closes
@@ -86,7 +87,7 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
   }
   const std::vector<geo::Polygon> blocks = geo::street_blocks(roads);
   for (const io::Feature& f : layers.highways) {
-    const double c = road_keep_off(f.properties, road_clearance);
+    const double c = road_keep_off(f.properties, road_clearance, street.enabled);
     if (c > 0.0)
       for (const auto& line : f.lines) site.roads.push_back({line, c, f.where});
   }
@@ -118,11 +119,30 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
       continue;
     }
     lot.where = "street block " + lot.id;
-    lot.shape = {block};
+    if (street.enabled) {
+      // The verges become street lots; the block past them is the private lot.
+      BlockSplit split = split_block(block, street_index, street);
+      for (std::size_t k = 0; k < split.street.size(); ++k) {
+        Lot s;
+        s.id = lot.id + "-street-" + std::to_string(k);
+        s.where = "street lot " + s.id;
+        s.zone = "street";
+        s.precedence = -1;  // street trees are planted to a plan; the gardens beside them give way
+        s.shape = {std::move(split.street[k])};
+        s.area = geo::area(s.shape);
+        s.box = geo::bounds(s.shape);
+        s.centre = geo::centroid(s.shape);
+        site.lots.push_back(std::move(s));
+      }
+      if (split.remnant.empty()) continue;
+      lot.shape = std::move(split.remnant);
+    } else {
+      lot.shape = {block};
+      lot.edge_clearance = road_clearance;
+    }
     lot.area = geo::area(lot.shape);
     lot.box = geo::bounds(lot.shape);
     lot.centre = geo::centroid(lot.shape);
-    lot.edge_clearance = road_clearance;
     // Vote on a 9 x 9 grid of points inside the block; a point inside
     // several areas counts for the smallest (the most specific tag).
     std::map<std::string, int> votes;

@@ -18,6 +18,7 @@
 
 #include "io/geojson.h"
 #include "ppm/site.h"
+#include "ppm/street_lots.h"
 
 namespace gf::ppm {
 
@@ -29,11 +30,18 @@ struct OsmLayers {
 
 // Fills `site` with the blocks and buildings; skips (and reports through
 // warn) buildings with invalid footprints.
-// `road_clearance` (m) keeps plants off the road space: block edges are road
-// centre lines, and every road inside or along a block is a keep-off line
-// (full clearance for streets, half for service roads, 1 m for footways).
-void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance,
+// With street lots (ppm/street_lots.h) each block's verges become lots of
+// zone "street" ("block-N-street-K") and the rest of the block, past the
+// widest verge, its private lot ("block-N"); every street keeps plants off
+// its carriageway, a crossing footway 3 m. Without, the block is one lot
+// whose edges keep `road_clearance` (m) from the road centre lines. Either
+// way every road inside or along a block is a keep-off line (half of
+// `road_clearance` for service roads, 1 m for footways).
+void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance, const StreetLotOptions& street,
                    const std::function<void(const std::string&, const std::string&)>& warn);
+
+// Whether an OSM highway bounds blocks (the classes listed above).
+bool is_block_road(const nlohmann::json& properties);
 
 // The zone for a feature's OSM tags, or "" when its tags name no zone.
 std::string zone_for_osm_tags(const nlohmann::json& properties);

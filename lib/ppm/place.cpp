@@ -239,11 +239,13 @@ void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plan
   for (const auto& lot : plants)
     for (const Plant& p : lot) r_max = std::max(r_max, p.radius);
   if (!(r_max > 0)) return;
-  // Lots by id (then file order): who keeps a contested spot.
+  // Lots by precedence, then id (then file order): who keeps a contested spot.
   std::vector<std::size_t> order(plants.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return site.lots[a].id < site.lots[b].id; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const Lot &la = site.lots[a], &lb = site.lots[b];
+    return la.precedence != lb.precedence ? la.precedence < lb.precedence : la.id < lb.id;
+  });
   const double cell = 2 * r_max;
   auto key = [&](double x, double y) {
     return std::pair<long long, long long>{static_cast<long long>(std::floor(x / cell)),

@@ -10,8 +10,11 @@
 #include "core/output.h"
 #include "core/rng.h"
 #include "coverage/point_stats.h"
+#include "coverage/street_stats.h"
 #include "io/geojson.h"
 #include "io/vector.h"
+#include "ppm/osm.h"
+#include "ppm/street_lots.h"
 #include "subcommands.h"
 
 namespace coverage_infer {
@@ -162,6 +165,10 @@ CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
   s->add_option("--bins", f.bins, "Radial bins of the curves")->check(CLI::Range(1, 10000));
   s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres (planar)")
       ->check(CLI::IsMember({"lonlat", "metres"}));
+  s->add_option("--highways", f.highways,
+                "OSM highways: also count street trees (points in a street's verge) per 100 m of street and their "
+                "spacing along the road, for the input and --compare")
+      ->check(gf::InputPath);
   gf::io::add_gis_flags(*s, f.gis, "", {}, "");
   return s;
 }
@@ -172,6 +179,7 @@ void run_stats(const StatsFlags& f, gf::CommonOptions& common) {
   docs.push_back(gf::io::load_vector(f.points, {"", "", "plants"}));
   docs.push_back(gf::io::load_vector(f.lots, {"", "", "lots"}));
   if (!f.compare.empty()) docs.push_back(gf::io::load_vector(f.compare, {"", "", "plants"}));
+  if (!f.highways.empty()) docs.push_back(gf::io::load_vector(f.highways, {"", "", "highways"}));
   std::vector<const gf::io::GeoJsonDocument*> ptrs;
   for (const auto& d : docs) ptrs.push_back(&d);
   // One frame; the lots' projection first, as the frame the curves are in.
@@ -256,6 +264,19 @@ void run_stats(const StatsFlags& f, gf::CommonOptions& common) {
     per_lot.push_back(std::move(j));
   }
   out["lots"] = std::move(per_lot);
+
+  if (!f.highways.empty()) {
+    // Street trees: all points along the streets, inside the lots or not.
+    std::vector<cov::StreetLine> streets;
+    for (const gf::io::Feature& h : gf::io::read_features(docs.back(), projections.back()))
+      if (gf::ppm::is_block_road(h.properties) && gf::ppm::takes_street_trees(h.properties))
+        for (const auto& line : h.lines) streets.push_back({line, gf::ppm::carriageway_half_width(h.properties)});
+    Json st = {{"input", cov::to_json(cov::street_tree_stats(streets, read_points(docs[0], projections[1], f.where)))}};
+    if (!f.compare.empty())
+      st[f.compare_label] =
+          cov::to_json(cov::street_tree_stats(streets, read_points(docs[2], projections[2], f.where)));
+    out["streets"] = std::move(st);
+  }
 
   gf::OutputSet outputs;
   outputs.add(f.output, out.dump(1) + "\n");

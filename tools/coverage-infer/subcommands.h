@@ -17,7 +17,7 @@ bool property_matches(const nlohmann::json& properties, const std::string& where
 
 // coverage-infer stats: point-pattern statistics of points in lots.
 struct StatsFlags {
-  std::string points, lots, output, plot, compare, compare_label = "compare", where;
+  std::string points, lots, output, plot, compare, compare_label = "compare", where, highways;
   std::string units = "lonlat";
   gf::io::GisFlags gis;
   bool uniform = false;

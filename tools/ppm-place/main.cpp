@@ -35,6 +35,8 @@ struct Flags {
   int threads = 0;
   int preview_size = 1600;
   double road_clearance = 5.0;
+  gf::ppm::StreetLotOptions street;
+  bool no_street_lots = false;
   double max_plants = gf::ppm::kDefaultMaxPlants;
 };
 
@@ -141,6 +143,18 @@ int main(int argc, char** argv) {
         app.add_option("--road-clearance", f.road_clearance,
                        "With --osm-highways: metres kept free on each side of a road centre line")
             ->check(CLI::Range(0.0, 50.0))->group(io);
+        app.add_flag("--no-street-lots", f.no_street_lots,
+                     "With --osm-highways: no street lots; each block is one lot kept --road-clearance off the "
+                     "roads")
+            ->group(io);
+        app.add_option("--verge", f.street.verge,
+                       "With --osm-highways: metres from the kerb to the property line, the street lots' width")
+            ->check(CLI::Range(0.5, 20.0))
+            ->group(io);
+        app.add_option("--junction-clearance", f.street.junction_clearance,
+                       "With --osm-highways: metres along the road from a junction kept free of street trees")
+            ->check(CLI::Range(0.0, 100.0))
+            ->group(io);
         app.add_option("-o,--output", f.output,
                        "Plants to write, format by extension or --format ('-' = GeoJSON on standard output)")
             ->check(gf::OutputPath)
@@ -240,7 +254,8 @@ int main(int argc, char** argv) {
           ++k;
           if (!f.osm_areas.empty()) layers.areas = gf::io::read_features(docs[k], projections[k]), ++k;
           if (!f.osm_buildings.empty()) layers.buildings = gf::io::read_features(docs[k], projections[k]), ++k;
-          gf::ppm::site_from_osm(site, layers, f.road_clearance, warn);
+          f.street.enabled = !f.no_street_lots;
+          gf::ppm::site_from_osm(site, layers, f.road_clearance, f.street, warn);
         } else {
           for (std::size_t k = 0; k < docs.size(); ++k)
             gf::ppm::add_features(site, gf::io::read_features(docs[k], projections[k]), docs[k], projection,
