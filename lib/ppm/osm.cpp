@@ -127,7 +127,6 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance, c
         s.id = lot.id + "-street-" + std::to_string(k);
         s.where = "street lot " + s.id;
         s.zone = "street";
-        s.precedence = -1;  // street trees are planted to a plan; the gardens beside them give way
         s.shape = {std::move(split.street[k])};
         s.area = geo::area(s.shape);
         s.box = geo::bounds(s.shape);

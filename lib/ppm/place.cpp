@@ -239,12 +239,15 @@ void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plan
   for (const auto& lot : plants)
     for (const Plant& p : lot) r_max = std::max(r_max, p.radius);
   if (!(r_max > 0)) return;
-  // Lots by precedence, then id (then file order): who keeps a contested spot.
+  // Who keeps a contested spot: street lots first (street trees are
+  // planted to a plan; the gardens beside them give way), then by id, then
+  // file order.
   std::vector<std::size_t> order(plants.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const Lot &la = site.lots[a], &lb = site.lots[b];
-    return la.precedence != lb.precedence ? la.precedence < lb.precedence : la.id < lb.id;
+    const bool sa = la.zone == "street", sb = lb.zone == "street";
+    return sa != sb ? sa : la.id < lb.id;
   });
   const double cell = 2 * r_max;
   auto key = [&](double x, double y) {

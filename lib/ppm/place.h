@@ -10,7 +10,7 @@
 // near it, its (smoothed) parameters and the seed: the lot's random stream
 // is derived from the seed and the lot id. Lots run in parallel (TBB); the
 // result does not depend on the thread count. Then plants too close to a
-// neighbouring lot's are dropped (resolve_across_lots), by lot id.
+// neighbouring lot's are dropped (resolve_across_lots), street lots first, then by lot id.
 #pragma once
 
 #include <cstdint>
@@ -79,7 +79,7 @@ std::vector<std::vector<Plant>> place_plants(const Site& site, const std::vector
 // their ids (file order on ties), each keeping its plants but those closer
 // to a plant another lot kept before it. Sequential and by id, so the result
 // depends neither on the thread count nor on the order of the lots in the
-// file; a lot with the smaller id wins a contested spot.
+// file; a street lot (zone "street"), else the lot with the smaller id, wins a contested spot.
 void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plants);
 
 // Buildings whose envelope may reach into each lot (indices into site.buildings).

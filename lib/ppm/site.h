@@ -61,9 +61,6 @@ struct Lot {
   std::vector<std::string> species;          // the lot's own species list, if any
   std::optional<double> edge_clearance;      // overrides envelope.lot_edge
   std::vector<KeepOff> keep_off;             // lines inside or along the lot to keep plants away from
-  // Across lot lines a lower precedence keeps a contested spot first, then
-  // the smaller id: street lots (-1) before the gardens beside them (0).
-  int precedence = 0;
   geo::Box box;
   double area = 0.0;
   geo::Vec2 centre;

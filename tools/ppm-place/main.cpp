@@ -187,9 +187,10 @@ int main(int argc, char** argv) {
         app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")->group(pl);
         app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")->group(pl);
         app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")->group(pl);
-        app.add_flag("--independent-lots", f.independent_lots,
-                     "Keep the spacing rule within each lot only; by default a plant closer than r(x) + r(y) to one "
-                     "of a neighbouring lot is dropped, the lot with the smaller id keeping the spot")
+        app.add_flag(
+               "--independent-lots", f.independent_lots,
+               "Keep the spacing rule within each lot only; by default a plant closer than r(x) + r(y) to one "
+               "of a neighbouring lot is dropped, a street lot, else the lot with the smaller id, keeping the spot")
             ->group(pl);
         app.add_option("--max-plants", f.max_plants,
                        "Refuse inputs that would need more plants than this (estimated from the lots' areas and mu "
