@@ -6,6 +6,8 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "io/geojson.h"
+
 namespace gf::coverage {
 
 using geo::Vec2;
@@ -17,11 +19,6 @@ struct Segment {
   std::size_t street;
   double start;  // arc length of `a` along its street
 };
-
-double round_to(double v, int decimals) {
-  const double s = std::pow(10.0, decimals);
-  return std::round(v * s) / s;
-}
 
 }  // namespace
 
@@ -106,12 +103,12 @@ StreetTreeStats street_tree_stats(const std::vector<StreetLine>& streets, const 
 }
 
 nlohmann::json to_json(const StreetTreeStats& s) {
-  return {{"street_length_m", round_to(s.street_length, 1)},
+  return {{"street_length_m", io::round_to(s.street_length, 1)},
           {"trees", s.trees},
-          {"per_100m", round_to(s.per_100m, 3)},
+          {"per_100m", io::round_to(s.per_100m, 3)},
           {"gaps", s.gaps},
-          {"spacing_median_m", round_to(s.spacing_median, 3)},
-          {"spacing_mean_m", round_to(s.spacing_mean, 3)}};
+          {"spacing_median_m", io::round_to(s.spacing_median, 3)},
+          {"spacing_mean_m", io::round_to(s.spacing_mean, 3)}};
 }
 
 }  // namespace gf::coverage
