@@ -172,12 +172,6 @@ std::string layer_crs(OGRLayerH layer, const std::string& path) {
 constexpr const char* kLocalMetres =
     "LOCAL_CS[\"unknown planar metres\",UNIT[\"metre\",1],AXIS[\"Easting\",EAST],AXIS[\"Northing\",NORTH]]";
 
-bool same_name_ignoring_case(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
 }  // namespace
 
 GeoJsonDocument gdal_read(const std::string& path, VectorFormat format, const VectorReadOptions& options) {
