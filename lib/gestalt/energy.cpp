@@ -93,6 +93,8 @@ std::vector<double> member_data_costs(const CandidateGroup& g, std::span<const s
   std::vector<std::uint32_t> partners;
   const std::size_t stride = (m + kMaxSimilarityPartners - 1) / kMaxSimilarityPartners;
   for (std::size_t i = 0; i < m; i += std::max<std::size_t>(1, stride)) partners.push_back(g.elements[i]);
+  const bool like_parts = g.type != GroupType::proximity;
+  const double from = std::min(options.evidence_from, 1.0 - 1e-9);
   for (std::size_t i = 0; i < m; ++i) {
     const std::uint32_t p = g.elements[i];
     double sum = 0;
@@ -100,6 +102,12 @@ std::vector<double> member_data_costs(const CandidateGroup& g, std::span<const s
     for (std::uint32_t q : partners)
       if (q != p) sum += mesh::descriptor_similarity(descriptors[p], descriptors[q], options.weights), ++n;
     const double s = n > 0 ? sum / n : 1.0;
+    if (like_parts) {
+      // The repetition allowance: the share of the box one like member is
+      // expected to add, 1/m, paid back by the evidence of repetition.
+      const double evidence = std::clamp((s - from) / (1.0 - from), 0.0, 1.0);
+      cost[i] = std::max(0.0, cost[i] - options.repetition_allowance * evidence / static_cast<double>(m));
+    }
     cost[i] += lambda * (1.0 - s) + options.type_cost[type];
   }
   return cost;

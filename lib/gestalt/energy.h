@@ -19,6 +19,19 @@
 //     PCA; buildings stand upright), so that flat groups (a facade's windows)
 //     have a meaningful size where a volume would be 0. 0 when p is inside
 //     the box of the others, up to 1 for an element that makes the box.
+//   Repetition allowance (similarity and regularity groups): extent(p, g)
+//     is lowered by r e(p) / m, m = |g|, floored at 0. 1/m is the share of
+//     the box one member of m evenly spread like parts is expected to add;
+//     e(p) = (s(p, g) - t_s) / (1 - t_s) clamped to [0, 1] is the evidence
+//     of repetition (1 for exact copies, 0 at the similarity threshold).
+//     Every member of a pair makes the pair's box (extent about 0.6 for two
+//     balconies a storey apart), so without it no pair, and few stacks of
+//     three, could ever pay for its label; with it an exact pair does and a
+//     pair barely alike does not (Gestalt similarity as evidence that must
+//     pay for a group, thesis 3.4.3; the extent is our stand-in for the
+//     proximity term of Takahashi et al.). Larger groups change little:
+//     their inner members pay no extent, and an outlier far beyond the
+//     others still pays nearly all of its enlargement.
 //   s(p, g) = mean mesh::descriptor_similarity of p to the other members (up
 //     to 128 evenly spread ones): an unlike element (a wall among windows)
 //     pays even where it does not enlarge the box.
@@ -67,6 +80,8 @@ struct EnergyOptions {
   double smoothness_scale = 1.0;       // metres; the tool passes t_p
   double group_cost = 1.0;             // h0
   double singleton_label_cost = 0.1;   // h_single
+  double repetition_allowance = 1.0;   // r of the extent's repetition allowance (0: none)
+  double evidence_from = 0.9;          // similarity where repetition evidence starts; the tool passes t_s
   mesh::SimilarityWeights weights{};
 };
 

@@ -82,6 +82,7 @@ Grouping group_model(const mesh::Model& model, const GroupingOptions& options, P
   points.reserve(n);
   for (const auto& e : model.elements) points.push_back(e.positions);
   g.settings.energy.smoothness_scale = g.t_p;
+  g.settings.energy.evidence_from = g.settings.candidates.t_s;
   const EnergyInput ei{
       points, g.descriptors, g.edges, g.candidates, g.visibility_alone, g.visibility_in_group, g.candidate_dominance};
   g.energy = grouping_energy(ei, g.settings.energy);

@@ -251,6 +251,7 @@ Json groups_document(const mesh::Model& model, const Grouping& grouping, const G
                        {"smoothness_scale", r6(eo.smoothness_scale)},
                        {"group_cost", r6(eo.group_cost)},
                        {"singleton_label_cost", r6(eo.singleton_label_cost)},
+                       {"repetition_allowance", r6(eo.repetition_allowance)},
                        {"total", r6(grouping.labeling.energy)},
                        {"sweeps", grouping.labeling.sweeps}}}};
   if (vo.has_camera)

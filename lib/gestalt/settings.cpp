@@ -99,7 +99,8 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
             }},
            {"smoothness", num(e.smoothness, 0, 1e6)},
            {"group_cost", num(e.group_cost, 0, 1e6)},
-           {"singleton_label_cost", num(e.singleton_label_cost, 0, 1e6)}});
+           {"singleton_label_cost", num(e.singleton_label_cost, 0, 1e6)},
+           {"repetition_allowance", num(e.repetition_allowance, 0, 1)}});
   VisibilityOptions& v = s.visibility;
   section(doc, where, "visibility",
           {{"views", whole(v.views, 1, 4096)},

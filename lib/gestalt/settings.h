@@ -10,7 +10,8 @@
 //    "similarity": {"d2": 0.5, "ratios": 0.3, "size": 0.2},
 //    "energy":     {"singleton_cost": 0.5, "visibility_floor": 0.25,
 //                   "proximity_dissimilarity": 0.5, "type_cost": [0.1, 0.05, 0.0],
-//                   "smoothness": 0.2, "group_cost": 1.0, "singleton_label_cost": 0.1},
+//                   "smoothness": 0.2, "group_cost": 1.0, "singleton_label_cost": 0.1,
+//                   "repetition_allowance": 1.0},
 //    "visibility": {"views": 64, "resolution": 256, "rays_per_element": 256, "layer_depth": 0}}
 // The values shown are the defaults (candidates.h, energy.h, visibility.h
 // say what each means). "similarity" sets the descriptor weights of both

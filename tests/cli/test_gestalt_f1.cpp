@@ -79,14 +79,13 @@ SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag, 
 }
 
 // Kinds that miss the targets today, with the floor they must keep so that
-// a regression still fails (issue 11, left open): small groups vanish in the
-// cut (a stack of two pays a label for two elements, eq. 3.8), and the
-// portico's steps, slabs of several depths, are seen from different sides.
+// a regression still fails (issue 11, left open): the portico's steps,
+// slabs of several depths, are seen from different sides.
 struct KnownGap {
   gs::SceneKind kind;
   double floor;
 };
-constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::balconies, 0.45}, {gs::SceneKind::portico, 0.75}};
+constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::portico, 0.75}};
 
 double floor_of(gs::SceneKind kind, double target) {
   for (const KnownGap& g : kKnownGaps)
@@ -143,6 +142,7 @@ TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
   const Case cases[] = {
       {gs::SceneKind::front_back, R"({"candidates": {"t_facing": 3.14159}})"},       // co-facing
       {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0}})"},  // rows a door parts
+      {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},      // small stacks
   };
   for (const Case& c : cases) {
     double with = 0, without = 0;

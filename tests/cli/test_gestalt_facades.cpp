@@ -168,7 +168,7 @@ TEST_P(GestaltFacades, WindowsGroupPerFacadePlane) {
 
 INSTANTIATE_TEST_SUITE_P(Ingolstadt, GestaltFacades,
                          ::testing::Values(Building{"4018257", 0.80}, Building{"4018115", 0.70},
-                                           Building{"4018128", 0.35}),
+                                           Building{"4018128", 0.55}),
                          [](const ::testing::TestParamInfo<Building>& i) { return std::string("b") + i.param.name; });
 
 }  // namespace

@@ -183,3 +183,29 @@ TEST(Energy, LargeGroupingHasATableOfGroupSizesPlusSites) {
   for (std::size_t p = 0; p < sites; ++p) ASSERT_EQ(r.label[p], p / columns) << "site " << p;
   EXPECT_EQ(final_groups(e, r.label).size(), static_cast<std::size_t>(rows));
 }
+
+// Issue 11, small groups: two balconies one storey apart both make their
+// pair's box, so the extent term alone made every pair dearer than two
+// singletons. The repetition allowance pays back 1/m of the extent in
+// proportion to the evidence (similarity above t_s): an exact pair forms, a
+// pair barely alike stays apart, and without the allowance no pair forms.
+TEST(Energy, ExactRepetitionPaysForAPairAndWeakLikenessDoesNot) {
+  auto pair_forms = [](double second_width, const EnergyOptions& options) {
+    Scene s;
+    s.points = {box_corners({0, 0, 3}, {2.0, 1.1, 1.25}), box_corners({0, 0, 6}, {second_width, 1.1, 1.25})};
+    s.descriptors = {descriptor({0.2, 0.4, 0.3, 0.1}, 0.62, 0.55, 2.0),
+                     descriptor({0.2, 0.4, 0.3, 0.1}, 0.62, 0.55, second_width)};
+    const std::vector<CandidateGroup> cands = {group_of(GroupType::similarity, 0, 2)};
+    const std::vector<double> dominance = {0.9};
+    const GroupingEnergy e = grouping_energy({s.points, s.descriptors, s.edges, cands, {}, {}, dominance}, options);
+    const auto r = solve(e);
+    return r.label[0] == 0u && r.label[1] == 0u;
+  };
+  const EnergyOptions defaults;
+  EXPECT_TRUE(pair_forms(2.0, defaults)) << "identical balconies a storey apart";
+  // Similarity 0.8 + 0.2 x 1.3 / 2 = 0.93: just above t_s, weak evidence.
+  EXPECT_FALSE(pair_forms(1.3, defaults)) << "a pair barely alike";
+  EnergyOptions off;
+  off.repetition_allowance = 0;
+  EXPECT_FALSE(pair_forms(2.0, off)) << "without the allowance the extent term alone outweighs the pair";
+}
