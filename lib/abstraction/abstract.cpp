@@ -490,6 +490,15 @@ class Abstracter {
   }
 
   Made automatic(const mesh::Model& now, const Group& g, const Members& m) {
+    if (g.region) {
+      // Openings spread over one wall: any embracing shape of them is a
+      // plate over the wall between them, which no artist would draw.
+      Made none;
+      none.op = "none";
+      none.reason = "common-region group (the openings of one surface): its embracing shape would cover the "
+                    "surface between them; left as it is";
+      return none;
+    }
     if (g.type == "regularity" && !g.lattice.cells.empty()) {
       const LatticeAxis axis = lattice_axis(g.lattice, preferred_direction(g.lattice));
       const SummaryDirection dir = axis.direction;

@@ -17,6 +17,9 @@
 // - regularity groups of more than 20 (summary_above): summarization with
 //   k = summary_count(n, strength, tau-bar); a scale above 3 becomes base
 //   shape (on a plane) or embracing;
+// - common-region groups (Group::region: the openings of one wall, of
+//   several shapes; gestalt/candidates.h): left as they are, since any
+//   embracing shape of them is a plate over the wall between them;
 // - every other group: embracing, shape by choose_embrace_shape; never more
 //   triangles than the members (wrap -> hull -> box; a group no shape makes
 //   smaller is left as it is, with the reason).
@@ -50,6 +53,7 @@ struct Group {
   Lattice lattice;                      // regularity only
   double spacing = 0;                   // metres, regularity only
   double dominance = 0;                 // tau-bar in [0, 1]
+  bool region = false;                  // similarity: the openings of one surface (common region, candidates.h)
   double cost = -1;                     // order key of the automatic run when >= 0 (lod-chain: cost to the eye), else dominance
 
   std::string display_name() const { return name.empty() ? "group-" + std::to_string(id) : name; }

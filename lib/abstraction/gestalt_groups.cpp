@@ -25,6 +25,7 @@ Group group_of_entry(const gestalt::GroupsEntry& e) {
   g.elements = e.elements;
   g.spacing = e.spacing;
   g.dominance = e.dominance;
+  g.region = e.region;
   if (e.has_lattice) set_lattice(g, e.order, e.cells, e.step_u, e.step_v, e.rows, e.columns);
   return g;
 }
@@ -38,6 +39,7 @@ Group group_of_candidate(const gestalt::CandidateGroup& candidate, const std::ve
   g.elements = c.elements;
   g.spacing = c.spacing;
   g.dominance = dominance;
+  g.region = c.common_region;
   if (c.type == gestalt::GroupType::regularity) set_lattice(g, c.order, c.cells, c.step_u, c.step_v, c.rows, c.columns);
   return g;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <string>
@@ -81,10 +82,10 @@ struct CoFacing {
   const std::vector<mesh::Descriptor>& d;
   const std::vector<Vec3>& facing;
   double min_length, cos_limit;
-  // A flat part seen from one side (false without facing vectors).
-  bool flat(std::uint32_t e) const {
-    return !facing.empty() && d[e].sigma[2] <= kFlat * d[e].sigma[1] && norm(facing[e]) >= min_length;
-  }
+  // Seen from one side (false without facing vectors).
+  bool one_side(std::uint32_t e) const { return !facing.empty() && norm(facing[e]) >= min_length; }
+  // A flat part seen from one side.
+  bool flat(std::uint32_t e) const { return d[e].sigma[2] <= kFlat * d[e].sigma[1] && one_side(e); }
   bool operator()(std::uint32_t a, std::uint32_t b) const {
     if (!flat(a) || !flat(b)) return true;
     return within_cosine(facing[a], facing[b], cos_limit);
@@ -183,6 +184,132 @@ std::vector<std::vector<std::uint32_t>> similarity_components(const std::vector<
     members[gone].shrink_to_fit();
   }
   return components(uf, static_cast<std::size_t>(std::max(2, o.min_size)));
+}
+
+// ---- common region (candidates.h) -----------------------------------------------
+
+constexpr double kFootTolerance = 0.05;  // x a part's diagonal: how near the host's foot a door stands
+
+// Per host surface, the like-sized flat parts in its region; one list per
+// size class of at least three. Parts belong to the largest host holding them.
+std::vector<std::vector<std::uint32_t>> common_region_components(const mesh::Model& model,
+                                                                 const std::vector<mesh::Descriptor>& d,
+                                                                 const std::vector<bool>& usable,
+                                                                 const CandidateOptions& o, const CoFacing& co_facing) {
+  std::vector<std::vector<std::uint32_t>> out;
+  if (!(o.region_host > 0) || !(o.region_size_octaves > 0)) return out;
+  const std::size_t n = d.size();
+  auto diagonal = [&](std::uint32_t e) { return norm(d[e].extents); };
+  // Thin by their extents (a transom 10 cm deep and 46 cm high is a plate,
+  // though its surface spreads too far across for co-facing's test).
+  std::vector<std::uint32_t> flat;   // thin parts seen from one side, by centroid x
+  std::vector<std::uint32_t> hosts;  // thin parts (a free-standing wall is seen from both sides)
+  for (std::uint32_t e = 0; e < n; ++e) {
+    if (!usable[e] || !(diagonal(e) > 0) || !(d[e].extents[2] <= kFlat * d[e].extents[1])) continue;
+    hosts.push_back(e);
+    if (co_facing.one_side(e)) flat.push_back(e);
+  }
+  if (flat.size() < 3) return out;
+  std::sort(flat.begin(), flat.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return d[a].centroid[0] != d[b].centroid[0] ? d[a].centroid[0] < d[b].centroid[0] : a < b;
+  });
+  // Hosts, largest first: a part goes to the first host whose region holds it.
+  std::sort(hosts.begin(), hosts.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return diagonal(a) != diagonal(b) ? diagonal(a) > diagonal(b) : a < b;
+  });
+  const double parallel = std::cos(o.region_angle);
+  std::vector<std::int64_t> host_of(n, -1);
+  std::vector<std::vector<std::uint32_t>> region(n);
+  for (std::uint32_t h : hosts) {
+    if (host_of[h] >= 0) continue;  // a part of a larger host's region hosts nothing
+    const mesh::Descriptor& dh = d[h];
+    const double largest = o.region_host * diagonal(h);
+    // The host's outline in its own frame: vertex extremes along its two
+    // in-plane axes (the centroid of a wall with openings is off centre).
+    double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    double hi[2] = {-lo[0], -lo[1]};
+    double foot = std::numeric_limits<double>::infinity();  // the host's lowest point (z up)
+    for (const Vec3& v : model.elements[h].positions) {
+      foot = std::min(foot, v[2]);
+      for (int k = 0; k < 2; ++k) {
+        const double t = dot(sub(v, dh.centroid), dh.axes[static_cast<std::size_t>(k)]);
+        lo[k] = std::min(lo[k], t), hi[k] = std::max(hi[k], t);
+      }
+    }
+    const double reach = o.region_depth * largest;
+    auto first = std::lower_bound(flat.begin(), flat.end(), dh.aabb_min[0] - reach,
+                                  [&](std::uint32_t e, double x) { return d[e].centroid[0] < x; });
+    for (auto it = first; it != flat.end() && d[*it].centroid[0] <= dh.aabb_max[0] + reach; ++it) {
+      const std::uint32_t p = *it;
+      if (p == h || host_of[p] >= 0 || diagonal(p) > largest) continue;
+      if (co_facing.one_side(h) && !within_cosine(co_facing.facing[h], co_facing.facing[p], co_facing.cos_limit))
+        continue;
+      if (!within_cosine(d[p].axes[2], dh.axes[2], parallel, true)) continue;  // lies on it, not across
+      const Vec3 r = sub(d[p].centroid, dh.centroid);
+      if (std::abs(dot(r, dh.axes[2])) > o.region_depth * diagonal(p)) continue;
+      const double u = dot(r, dh.axes[0]), v = dot(r, dh.axes[1]);
+      if (u < lo[0] || u > hi[0] || v < lo[1] || v > hi[1]) continue;
+      if (d[p].aabb_min[2] <= foot + kFootTolerance * diagonal(p)) continue;  // stands on the host's foot: a door
+      host_of[p] = h;
+      region[h].push_back(p);
+    }
+  }
+  // One facade of several surfaces: hosts in one plane whose boxes touch
+  // share their regions.
+  std::vector<std::uint32_t> holding;
+  for (std::uint32_t h : hosts)
+    if (!region[h].empty()) holding.push_back(h);
+  std::sort(holding.begin(), holding.end());
+  std::vector<double> part_size(n, 0.0);  // per host, its largest part's diagonal
+  for (std::uint32_t h : holding)
+    for (std::uint32_t p : region[h]) part_size[h] = std::max(part_size[h], diagonal(p));
+  UnionFind facade(n);
+  for (std::size_t i = 0; i < holding.size(); ++i)
+    for (std::size_t j = i + 1; j < holding.size(); ++j) {
+      const mesh::Descriptor &a = d[holding[i]], &b = d[holding[j]];
+      if (!within_cosine(a.axes[2], b.axes[2], parallel, true)) continue;
+      const double gap = o.region_depth * std::max(part_size[holding[i]], part_size[holding[j]]);
+      if (std::abs(dot(sub(b.centroid, a.centroid), a.axes[2])) > gap) continue;
+      bool touch = true;
+      for (std::size_t k = 0; k < 3 && touch; ++k)
+        touch = a.aabb_min[k] <= b.aabb_max[k] + gap && b.aabb_min[k] <= a.aabb_max[k] + gap;
+      if (touch) facade.unite(holding[i], holding[j]);
+    }
+  for (std::uint32_t h : holding) {
+    const std::uint32_t root = facade.find(h);
+    if (root == h) continue;
+    region[root].insert(region[root].end(), region[h].begin(), region[h].end());
+    region[h].clear();
+  }
+  // Size classes: sorted by diagonal, a class runs while the next part is
+  // within region_size_step of the last and region_size_octaves of the first.
+  const double ratio = std::exp2(o.region_size_octaves), step = std::exp2(o.region_size_step);
+  for (std::uint32_t h : holding) {
+    if (region[h].size() < 3) continue;
+    // A region is one side of its surface: a wall seen from both sides
+    // holds its front openings and its back ones apart.
+    std::vector<std::uint32_t> sides[2];
+    for (std::uint32_t p : region[h]) sides[dot(co_facing.facing[p], d[h].axes[2]) < 0 ? 1 : 0].push_back(p);
+    for (std::vector<std::uint32_t>& parts : sides) {
+      std::sort(parts.begin(), parts.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return diagonal(a) != diagonal(b) ? diagonal(a) < diagonal(b) : a < b;
+      });
+      for (std::size_t i = 0; i < parts.size();) {
+        std::size_t j = i + 1;
+        while (j < parts.size() && diagonal(parts[j]) <= ratio * diagonal(parts[i]) &&
+               diagonal(parts[j]) <= step * diagonal(parts[j - 1]))
+          ++j;
+        if (j - i >= 3) {
+          std::vector<std::uint32_t> c(parts.begin() + static_cast<std::ptrdiff_t>(i),
+                                       parts.begin() + static_cast<std::ptrdiff_t>(j));
+          std::sort(c.begin(), c.end());
+          out.push_back(std::move(c));
+        }
+        i = j;
+      }
+    }
+  }
+  return out;
 }
 
 // ---- regularity (eqs. 3.2, 3.3) -----------------------------------------------
@@ -565,6 +692,14 @@ std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std
       regularity.run(part, out);
     }
   }
+
+  // Common regions: like-sized parts of one facade that are not a
+  // similarity group already.
+  for (auto& members : common_region_components(model, descriptors, usable, options, co_facing))
+    if (std::find(similar.begin(), similar.end(), members) == similar.end()) {
+      out.push_back(group(GroupType::similarity, std::move(members)));
+      out.back().common_region = true;
+    }
 
   std::sort(out.begin(), out.end(), [](const CandidateGroup& a, const CandidateGroup& b) {
     if (a.type != b.type) return a.type < b.type;

@@ -23,6 +23,30 @@
 //   joins, by the same complete linkage, components of at least three each:
 //   the halves of a facade's row that a door parts are each other's nearest
 //   like parts, while the nearest parts of all are the storey above.
+// - common region (Palmer, "Common region: a new principle of perceptual
+//   grouping", Cognitive Psychology 24, 1992; Wertheimer's similarity of
+//   size): the thin parts (least PCA extent <= 0.3 x the middle one) seen
+//   from one side that lie on one host surface, a thin part at least
+//   1/region_host times their size (box diagonal), facing their way where
+//   it is seen from one side (t_facing; a free-standing wall is seen from
+//   both), parallel to it (region_angle), within
+//   region_depth x their own diagonal of its plane and inside its outline
+//   (its vertices' extremes along its two in-plane axes), but not standing
+//   on the host's foot (bottom within 5 % of its diagonal of the host's
+//   lowest point, z up): that is a door, an entrance read apart from the
+//   facade's windows, however near their size (the issue's door/window
+//   margin: position tells them apart where likeness cannot). Hosts in one
+//   plane whose boxes touch are one facade, and a facade's two sides (by
+//   the parts' facing) are two regions. One similarity candidate per
+//   size class of at least three parts: sorted by box diagonal, a class
+//   ends where the next size is more than region_size_step above the last
+//   (a gap between sizes) or region_size_octaves above the class's first.
+//   A part lies in the region of the largest host that holds it. The
+//   windows of one facade that differ in shape but not much in size
+//   (panes, transoms, upper lights) are one group a person sees on that
+//   wall, while grids whose sizes stand apart stay classes of their own;
+//   what is already a similarity group is not repeated. In the energy the
+//   members' likeness is then their likeness of size (energy.h).
 // - regularity: inside each similarity group, a lattice o + i u + j v of the
 //   centroids (eqs. 3.2, 3.3): u and v are the most common neighbour offsets
 //   (v not parallel to u), elements are joined along +-u, +-v when the offset's
@@ -64,6 +88,7 @@ enum class GroupType { proximity, similarity, regularity };
 struct CandidateGroup {
   GroupType type = GroupType::proximity;
   std::vector<std::uint32_t> elements;  // sorted ids
+  bool common_region = false;           // a similarity group of one host's like-sized parts
   // Regularity only:
   std::vector<std::uint32_t> order;  // row-major lattice order (paths: along the path)
   double spacing = 0;                // mean centroid distance between neighbours along u, metres
@@ -96,6 +121,11 @@ struct CandidateOptions {
   double t_facing = 0.7853981633974483;  // radians: most angle between the facings of one similarity group
   double facing_min = 0.35;     // facing length from which an element counts as seen from one side
   int max_gap = 1;              // missing lattice cells bridged beyond a regular grid (0: none)
+  double region_host = 0.5;     // common region: a part's box diagonal at most this x its host's (0: no regions)
+  double region_depth = 0.3;    // common region: off the host's plane by at most this x the part's diagonal
+  double region_size_octaves = 1.5;   // common region: widest size class (box diagonals), octaves
+  double region_size_step = 1.0;      // common region: widest step between sizes within a class, octaves
+  double region_angle = 0.35;   // common region: radians between a part's plane and its host's
   mesh::SimilarityWeights weights{};
 };
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "mesh/vec3.h"
 
 namespace gf::gestalt {
 
@@ -102,13 +103,26 @@ std::vector<double> member_data_costs(const CandidateGroup& g, std::span<const s
     for (std::uint32_t q : partners)
       if (q != p) sum += mesh::descriptor_similarity(descriptors[p], descriptors[q], options.weights), ++n;
     const double s = n > 0 ? sum / n : 1.0;
+    double likeness = s;
+    if (g.common_region) {
+      // What the group stands on is size (candidates.h): box diagonals.
+      double size_sum = 0;
+      int k = 0;
+      const double dp = mesh::norm(descriptors[p].extents);
+      for (std::uint32_t q : partners) {
+        if (q == p) continue;
+        const double dq = mesh::norm(descriptors[q].extents);
+        size_sum += dp > 0 && dq > 0 ? std::min(dp, dq) / std::max(dp, dq) : 0.0, ++k;
+      }
+      likeness = k > 0 ? size_sum / k : 1.0;
+    }
     if (like_parts) {
       // The repetition allowance: the share of the box one like member is
       // expected to add, 1/m, paid back by the evidence of repetition.
       const double evidence = std::clamp((s - from) / (1.0 - from), 0.0, 1.0);
       cost[i] = std::max(0.0, cost[i] - options.repetition_allowance * evidence / static_cast<double>(m));
     }
-    cost[i] += lambda * (1.0 - s) + options.type_cost[type];
+    cost[i] += lambda * (1.0 - likeness) + options.type_cost[type];
   }
   return cost;
 }

@@ -43,6 +43,7 @@ Json group_json(std::size_t id, const CandidateGroup& candidate, std::uint32_t c
             {"columns", c.columns},
             {"dominance", r6(dominance)},
             {"cost", r6(cost)}};
+  if (c.common_region) g["region"] = true;
   if (c.type == GroupType::regularity) {
     g["step_u"] = step(c.step_u);
     g["step_v"] = step(c.step_v);
@@ -140,6 +141,12 @@ GroupsEntry parse_entry(const Checker& c, const Json& j, const std::string& at, 
   g.columns = static_cast<int>(c.integer(c.field(j, "columns", at), at + ".columns", 0, 1 << 30));
   g.dominance = c.number(c.field(j, "dominance", at), at + ".dominance", 0, 1);
   g.cost = c.number(c.field(j, "cost", at), at + ".cost", 0);
+  if (j.contains("region")) {
+    const Json& r = j.at("region");
+    if (!r.is_boolean()) c.fail(at + ".region: expected true or false");
+    g.region = r.get<bool>();
+    if (g.region && g.type != GroupType::similarity) c.fail(at + ".region: only similarity groups have a region");
+  }
   const bool any = j.contains("step_u") || j.contains("step_v") || j.contains("cells");
   if (any) {
     if (g.type != GroupType::regularity) c.fail(at + ": step_u, step_v and cells belong to regularity groups only");

@@ -73,6 +73,7 @@ struct GroupsEntry {  // a final group or a candidate
   double spacing = 0;                   // metres
   int rows = 0, columns = 0;
   double dominance = 0, cost = 0;
+  bool region = false;  // similarity: a common-region group (candidates.h); "region": true
   // Regularity (absent in files written before they existed: has_lattice false).
   bool has_lattice = false;
   Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};  // metres

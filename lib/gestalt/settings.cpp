@@ -81,7 +81,12 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
            {"like_k", whole(c.like_k, 0, 64)},
            {"t_facing", num(c.t_facing, 0, M_PI)},
            {"facing_min", num(c.facing_min, 0, 1)},
-           {"max_gap", whole(c.max_gap, 0, 64)}});
+           {"max_gap", whole(c.max_gap, 0, 64)},
+           {"region_host", num(c.region_host, 0, 1)},
+           {"region_depth", num(c.region_depth, 0, 10)},
+           {"region_size_octaves", num(c.region_size_octaves, 0, 4)},
+           {"region_size_step", num(c.region_size_step, 0, 4)},
+           {"region_angle", num(c.region_angle, 0, M_PI / 2)}});
   mesh::SimilarityWeights& w = c.weights;
   section(doc, where, "similarity", {{"d2", num(w.d2, 0, 1e6)}, {"ratios", num(w.ratios, 0, 1e6)}, {"size", num(w.size, 0, 1e6)}});
   if (!(w.d2 + w.ratios + w.size > 0)) throw InputError(where, "similarity weights must not all be 0");

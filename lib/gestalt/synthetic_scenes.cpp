@@ -293,6 +293,31 @@ Draft two_sizes(Rng& shape, Noise& noise) {
   return d;
 }
 
+// One facade whose windows are of three shapes but about one size: on the
+// ground floor wide lights with a low transom above each, above them
+// near-square windows, and one column of narrow tall ones at the end (a
+// stair well). A person sees the facade's windows; no two kinds are alike
+// enough for similarity alone.
+Draft mixed_kinds(Rng& shape, Noise& noise) {
+  const int cols = 4 + static_cast<int>(shape.below(3)), upper = 1 + static_cast<int>(shape.below(3));
+  const double wide = shape.uniform(1.3, 1.5), low = 0.55 * wide, transom = 0.33 * wide;
+  const double square = 0.8 * wide, narrow = 0.55 * wide, tall = 1.15 * wide;
+  const double sx = wide + shape.uniform(0.9, 1.3), storey = shape.uniform(2.9, 3.3), margin = 1.0;
+  const double length = 2 * margin + cols * sx + narrow;
+  Draft d;
+  d.add(wall_box(length, (upper + 1) * storey + 1.0), -1);
+  for (int c = 0; c < cols; ++c) {
+    const double x = margin + c * sx;
+    d.add(window(noise, x, 0.9, wide, low, sx, storey), 0);
+    d.add(window(noise, x, 0.9 + low + 0.15, wide, transom, sx, storey), 0);
+    for (int r = 1; r <= upper; ++r)
+      d.add(window(noise, x + 0.5 * (wide - square), 0.9 + r * storey, square, square, sx, storey), 0);
+  }
+  for (int r = 0; r <= upper; ++r)
+    d.add(window(noise, margin + cols * sx, 0.6 + r * storey, narrow, tall, sx, storey), 0);
+  return d;
+}
+
 // A spiral stair: steps turned about a central post, one rise each.
 Draft spiral(Rng& shape, Noise& noise) {
   const int n = 10 + static_cast<int>(shape.below(7));
@@ -401,6 +426,8 @@ const char* scene_kind_name(SceneKind kind) {
       return "portico";
     case SceneKind::curved:
       return "curved";
+    case SceneKind::mixed_kinds:
+      return "mixed_kinds";
   }
   return "?";
 }
@@ -451,6 +478,9 @@ SyntheticScene synthetic_scene(SceneKind kind, std::uint64_t seed, const SceneOp
       break;
     case SceneKind::curved:
       d = curved(shape, noise);
+      break;
+    case SceneKind::mixed_kinds:
+      d = mixed_kinds(shape, noise);
       break;
   }
 

@@ -34,6 +34,10 @@
 //   pediment, a wall with a door behind; truth: the columns, the steps.
 // - curved: a facade on an arc of 25-40 degrees, windows turned with it;
 //   truth: the windows.
+// - mixed_kinds: one facade with windows of three shapes but about one size
+//   (wide lights with a transom above each on the ground floor, near-square
+//   windows above, a column of narrow tall ones at the end); truth: all its
+//   windows.
 // Counts and sizes are drawn from `seed` (gf::Rng), so a seed fixes a scene
 // on every platform. Noise, both zero by default:
 // - jitter: each repeated element's position moves by a uniform offset in
@@ -67,12 +71,14 @@ enum class SceneKind {
   two_sizes,
   spiral,
   portico,
-  curved
+  curved,
+  mixed_kinds
 };
 inline constexpr SceneKind kSceneKinds[] = {SceneKind::facade,    SceneKind::colonnade,  SceneKind::stairs,
                                             SceneKind::house_row, SceneKind::front_back, SceneKind::shop_door,
                                             SceneKind::balconies, SceneKind::twin_grids, SceneKind::two_sizes,
-                                            SceneKind::spiral,    SceneKind::portico,    SceneKind::curved};
+                                            SceneKind::spiral,    SceneKind::portico,    SceneKind::curved,
+                                            SceneKind::mixed_kinds};
 
 struct SceneOptions {
   double jitter = 0.0;   // position noise, fraction of the spacing (also half of it as size noise)

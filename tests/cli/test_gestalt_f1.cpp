@@ -4,7 +4,8 @@
 // jitter and 10 % missing elements. The kinds include the failure modes a
 // person would not accept: front and back rows merged, a row broken by its
 // door, small stacks lost, neighbouring grids of other sizes merged, one
-// facade split by a small size difference. Kinds the method does not solve
+// facade split by a small size difference, a facade of windows of several
+// shapes split by shape. Kinds the method does not solve
 // yet keep a floor instead (kKnownGaps). The tool runs with --views 16
 // --rays 64 (instead of 64 / 256) so that the 120 runs stay short.
 #include <gtest/gtest.h>
@@ -141,8 +142,11 @@ TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
   };
   const Case cases[] = {
       {gs::SceneKind::front_back, R"({"candidates": {"t_facing": 3.14159}})"},       // co-facing
-      {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0}})"},  // rows a door parts
+      // Rows a door parts: the like-size round, the missing cells and the
+      // common region each mend them, so all three go.
+      {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0, "region_host": 0}})"},
       {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},      // small stacks
+      {gs::SceneKind::mixed_kinds, R"({"candidates": {"region_host": 0}})"},         // common region
   };
   for (const Case& c : cases) {
     double with = 0, without = 0;

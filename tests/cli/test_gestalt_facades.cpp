@@ -7,7 +7,7 @@
 //   window are no group. Outward = away from the building's centroid.
 // - Score: eq. 3.10's best-match F1 with every element counted once
 //   (count-weighted), averaged over the facades; at least 0.80 per building
-//   (the issue's aim; two buildings keep the floor of a known gap, below).
+//   (the issue's aim).
 // - No final group holds windows of two facades whose outward normals are
 //   more than 45 degrees apart (front and back, gable and front).
 // Skips with a message where ../shared is missing.
@@ -145,10 +145,9 @@ Score score_building(const std::string& name) {
 
 struct Building {
   const char* name;
-  // The issue's 0.80, or the floor of a known gap (issue 11, left open):
-  // 4018115's and 4018128's facades carry windows of three or four sizes
-  // (panes, transoms, dormers) that similarity keeps apart, so a facade is
-  // several groups.
+  // The issue's 0.80. 4018115's and 4018128's facades carry windows of three
+  // or four shapes (panes, transoms, upper lights) that similarity keeps
+  // apart; the common region (candidates.h) makes them one group.
   double floor;
 };
 
@@ -167,8 +166,8 @@ TEST_P(GestaltFacades, WindowsGroupPerFacadePlane) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ingolstadt, GestaltFacades,
-                         ::testing::Values(Building{"4018257", 0.80}, Building{"4018115", 0.70},
-                                           Building{"4018128", 0.55}),
+                         ::testing::Values(Building{"4018257", 0.80}, Building{"4018115", 0.80},
+                                           Building{"4018128", 0.80}),
                          [](const ::testing::TestParamInfo<Building>& i) { return std::string("b") + i.param.name; });
 
 }  // namespace

@@ -457,3 +457,45 @@ TEST(Candidates, RowBrokenByADoorIsOneRegularGroup) {
     }
   }
 }
+
+// The common region (candidates.h): the windows of one wall, of three shapes
+// but about one size, are one candidate; the door standing on the wall's
+// foot, the wall itself and a window on a side wall facing another way are
+// not in it; without facing vectors there is no region.
+TEST(Candidates, WindowsOfOneWallOfSeveralShapesShareACommonRegion) {
+  mesh::Model model;
+  model.elements.push_back(make_box({0, 0, 0}, {12, 0.3, 9}, "wall"));
+  model.elements.push_back(make_box({12, 0, 0}, {0.3, 8, 9}, "side wall"));
+  std::vector<std::string> front;
+  for (int c = 0; c < 4; ++c) {
+    const double x = 1 + 2.6 * c;
+    model.elements.push_back(make_box({x, -0.1, 1.0}, {1.4, 0.1, 0.77}, "wide" + std::to_string(c)));
+    model.elements.push_back(make_box({x, -0.1, 1.95}, {1.4, 0.1, 0.46}, "transom" + std::to_string(c)));
+    for (int r = 1; r <= 2; ++r)
+      model.elements.push_back(
+          make_box({x + 0.14, -0.1, 1.0 + 3.0 * r}, {1.12, 0.1, 1.12}, "square" + std::to_string(c * 2 + r)));
+  }
+  model.elements.push_back(make_box({11.0, -0.12, 0}, {0.9, 0.12, 2.1}, "door"));
+  for (int r = 0; r < 3; ++r) model.elements.push_back(make_box({12.3, 2.0, 1 + 3.0 * r}, {0.1, 1.12, 1.12}, "side"));
+  for (std::size_t i = 0; i < model.elements.size(); ++i) model.elements[i].id = static_cast<std::uint32_t>(i);
+  Rng rng(5);
+  std::vector<mesh::Descriptor> d;
+  for (const auto& e : model.elements) d.push_back(mesh::describe(e, rng));
+  const auto edges = proximity_graph(model, d, {}, rng);
+  // Where each part is seen from: the front parts from -y, the side ones from +x.
+  std::vector<Vec3> facing(model.elements.size(), Vec3{0, -0.9, 0});
+  facing[1] = {0.9, 0, 0};
+  for (std::size_t i = model.elements.size() - 3; i < model.elements.size(); ++i) facing[i] = {0.9, 0, 0};
+  const auto groups = candidate_groups(model, d, edges, {}, facing);
+  std::vector<const CandidateGroup*> regions;
+  for (const auto& g : groups)
+    if (g.common_region) regions.push_back(&g);
+  ASSERT_EQ(regions.size(), 1u);
+  std::set<std::string> names;
+  for (std::uint32_t e : regions[0]->elements) names.insert(model.elements[e].name);
+  EXPECT_EQ(names.size(), 16u) << "four wide lights, four transoms, eight squares";
+  for (const char* not_in : {"wall", "side wall", "door", "side"}) EXPECT_EQ(names.count(not_in), 0u) << not_in;
+  EXPECT_EQ(regions[0]->type, GroupType::similarity);
+  // No facing vectors, no regions.
+  for (const auto& g : candidate_groups(model, d, edges, {})) EXPECT_FALSE(g.common_region);
+}

@@ -192,6 +192,11 @@ TEST(GroupsJson, SchemaViolationsAreRefused) {
   EXPECT_NE(broken([&](Json& d) { d["groups"][reg]["cells"].erase(0); }).find("cells for"), std::string::npos);
   EXPECT_NE(broken([&](Json& d) { d["groups"][reg]["type"] = "symmetry"; }).find("is not proximity"),
             std::string::npos);
+  // "region" is a flag of similarity groups only.
+  EXPECT_NE(broken([&](Json& d) { d["groups"][reg]["region"] = true; }).find("only similarity groups have a region"),
+            std::string::npos);
+  EXPECT_NE(broken([&](Json& d) { d["groups"][reg]["region"] = 1; }).find("region: expected true or false"),
+            std::string::npos);
   // Files from before the lattice fields are still read.
   EXPECT_EQ(broken([&](Json& d) {
               for (const char* key : {"groups", "candidates"})
