@@ -80,6 +80,7 @@ double mean_width(const mesh::Model& model, const std::vector<std::uint32_t>& id
 struct Made {
   std::vector<mesh::Element> elements;  // names set by the caller
   std::vector<std::uint32_t> kept;      // members left as they are (sorted)
+  std::vector<std::uint32_t> absorbed;  // hidden parts an embracing shape buries, replaced with the members (sorted)
   std::string op;                       // "box", ..., "summary", "relief", "none"
   nlohmann::json parameters = nlohmann::json::object();
   std::string reason;
@@ -96,11 +97,36 @@ class Abstracter {
     inserted_.resize(model.elements.size());
   }
 
-  void run(const Group& g, const OperationRequest* request) {
-    for (const std::uint32_t id : g.elements)
-      if (id >= input_.elements.size() || removed_[id])
-        throw InputError("", "group " + std::to_string(g.id) + " names element " + std::to_string(id) +
-                                 (id >= input_.elements.size() ? ", which the model does not have" : ", which an earlier operation replaced"));
+  void run(const Group& given, const OperationRequest* request) {
+    for (const std::uint32_t id : given.elements)
+      if (id >= input_.elements.size() || (request && removed_[id]))
+        throw InputError("", "group " + std::to_string(given.id) + " names element " + std::to_string(id) +
+                                 (id >= input_.elements.size() ? ", which the model does not have"
+                                                               : ", which an earlier operation replaced"));
+    // Automatic: members an earlier shape took in (hidden parts) are gone.
+    Group cut;
+    const Group& g = [&]() -> const Group& {
+      if (std::none_of(given.elements.begin(), given.elements.end(), [&](std::uint32_t id) { return removed_[id]; }))
+        return given;
+      cut = given;
+      cut.elements.clear();
+      for (const std::uint32_t id : given.elements)
+        if (!removed_[id]) cut.elements.push_back(id);
+      cut.lattice = Lattice{};  // a lattice with holes is no lattice to summarize
+      if (cut.type == "regularity") cut.type = "similarity";
+      return cut;
+    }();
+    if (g.elements.size() < 2) {
+      OperationRecord rec;
+      rec.group = g.id;
+      rec.group_name = g.display_name();
+      rec.transferred_from = g.transferred_from;
+      rec.group_type = g.type;
+      rec.op = "none";
+      rec.reason = "its members were taken in by an earlier shape";
+      records_.push_back(std::move(rec));
+      return;
+    }
     group_ = g.elements;  // what swallowed() never counts as buried
     // Members as they are now (a host filled earlier keeps its fill).
     const mesh::Model& now = now_;
@@ -127,6 +153,11 @@ class Abstracter {
         rec.triangles_before -= current_[id].triangle_count();
       else
         rec.sources.push_back(id);
+    for (const std::uint32_t id : made.absorbed) {
+      rec.sources.push_back(id);
+      rec.triangles_before += current_[id].triangle_count();
+    }
+    if (!made.absorbed.empty()) rec.parameters["absorbed"] = made.absorbed.size();
     const std::vector<std::uint32_t>& sources = rec.sources;
     auto frozen = [&](std::uint32_t id) { return id < options_.frozen.size() && options_.frozen[id]; };
     std::uint32_t outside = UINT32_MAX;
@@ -293,8 +324,11 @@ class Abstracter {
       }
       ops.insert(one.op);
       for (auto& e : one.elements) made.elements.push_back(std::move(e));
+      made.absorbed.insert(made.absorbed.end(), one.absorbed.begin(), one.absorbed.end());
     }
     std::sort(made.kept.begin(), made.kept.end());
+    std::sort(made.absorbed.begin(), made.absorbed.end());
+    made.absorbed.erase(std::unique(made.absorbed.begin(), made.absorbed.end()), made.absorbed.end());
     made.op = made.elements.empty() ? "none" : (ops.size() == 1 ? *ops.begin() : "embrace");
     made.parameters["planes"] = parts.size();
     return made;
@@ -334,7 +368,10 @@ class Abstracter {
         note += std::string(embrace_shape_name(s)) + " failed (" + err.what() + "); ";
         continue;
       }
-      const std::vector<std::string> buried = swallowed(e.mesh, e.flat);
+      std::vector<std::uint32_t> hidden;
+      const std::vector<std::string> buried = swallowed(e.mesh, e.flat, hidden);
+      std::size_t absorbed_triangles = 0;
+      for (const std::uint32_t id : hidden) absorbed_triangles += current_[id].triangle_count();
       if (!buried.empty()) {
         const std::string what = std::string(embrace_shape_name(s)) + " would bury " + std::to_string(buried.size()) +
                                  " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] + (buried.size() > 1 ? ", ..." : "") + ")";
@@ -344,12 +381,13 @@ class Abstracter {
         }
         made.warnings.push_back(what);
       }
-      if (fall_back && e.mesh.triangle_count() > m.triangles) {
+      if (fall_back && e.mesh.triangle_count() > m.triangles + absorbed_triangles) {
         note += std::string(embrace_shape_name(s)) + " has " + std::to_string(e.mesh.triangle_count()) + " triangles, more than the members' " +
                 std::to_string(m.triangles) + "; ";
         continue;
       }
       made.op = embrace_shape_name(s);
+      made.absorbed = std::move(hidden);
       made.parameters["flat"] = e.flat;
       if (s == EmbraceShape::wrap) made.parameters["alpha"] = r6(e.alpha), made.parameters["offset"] = r6(e.offset);
       made.reason = why + (note.empty() ? "" : "; " + note + "so " + made.op);
@@ -367,7 +405,10 @@ class Abstracter {
   // inside (deeper than 1 mm). Flat plates: it lies up to 0.5 m behind the
   // plate within its outline, and is smaller than the plate (the wall the
   // plate lies on is not hidden by it).
-  std::vector<std::string> swallowed(const TriangleMesh& shape, bool flat) const {
+  // The parts a new shape would bury, by name; those an embracing shape may
+  // take in instead (input elements not yet replaced that no viewer sees,
+  // AbstractOptions::hidden) go to `hidden` and are not named.
+  std::vector<std::string> swallowed(const TriangleMesh& shape, bool flat, std::vector<std::uint32_t>& hidden) const {
     constexpr double tol = 0.001, behind = 0.5;
     const double plate_size = [&] {
       Vec3 lo = shape.positions.empty() ? Vec3{0, 0, 0} : shape.positions[0], hi = lo;
@@ -386,8 +427,12 @@ class Abstracter {
     };
     std::vector<std::string> out;
     for (std::uint32_t i = 0; i < current_.size(); ++i) {
-      if (!removed_[i] && !std::binary_search(group_.begin(), group_.end(), i) && hides(current_[i]))
-        out.push_back(current_[i].name);
+      if (!removed_[i] && !std::binary_search(group_.begin(), group_.end(), i) && hides(current_[i])) {
+        if (i < options_.hidden.size() && options_.hidden[i] && !(i < options_.frozen.size() && options_.frozen[i]))
+          hidden.push_back(i);
+        else
+          out.push_back(current_[i].name);
+      }
       for (const Inserted& ins : inserted_[i])  // what earlier operations made
         if (hides(ins.element)) out.push_back(ins.element.name);
     }
@@ -421,18 +466,59 @@ class Abstracter {
     return made;
   }
 
-  Made relief(const mesh::Model& now, const Members& m, double depth, const std::string& why) {
+  Made relief(const mesh::Model& now, const Members& m, double depth, const std::string& why, bool plate = true,
+              const Vec3& normal = {0, 0, 0}) {
     Made made;
     ReliefOptions ro;
     ro.depth = depth;
+    ro.plate = plate;
+    ro.normal = normal;
     ro.min_thickness = options_.min_thickness;
     const Relief r = base_shape(now, m, front_, ro);
     made.op = "relief";
     made.reason = why;
-    made.parameters = {{"thickness", r6(r.thickness)}, {"depth", r6(r.depth)},       {"diameter", r6(r.diameter)},
-                       {"planarity", r6(r.planarity)}, {"raised", r.raised},          {"engraved", r.engraved}};
+    made.parameters = {{"thickness", r6(r.thickness)},
+                       {"depth", r6(r.depth)},
+                       {"diameter", r6(r.diameter)},
+                       {"planarity", r6(r.planarity)},
+                       {"raised", r.raised},
+                       {"engraved", r.engraved},
+                       {"plate", plate}};
     made.elements.push_back(to_element(r.mesh));
     return made;
+  }
+
+  // A common-region group: base shape with its surface as the plate. Asked
+  // for, a group off its surface throws and the triangles are not checked.
+  Made region_relief(const mesh::Model& now, const Group& g, const Members& m, const std::string& why, bool asked) {
+    // Openings spread over one wall: any embracing shape of them is a
+    // plate over the wall between them, which no artist would draw. The
+    // wall is their plate: each opening becomes its outline, raised.
+    // The wall's normal from the members' faces: a single row of deep
+    // frames is no plane to PCA, yet lies on its wall.
+    const Vec3 n = mean_outward_normal(m, front_);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& q : m.soup.positions) lo = std::min(lo, dot(q, n)), hi = std::max(hi, dot(q, n));
+    if (hi - lo > kPlanar * m.diagonal) {
+      if (asked)
+        throw InputError("", "group " + std::to_string(g.id) + " is not on one surface: " + fixed(hi - lo) +
+                                 " m deep, more than " + fixed(kPlanar, 1) + " x its diagonal " + fixed(m.diagonal) +
+                                 " m");
+      Made none;
+      none.op = "none";
+      none.reason = why + " " + fixed(hi - lo) + " m deep, more than " + fixed(kPlanar, 1) + " x its diagonal " +
+                    fixed(m.diagonal) + " m: not on one surface; left as it is";
+      return none;
+    }
+    Made r =
+        relief(now, m, 0, why + ": each opening becomes its outline on the surface (base shape, the surface as plate)",
+               false, n);
+    if (asked || r.elements.front().triangle_count() <= m.triangles) return r;
+    Made none;
+    none.op = "none";
+    none.reason = why + ": its outlines have " + std::to_string(r.elements.front().triangle_count()) +
+                  " triangles, more than the members' " + std::to_string(m.triangles) + "; left as it is";
+    return none;
   }
 
   Made requested(const mesh::Model& now, const Group& g, const Members& m, const OperationRequest& q) {
@@ -453,6 +539,7 @@ class Abstracter {
         return summarized(now, summarize(now, g.lattice, axis.direction, k), asked);
       }
       case Operator::relief: {
+        if (g.region) return region_relief(now, g, m, asked + ": common-region group", true);
         const double p = planarity(m);
         if (p > kPlanar)
           throw InputError("", "group " + std::to_string(g.id) + " is not on a plane: sigma3/sigma2 = " + fixed(p) +
@@ -490,15 +577,7 @@ class Abstracter {
   }
 
   Made automatic(const mesh::Model& now, const Group& g, const Members& m) {
-    if (g.region) {
-      // Openings spread over one wall: any embracing shape of them is a
-      // plate over the wall between them, which no artist would draw.
-      Made none;
-      none.op = "none";
-      none.reason = "common-region group (the openings of one surface): its embracing shape would cover the "
-                    "surface between them; left as it is";
-      return none;
-    }
+    if (g.region) return region_relief(now, g, m, "common-region group (the openings of one surface)", false);
     if (g.type == "regularity" && !g.lattice.cells.empty()) {
       const LatticeAxis axis = lattice_axis(g.lattice, preferred_direction(g.lattice));
       const SummaryDirection dir = axis.direction;

@@ -18,11 +18,18 @@
 //   k = summary_count(n, strength, tau-bar); a scale above 3 becomes base
 //   shape (on a plane) or embracing;
 // - common-region groups (Group::region: the openings of one wall, of
-//   several shapes; gestalt/candidates.h): left as they are, since any
-//   embracing shape of them is a plate over the wall between them;
+//   several shapes; gestalt/candidates.h): base shape with the wall as its
+//   plate (relief.h, plate false): each opening becomes its outline, a
+//   prism raised from the openings' plane, and the holes are filled. Any
+//   embracing shape of them would be a plate over the wall between them,
+//   which no artist would draw. Off a plane, or where the outlines would
+//   have more triangles than the members, the group is left as it is;
 // - every other group: embracing, shape by choose_embrace_shape; never more
 //   triangles than the members (wrap -> hull -> box; a group no shape makes
 //   smaller is left as it is, with the reason).
+// An embracing shape never buries a part that is seen (it falls back to the
+// next shape, or the group is left as it is); hidden parts it buries are
+// taken in (AbstractOptions::hidden).
 // Groups go by rising dominance (or Group::cost where set; ties by id): the
 // hidden ones first and harder (fewer exemplars); a fully hidden group is
 // embraced, never deleted.
@@ -30,6 +37,7 @@
 //
 // Requests name a group and an operator; a summary of a group that is not a
 // regularity group, or a relief of a group off a plane, throws InputError.
+// A relief asked of a common-region group has no plate, as above.
 // Deterministic.
 #pragma once
 
@@ -91,6 +99,13 @@ struct AbstractOptions {
   // (lod-chain's region). An operation with a frozen member, or one that
   // would fill holes in a frozen host, is left out ("none", with the reason).
   std::vector<bool> frozen;
+  // Per input element (empty = none): parts no viewer sees (visibility A(p)
+  // at most kHiddenVisibility in the groups file). An embracing shape that
+  // would bury such parts takes them in, replacing them with its members
+  // (OperationRecord::parameters "absorbed"), instead of being refused: a
+  // part that nobody sees changes no view when it is covered. A part that is
+  // seen still refuses the shape.
+  std::vector<bool> hidden;
   // The lattice direction automatic summaries take (lod-chain --directions):
   // automatic (the one with more cells), rows or columns, or horizontal /
   // vertical: the lattice axis whose step is nearer the ground plane / the
@@ -128,6 +143,9 @@ struct AbstractResult {
   // operation, sources, label}); null for the others.
   std::vector<nlohmann::json> extras;
 };
+
+// Visibility at or below which a part counts as hidden (AbstractOptions::hidden).
+inline constexpr double kHiddenVisibility = 0.01;
 
 AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options);
 

@@ -58,4 +58,18 @@ std::vector<Group> groups_of(const gestalt::Grouping& grouping, const std::vecto
   return out;
 }
 
+std::vector<bool> hidden_of(const gestalt::GroupsFile& file) {
+  std::vector<bool> out;
+  if (!file.parameters.visibility) return out;
+  for (const auto& e : file.elements) out.push_back(e.visibility <= kHiddenVisibility);
+  return out;
+}
+
+std::vector<bool> hidden_of(const gestalt::Grouping& grouping) {
+  std::vector<bool> out;
+  if (!grouping.visibility) return out;
+  for (const double v : grouping.element_visibility) out.push_back(v <= kHiddenVisibility);
+  return out;
+}
+
 }  // namespace gf::abstraction

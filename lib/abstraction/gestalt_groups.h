@@ -23,4 +23,9 @@ Group group_of_candidate(const gestalt::CandidateGroup& candidate, const std::ve
 // is one of the grouping's keeps its measured dominance, any other its candidate's.
 std::vector<Group> groups_of(const gestalt::Grouping& grouping, const std::vector<gestalt::FinalGroup>* finals = nullptr);
 
+// Per element: hidden, its visibility at most kHiddenVisibility
+// (AbstractOptions::hidden); empty when the grouping cast no rays.
+std::vector<bool> hidden_of(const gestalt::GroupsFile& file);
+std::vector<bool> hidden_of(const gestalt::Grouping& grouping);
+
 }  // namespace gf::abstraction

@@ -12,6 +12,7 @@ using mesh::add;
 using mesh::cross;
 using mesh::dot;
 using mesh::norm;
+using mesh::normalised;
 using mesh::scale;
 using mesh::sub;
 
@@ -56,6 +57,32 @@ FrontOf away_from(const Vec3& centre) {
 }
 
 Vec3 outward_normal(const Members& m, const FrontOf& front) { return front(m.pca.mean, m.pca.axes[2]); }
+
+Vec3 mean_outward_normal(const Members& m, const FrontOf& front) {
+  // Sum of area x n n^T: its main eigenvector is the way most of the
+  // surface faces, whichever way each triangle is wound.
+  mesh::Mat3 a{};
+  double total = 0;
+  const auto& P = m.soup.positions;
+  const auto& T = m.soup.triangles;
+  for (std::size_t t = 0; t + 2 < T.size(); t += 3) {
+    const Vec3 &p = P[T[t]], &q = P[T[t + 1]], &r = P[T[t + 2]];
+    const Vec3 c = cross(sub(q, p), sub(r, p));
+    const double twice = norm(c);
+    if (!(twice > 0)) continue;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) a[i][j] += 0.5 * c[i] * c[j] / twice;
+    total += 0.5 * twice;
+  }
+  if (!(total > 0)) return outward_normal(m, front);
+  Vec3 w;
+  mesh::Mat3 v;
+  mesh::symmetric_eigen3(a, w, v);
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (w[k] > w[best]) best = k;
+  return front(m.pca.mean, Vec3{v[0][best], v[1][best], v[2][best]});
+}
 
 Vec3 surface_centroid(const mesh::Element& e) {
   if (e.positions.empty()) return {0, 0, 0};

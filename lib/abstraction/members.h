@@ -43,6 +43,13 @@ FrontOf away_from(const Vec3& centre);
 // The members' plane normal (pca axis 2) turned by `front` at their mean.
 Vec3 outward_normal(const Members& m, const FrontOf& front);
 
+// The way most of the members' surface faces: the main eigenvector of the
+// sum of area x n n^T over their triangles (winding does not matter),
+// turned by `front` at their mean; outward_normal when they have no area.
+// Unlike the PCA normal it holds for a single row of deep window frames,
+// whose depth is no small share of their height.
+Vec3 mean_outward_normal(const Members& m, const FrontOf& front);
+
 // Area-weighted mean of an element's triangle centroids (= mesh::Descriptor
 // centroid), or the vertex mean when it has no area.
 Vec3 surface_centroid(const mesh::Element& e);

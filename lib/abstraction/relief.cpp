@@ -39,14 +39,15 @@ double planarity(const Members& m) { return m.pca.sigma[1] > 0 ? m.pca.sigma[2] 
 Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& front, const ReliefOptions& options) {
   Relief r;
   r.planarity = planarity(m);
-  if (r.planarity > 0.1) {
+  const bool given = norm(options.normal) > 0;
+  if (!given && r.planarity > 0.1) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the group is not on a plane: sigma3/sigma2 = %.3f (a base shape needs at most 0.1)", r.planarity);
     throw InputError("", buf);
   }
   // Frame: n to the outside, e1 horizontal where it can be.
   const Vec3 o = m.pca.mean;
-  const Vec3 n = outward_normal(m, front);
+  const Vec3 n = given ? normalised(options.normal, Vec3{0, 0, 1}) : outward_normal(m, front);
   const Vec3 horizontal = cross(Vec3{0, 0, 1}, n);
   const Vec3 e1 = norm(horizontal) > 0.1 ? normalised(horizontal, m.pca.axes[0]) : m.pca.axes[0];
   const Vec3 e2 = cross(n, e1);
@@ -67,15 +68,20 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
   // Outlines and heights: the front-most offset, compressed into [-d, d].
   std::vector<std::vector<Vec2>> outlines;
   std::vector<double> offset;
+  std::vector<bool> flat;
   for (const std::uint32_t id : m.ids) {
     const mesh::Element& e = model.elements.at(id);
     std::vector<Vec2> pts;
-    double front = -INFINITY;
-    for (const Vec3& p : e.positions) pts.push_back(to2(p)), front = std::max(front, dot(sub(p, o), n));
+    double front = -INFINITY, back = INFINITY;
+    for (const Vec3& p : e.positions) {
+      pts.push_back(to2(p));
+      front = std::max(front, dot(sub(p, o), n)), back = std::min(back, dot(sub(p, o), n));
+    }
     std::vector<Vec2> outline = convex_hull_2d(pts);
     if (outline.size() < 3) continue;  // a part without area in the plane leaves no mark
     outlines.push_back(std::move(outline));
     offset.push_back(front);
+    flat.push_back(front - back < 0.01);
   }
   double largest = 0;
   for (const double x : offset) largest = std::max(largest, std::abs(x));
@@ -83,8 +89,35 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
   for (std::size_t i = 0; i < offset.size(); ++i) {
     double h = largest > d ? offset[i] * d / largest : offset[i];
     if (std::abs(h) < d / 4) h = d / 4;
+    if (!options.plate) h = std::max(h, d / 4);
     height[i] = h;
     (h > 0 ? r.raised : r.engraved) += 1;
+  }
+  auto at = [&](const Vec2& q, double h) { return add(o, add(add(scale(e1, q[0]), scale(e2, q[1])), scale(n, h))); };
+  if (!options.plate) {
+    // One closed prism per member: the outline (counter-clockwise in e1, e2)
+    // at h facing n, at 0 facing back, and a quad per edge facing out.
+    for (std::size_t i = 0; i < outlines.size(); ++i) {
+      const std::vector<Vec2>& poly = outlines[i];
+      const auto base = static_cast<std::uint32_t>(r.mesh.positions.size());
+      const auto m3 = static_cast<std::uint32_t>(poly.size());
+      for (const Vec2& q : poly) r.mesh.positions.push_back(at(q, height[i]));
+      for (const Vec2& q : poly) r.mesh.positions.push_back(at(q, 0));
+      for (std::uint32_t k = 1; k + 1 < m3; ++k) {
+        r.mesh.triangles.insert(r.mesh.triangles.end(), {base, base + k, base + k + 1});
+        if (!flat[i]) r.mesh.triangles.insert(r.mesh.triangles.end(), {base + m3, base + m3 + k + 1, base + m3 + k});
+      }
+      if (flat[i]) {
+        r.mesh.positions.resize(base + m3);  // the outline face only
+        continue;
+      }
+      for (std::uint32_t k = 0; k < m3; ++k) {
+        const std::uint32_t a = k, b = (k + 1) % m3;
+        r.mesh.triangles.insert(r.mesh.triangles.end(), {base + a, base + m3 + a, base + m3 + b});
+        r.mesh.triangles.insert(r.mesh.triangles.end(), {base + a, base + m3 + b, base + b});
+      }
+    }
+    return r;
   }
 
   const Subdivision sub2 = constrained_triangulation(hull, outlines);
@@ -117,8 +150,7 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
   auto v = [&](std::uint32_t p, double h) {
     const auto [it, fresh] = vertex.try_emplace({p, h}, static_cast<std::uint32_t>(r.mesh.positions.size()));
     if (fresh) {
-      const Vec2& q = sub2.points[p];
-      r.mesh.positions.push_back(add(o, add(add(scale(e1, q[0]), scale(e2, q[1])), scale(n, h))));
+      r.mesh.positions.push_back(at(sub2.points[p], h));
     }
     return it->second;
   };

@@ -19,6 +19,15 @@
 //   the plate, and the plate's back. Walls are split at every height met at
 //   their ends, so the result is closed without booleans.
 //
+// Without a plate (`plate` false; abstract.h uses it for common-region
+// groups, the openings of one wall, whose wall already is the plate): each
+// member becomes its own closed prism, its outline extruded from the mean
+// plane to its height as above but always raised (at least d / 4), so a
+// window sunk into its wall still shows once its hole is filled. Prisms are
+// not merged; outlines that overlap stay overlapping. A flat member (within
+// 1 cm of the plane's direction) becomes only its raised outline face: as
+// closed as it was, and no more triangles than its own.
+//
 // Bad input: a group off its plane throws InputError giving sigma3/sigma2.
 #pragma once
 
@@ -32,6 +41,10 @@ namespace gf::abstraction {
 struct ReliefOptions {
   double depth = 0;          // d, metres; 0 = t / 2
   double min_thickness = 0;  // metres
+  bool plate = true;         // false: the members' prisms only (the host surface is the plate)
+  // The plane's outward normal (zero = the members' PCA normal, turned by
+  // `front`). Given, the planarity bound is the caller's to check.
+  Vec3 normal{0, 0, 0};
 };
 
 struct Relief {

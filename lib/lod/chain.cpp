@@ -9,6 +9,8 @@
 #include "abstraction/geometry.h"
 #include "abstraction/gestalt_groups.h"
 #include "abstraction/members.h"
+#include "mesh/pca.h"
+#include "mesh/vec3.h"
 
 namespace gf::lod {
 
@@ -57,6 +59,46 @@ bool cut_to_region(abstraction::Group& g, const std::vector<bool>& region) {
   return true;
 }
 
+// A group that alone would remove more than twice what the level should
+// (`needed` elements) is cut into runs of needed + 1 neighbours along the
+// main axis of its members' centres, so a level embraces no more than it
+// must: a row of 15 houses goes a few at a time, level after level, instead
+// of into one hull at once. Regularity groups (summaries keep their count)
+// and common-region groups (one outline per opening) stay whole.
+std::vector<abstraction::Group> in_runs(const mesh::Model& m, std::vector<abstraction::Group> groups,
+                                        std::size_t needed) {
+  std::vector<abstraction::Group> out;
+  const std::size_t run = needed + 1;
+  for (auto& g : groups) {
+    if (g.type == "regularity" || g.region || g.elements.size() - 1 <= 2 * needed) {
+      out.push_back(std::move(g));
+      continue;
+    }
+    std::vector<mesh::Vec3> centres;
+    for (const std::uint32_t id : g.elements) centres.push_back(abstraction::surface_centroid(m.elements.at(id)));
+    const mesh::PointPca pca = mesh::point_pca(centres);
+    std::vector<std::size_t> order(g.elements.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto along = [&](std::size_t i) { return mesh::dot(mesh::sub(centres[i], pca.mean), pca.axes[0]); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return along(a) < along(b); });
+    std::size_t runs = order.size() / run;
+    if (order.size() % run == 1)
+      runs = std::max<std::size_t>(runs, 1);  // a lone last member joins the run before
+    else if (order.size() % run > 1)
+      ++runs;
+    for (std::size_t j = 0; j < runs; ++j) {
+      abstraction::Group part = g;
+      part.name = g.display_name() + ".run" + std::to_string(j);
+      part.elements.clear();
+      const std::size_t from = j * run, to = j + 1 == runs ? order.size() : std::min(order.size(), from + run);
+      for (std::size_t i = from; i < to; ++i) part.elements.push_back(g.elements[order[i]]);
+      std::sort(part.elements.begin(), part.elements.end());
+      out.push_back(std::move(part));
+    }
+  }
+  return out;
+}
+
 mesh::Model renumbered(mesh::Model m) {
   for (std::uint32_t i = 0; i < m.elements.size(); ++i) m.elements[i].id = i;
   return m;
@@ -89,13 +131,15 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     if (n < 2) return chain.stop = "no_progress", chain;
 
     std::vector<abstraction::Group> groups;
+    abstraction::AbstractOptions ao;
     if (k == 0 && first_grouped) {
       groups = first_groups;
+      ao.hidden = o.first_hidden;
     } else {
       const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
       groups = abstraction::groups_of(grouping);
+      ao.hidden = abstraction::hidden_of(grouping);
     }
-    abstraction::AbstractOptions ao;
     if (!region.empty()) {
       // Groups cut to their members inside the region; what lies outside is frozen.
       std::vector<abstraction::Group> inside;
@@ -105,10 +149,11 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       ao.frozen.resize(region.size());
       for (std::size_t i = 0; i < region.size(); ++i) ao.frozen[i] = !region[i];
     }
+    ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
+    groups = in_runs(current, std::move(groups), std::max<std::size_t>(1, n - ao.stop_at_elements));
     set_costs(current, groups);
     ao.strength = o.strength;
     if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];
-    ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
     ao.keep_triangles = true;
     ao.summary_above = o.summary_above;
     abstraction::AbstractResult r = abstraction::abstract_model(current, groups, ao);

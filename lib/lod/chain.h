@@ -10,11 +10,14 @@
 // area), and applies abstract's automatic rules to them one by one (regular
 // groups of more than 3 members summarized again, not only those over 20, so
 // a window grid keeps fewer but countable windows level after level) until
-// the level has at most (1 - step) x n_k elements. An operation that would
+// the level has at most (1 - step) x n_k elements. A group that alone would
+// remove more than twice the step's share is cut into runs of neighbours
+// first (chain.cpp in_runs), so a level embraces no more than it must. An operation that would
 // add triangles is left out (abstract.h keep_triangles), so triangles never
-// rise. The chain ends at the first of: `levels` levels after level 0, at
-// most `target_elements` elements, at most `target_triangles` triangles, or
-// a step that removes no element; `stop` says which.
+// rise. Hidden parts an embracing shape buries are taken in (abstract.h
+// AbstractOptions::hidden), so a level can close up a building's inside. The chain ends at the first of: `levels`
+// levels after level 0, at most `target_elements` elements, at most `target_triangles` triangles, or a step that
+// removes no element; `stop` says which.
 //
 // Level 0 can come grouped (a groups file of gestalt-group for it);
 // otherwise it is grouped here too. Element ids of every level are 0..n-1
@@ -46,6 +49,9 @@ struct ChainOptions {
   // would fill a hole of an element outside is left out; parts made from the
   // region belong to it.
   std::vector<bool> region;
+  // Per level-0 element: hidden (abstract.h AbstractOptions::hidden), for a
+  // level 0 that comes grouped; the later levels take it from their grouping.
+  std::vector<bool> first_hidden;
   // The lattice direction of the summaries made for level k + 1: entry k,
   // the last one for the levels after (empty = automatic; Fig. 3.20).
   std::vector<abstraction::AbstractOptions::Direction> directions;

@@ -114,30 +114,63 @@ TEST(LodChain, BundledIngolstadtBeatsDecimationOnNormalsAndDistance) {
 }
 
 TEST(LodChain, SharedModels) {
-  // Known gap: the Rotterdam block's 15 row houses are one similarity group,
-  // the smallest operation the chain has, so level 1 embraces all of them at
-  // once (16 -> 2 elements, silhouette 0.93); splitting such a group is not
-  // done yet. Its levels are still checked for counts and triangles.
+  // The Rotterdam block's 15 row houses are one similarity group: the chain
+  // cuts it into runs of neighbours (chain.cpp in_runs), so each level hulls
+  // a few houses and the block keeps its look; strict: five levels, each step
+  // at least 15 %.
   // Known gap: since similarity joins the parts of a facade's rows that other
   // parts break (candidates.h), 4018115 has one group of 12 windows where it
   // had 4 + 8, and its level 1 is 4.2 % of the diagonal off the model
   // (silhouettes 0.9997) where it was 0.6 %: the shape that embraces the
   // sparse windows most likely spans the wall between them. Embracing such
   // groups row by row is not done yet.
+  // Known gap: the duplex's level 1 boxes hidden rooms and takes in the
+  // hidden furniture they bury (abstract.h AbstractOptions::hidden). No view
+  // changes (silhouette 0.999), but the symmetric Hausdorff distance counts
+  // the insides: 2.8 % of the diagonal (0.8 m) where it was 1.6 %, for 172
+  // elements instead of 182 and two more levels.
   const std::vector<std::tuple<std::string, std::string, std::vector<std::string>, bool, double>> cases = {
-      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, true, 5.0},
-      {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, true, 2.0},
-      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, true, 2.0},
-      {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, false, 2.0},
+      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, false, 5.0},
+      {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, false, 2.0},
+      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, false, 3.0},
+      {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, true, 2.0},
   };
   int ran = 0;
-  for (const auto& [name, rel, extra, looks, hausdorff] : cases) {
+  for (const auto& [name, rel, extra, strict, hausdorff] : cases) {
     const std::string p = cli::shared_data(rel);
     if (!fs::exists(p)) continue;
     ++ran;
-    check_chain(name, p, extra, false, looks, hausdorff);
+    check_chain(name, p, extra, strict, true, hausdorff);
   }
   if (ran == 0) GTEST_SKIP() << "no shared data";
+}
+
+// A row of like houses at gaps too uneven for a lattice is one similarity
+// group: a level embraces a run of neighbours, never the whole row at once.
+TEST(LodChain, ALongGroupGoesARunOfNeighboursAtATime) {
+  cli::TempDir tmp;
+  std::ostringstream obj;
+  int base = 1;
+  const double gaps[] = {0.2, 2.5, 0.3, 0.2, 3.0, 0.4, 0.2, 2.8, 0.3, 0.2, 2.6};
+  double x = 0;
+  for (int i = 0; i < 12; ++i) {
+    cli::obj_box(obj, base, "house_" + std::to_string(i), x, 0, 0, 6, 9, 8);
+    if (i < 11) x += 6 + gaps[i];
+  }
+  cli::write_text(tmp.file("row.obj"), obj.str());
+  const auto r = cli::run_tool("lod-chain",
+                               {"-i", tmp.file("row.obj"), "-o", tmp.file("set"), "--up", "z", "--levels", "3",
+                                "--views", "8", "--samples", "5000"},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json levels = cli::read_json(tmp.file("set.lod.json"))["levels"];
+  ASSERT_GE(levels.size(), 3u) << levels.dump(1);
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    const int before = levels[k - 1]["elements"].get<int>(), after = levels[k]["elements"].get<int>();
+    EXPECT_LT(after, before) << k;
+    // The step asks for 20 %: a run removes about that, not the whole row.
+    EXPECT_GE(after, before / 2) << "level " << k << ": " << levels[k].dump();
+  }
 }
 
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {

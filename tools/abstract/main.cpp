@@ -420,6 +420,7 @@ int main(int argc, char** argv) {
                                             " needs window labels: give --labels CSV (columns group, label) or glTF extras.label");
         ab::AbstractOptions options;
         options.strength = f.strength;
+        options.hidden = ab::hidden_of(groups);
         ab::AbstractResult result;
         std::vector<std::string> category_notes;
         try {
@@ -523,6 +524,7 @@ int main(int argc, char** argv) {
           if (gallery[k].group >= list.size()) continue;
           ab::AbstractOptions alt;
           alt.strength = f.strength;
+          alt.hidden = options.hidden;
           alt.requests = {gallery[k]};
           const ab::AbstractResult r = ab::abstract_model(model, list, alt);
           outputs.add(alternative_path(f.output, k + 1), ext == "glb" ? gf::mesh::write_glb(r.model, generator, r.extras)

@@ -328,6 +328,7 @@ int main(int argc, char** argv) {
         o.strength = f.strength;
         o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
         o.region = region;
+        if (first_grouped) o.first_hidden = ab::hidden_of(file);
         {
           std::stringstream list(f.directions);
           for (std::string d; std::getline(list, d, ',');) {

@@ -227,6 +227,47 @@ TEST(AbstractionRelief, OffsetsStayWithinDepthAndTheResultIsClosed) {
   EXPECT_THROW(ab::base_shape(cube, ab::gather_members(cube, {0, 1, 2}), ab::away_from({0, 0, 0})), gf::InputError);
 }
 
+// Without a plate (a common-region group: the wall is the plate) every
+// member is its own prism, raised in front of the members' plane: a window
+// set back into its wall still shows, a flat one is its outline face only.
+TEST(AbstractionRelief, WithoutAPlateEachMemberIsItsOwnRaisedPrism) {
+  // Two deep frames, one set back by 6 cm, and a flat quad, on the plane y = 0; the model lies at +y.
+  Element flat;
+  flat.positions = {{4, 0, 0}, {5, 0, 0}, {5, 0, 1.5}, {4, 0, 1.5}};
+  flat.triangles = {0, 1, 2, 0, 2, 3};
+  const Model m =
+      model_of({gestalt_test::box({0, 0, 0}, {1, 0.2, 1.5}), gestalt_test::box({2, 0.06, 0}, {1, 0.2, 1.5}), flat});
+  const ab::Members g = ab::gather_members(m, {0, 1, 2});
+  const ab::FrontOf front = ab::away_from({2.5, 10, 0.75});
+  ab::ReliefOptions o;
+  o.plate = false;
+  o.normal = ab::mean_outward_normal(g, front);
+  EXPECT_NEAR(o.normal[1], -1.0, 1e-9);  // out of the wall, whatever the winding
+  const ab::Relief r = ab::base_shape(m, g, front, o);
+  EXPECT_EQ(r.raised, 3u);
+  EXPECT_EQ(r.engraved, 0u);
+  // Two closed boxes (12 triangles each) and the quad's two triangles.
+  EXPECT_EQ(r.mesh.triangle_count(), 26u);
+  EXPECT_LE(r.mesh.triangle_count(), g.triangles);  // boxes stay boxes: never more
+  // Every vertex within [0, d] in front of the members' mean plane, and each
+  // member's front face at least d / 4 out.
+  std::map<int, double> front_of;  // by x column of the member
+  for (const Vec3& p : r.mesh.positions) {
+    const double h = -(p[1] - g.pca.mean[1]);
+    EXPECT_GE(h, -1e-9);
+    EXPECT_LE(h, r.depth + 1e-9);
+    const int col = static_cast<int>(std::floor(p[0] / 2.0));
+    front_of[col] = std::max(front_of[col], h);
+  }
+  ASSERT_EQ(front_of.size(), 3u);
+  for (const auto& [col, h] : front_of) EXPECT_GE(h, r.depth / 4 - 1e-9) << col;
+  // The two prisms are closed and outward: check them on their own.
+  ab::TriangleMesh prisms{r.mesh.positions, {r.mesh.triangles.begin(), r.mesh.triangles.begin() + 72}};
+  const ab::MeshCheck c = ab::check_mesh(prisms);
+  EXPECT_TRUE(c.closed);
+  EXPECT_TRUE(c.outward);
+}
+
 // A 6 x 4 m wall in the plane y = 0 with a 1 x 1.5 m window hole, and the
 // window quad 5 cm behind it in the hole.
 Model wall_with_window() {
@@ -298,6 +339,92 @@ TEST(AbstractionOpenings, RemovingAWindowClosesItsHole) {
   EXPECT_EQ(r.extras[1]["operation"], "hull");
   EXPECT_EQ(r.extras[1]["sources"].size(), 2u);
   EXPECT_TRUE(r.extras[0].is_null());
+}
+
+// A box that would bury a part refuses it while the part is seen (the
+// group is left as it is), and takes the part in once nobody sees it.
+TEST(AbstractionAutomatic, AShapeTakesInTheHiddenPartsItBuriesButNotSeenOnes) {
+  // Two 1 m cubes 1 m apart, and a small part between them, inside their box.
+  const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({2, 0, 0}, {1, 1, 1}),
+                            gestalt_test::box({1.4, 0.4, 0.4}, {0.2, 0.2, 0.2})});
+  ab::Group g;
+  g.id = 0, g.type = "similarity", g.elements = {0, 1}, g.dominance = 0.1;  // little seen: a box will do
+  ab::AbstractOptions o;
+  const ab::AbstractResult seen = ab::abstract_model(m, {g}, o);
+  ASSERT_EQ(seen.operations.size(), 1u);
+  EXPECT_EQ(seen.operations[0].op, "none") << seen.operations[0].reason;
+  EXPECT_NE(seen.operations[0].reason.find("bury"), std::string::npos) << seen.operations[0].reason;
+  EXPECT_EQ(seen.model.elements.size(), 3u);
+  o.hidden = {false, false, true};
+  const ab::AbstractResult hidden = ab::abstract_model(m, {g}, o);
+  ASSERT_EQ(hidden.operations.size(), 1u);
+  EXPECT_EQ(hidden.operations[0].op, "box") << hidden.operations[0].reason;
+  EXPECT_EQ(hidden.operations[0].sources, (std::vector<std::uint32_t>{0, 1, 2}));
+  EXPECT_EQ(hidden.operations[0].parameters["absorbed"], 1);
+  EXPECT_EQ(hidden.model.elements.size(), 1u);
+  // A part outside the region (frozen) is never taken in.
+  o.frozen = {false, false, true};
+  EXPECT_EQ(ab::abstract_model(m, {g}, o).operations[0].op, "none");
+  // A later group loses a member taken in; with one left it stays as it is.
+  o.frozen.clear();
+  const Model four =
+      model_of({m.elements[0], m.elements[1], m.elements[2], gestalt_test::box({10, 0, 0}, {0.2, 0.2, 0.2})});
+  ab::Group later;
+  later.id = 1, later.type = "similarity", later.elements = {2, 3}, later.dominance = 0.2;
+  o.hidden = {false, false, true, false};
+  const ab::AbstractResult both = ab::abstract_model(four, {g, later}, o);
+  ASSERT_EQ(both.operations.size(), 2u);
+  EXPECT_EQ(both.operations[0].op, "box");
+  EXPECT_EQ(both.operations[1].op, "none");
+  EXPECT_NE(both.operations[1].reason.find("taken in"), std::string::npos) << both.operations[1].reason;
+  EXPECT_EQ(both.model.elements.size(), 2u);
+}
+
+// A common-region group (the openings of one wall, of two shapes): no
+// embracing plate over the wall, but its openings as raised outlines, one
+// part, with the wall's holes closed.
+TEST(AbstractionAutomatic, ACommonRegionBecomesItsOutlinesOnTheClosedWall) {
+  Element wall;
+  const std::vector<ab::Vec2> outer{{0, 0}, {10, 0}, {10, 4}, {0, 4}};
+  const std::vector<std::vector<ab::Vec2>> holes{
+      {{1, 1}, {2, 1}, {2, 2.5}, {1, 2.5}}, {{4, 1}, {5, 1}, {5, 2.5}, {4, 2.5}}, {{7, 0.5}, {9, 0.5}, {9, 3}, {7, 3}}};
+  for (const auto& p : outer) wall.positions.push_back({p[0], 0, p[1]});
+  for (const auto& h : holes)
+    for (const auto& p : h) wall.positions.push_back({p[0], 0, p[1]});
+  wall.triangles = ab::triangulate_polygon(outer, holes);
+  std::vector<Element> parts{wall};
+  for (const auto& h : holes)  // frames 10 cm deep, set 2 cm back into the wall
+    parts.push_back(gestalt_test::box({h[0][0], 0.02, h[0][1]}, {h[1][0] - h[0][0], 0.1, h[2][1] - h[0][1]}));
+  Element back;
+  back.positions = {{0, 8, 0}, {10, 8, 0}, {10, 8, 4}, {0, 8, 4}};
+  back.triangles = {0, 1, 2, 0, 2, 3};
+  parts.push_back(back);
+  const Model m = model_of(parts);
+  ab::Group g;
+  g.id = 0, g.type = "similarity", g.region = true, g.elements = {1, 2, 3}, g.dominance = 0.5;
+  const ab::AbstractResult r = ab::abstract_model(m, {g}, {});
+  ASSERT_EQ(r.operations.size(), 1u);
+  const ab::OperationRecord& op = r.operations[0];
+  EXPECT_EQ(op.op, "relief") << op.reason;
+  EXPECT_EQ(op.parameters["plate"], false);
+  EXPECT_EQ(op.holes_filled, 3u);
+  ASSERT_EQ(r.model.elements.size(), 3u);  // wall, outlines, back
+  EXPECT_EQ(boundary_edges(r.model.elements[0]), 4u);
+  const Element& made = r.model.elements[1];
+  EXPECT_EQ(made.triangle_count(), 36u);  // three closed prisms
+  // In front of the closed wall (y < 0), no deeper than the relief's depth, and
+  // no wider than the openings: nothing covers the wall between them.
+  double front = INFINITY, area = 0;
+  for (const Vec3& p : made.positions) front = std::min(front, p[1]);
+  EXPECT_LT(front, 0.0);
+  EXPECT_GT(front, -op.parameters["depth"].get<double>() - 0.01);
+  for (std::size_t t = 0; t + 2 < made.triangles.size(); t += 3) {
+    const Vec3 a = made.positions[made.triangles[t]], b = made.positions[made.triangles[t + 1]],
+               c = made.positions[made.triangles[t + 2]];
+    const Vec3 n = gf::mesh::cross(gf::mesh::sub(b, a), gf::mesh::sub(c, a));
+    if (n[1] < 0) area += 0.5 * -n[1];  // faces toward the street, projected
+  }
+  EXPECT_NEAR(area, 1.5 + 1.5 + 5.0, 1e-6);
 }
 
 TEST(AbstractionAutomatic, RowsOfMoreThanTwentyAreSummarizedAndHiddenOnesHarder) {
