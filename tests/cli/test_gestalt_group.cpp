@@ -103,6 +103,59 @@ TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
                                                         tmp.file("g.json")));
 }
 
+// --report and --explain: why the window grid won. Its terms add up, every
+// member's runner-up is dearer than the grid, and dissolving it would cost.
+TEST(GestaltGroup, ReportSaysWhyEachGroupWon) {
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
+  const auto r = cli::run_tool("gestalt-group",
+                               {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--report",
+                                tmp.file("why.json"), "--explain", "0", "--views", "16", "--rays", "64"},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json groups = cli::read_json(tmp.file("g.json"))["groups"];
+  const Json why = cli::read_json(tmp.file("why.json"));
+  ASSERT_EQ(why["groups"].size(), groups.size());
+  ASSERT_GE(groups.size(), 1u);
+  const Json& e = why["energy"];
+  EXPECT_NEAR(e["total"].get<double>(),
+              e["data"].get<double>() + e["smoothness"].get<double>() + e["label_costs"].get<double>(), 1e-5);
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const Json& g = why["groups"][i];
+    EXPECT_EQ(g["elements"], groups[i]["elements"]) << i;
+    EXPECT_EQ(g["type"], groups[i]["type"]) << i;
+    EXPECT_NEAR(g["dominance"].get<double>(), groups[i]["dominance"].get<double>(), 1e-6) << i;
+    EXPECT_GT(g["h"].get<double>(), 0.0) << i;
+    double d = 0;
+    for (const auto& m : g["members"]) {
+      d += m["D"].get<double>();
+      ASSERT_TRUE(m.contains("runner_up")) << m.dump();  // its singleton at least
+      EXPECT_GE(m["runner_up"]["D"].get<double>(), m["D"].get<double>()) << m.dump();
+    }
+    EXPECT_NEAR(d, g["D"].get<double>(), 1e-4) << i;
+    const Json& x = g["dissolve"];
+    EXPECT_GT(x["delta"].get<double>(), 0.0) << g.dump();
+    EXPECT_NEAR(x["delta"].get<double>(),
+                x["data"].get<double>() + x["smoothness"].get<double>() + x["label_costs"].get<double>(), 1e-5);
+  }
+  // The grid's 20 windows: splitting them pays the Potts weights inside it.
+  EXPECT_EQ(why["groups"][0]["members"].size(), 20u);
+  EXPECT_NEAR(why["groups"][0]["dissolve"]["smoothness"].get<double>(), why["groups"][0]["V_inside"].get<double>(),
+              1e-5);
+  EXPECT_NE(r.out.find("group 0: regularity, 20 members"), std::string::npos) << r.out;
+  // The grid's runner-up is the similarity candidate of the same 20 windows.
+  EXPECT_NE(r.out.find("runner-up: candidate"), std::string::npos) << r.out;
+  EXPECT_EQ(why["groups"][0]["members"][0]["runner_up"]["label"]["type"], "similarity");
+  // A group the model does not have: exit 1 and no file; --explain with -o -: exit 2.
+  const auto bad = cli::run_tool(
+      "gestalt-group",
+      {"-i", tmp.file("facade.obj"), "-o", tmp.file("h.json"), "--explain", "7", "--views", "8", "--rays", "16"}, tmp);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("final groups"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("h.json")));
+  EXPECT_EQ(cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", "-", "--explain", "0"}, tmp).code, 2);
+}
+
 // A y-up OBJ (the facade as IFC and AC3D exports hold it) without --up: read
 // y up (-v says so and why), recorded as "y", grouped as with --up y given,
 // and standing: the window rows step along z as in the z-up facade.

@@ -4,12 +4,14 @@
 // by alpha-expansion on the energy of eq. 3.8 (gestalt/energy.h). Writes the
 // groups as JSON (configs/gestalt-groups.schema.json) and optionally a
 // ray-traced preview with one colour per group.
+#include <cstdio>
 #include <optional>
 #include <string>
 
 #include "core/error.h"
 #include "core/output.h"
 #include "core/tool.h"
+#include "gestalt/explain.h"
 #include "gestalt/grouping.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/preview.h"
@@ -23,7 +25,8 @@ namespace {
 namespace gs = gf::gestalt;
 
 struct Flags {
-  std::string input, output, preview, config, camera;
+  std::string input, output, preview, config, camera, report;
+  int explain = -1;  // --explain GROUP
   // Set when given on the command line: they win over --config.
   CLI::Option *k_opt = nullptr, *t_p_opt = nullptr, *t_s_opt = nullptr, *views_opt = nullptr, *rays_opt = nullptr;
   std::string elements = "auto", up = "auto";
@@ -52,6 +55,17 @@ int main(int argc, char** argv) {
         app.add_option("--preview", f.preview,
                        "Also write a PNG: the model ray-traced, each final group in its own colour, the rest grey")
             ->check(gf::OutputPath)
+            ->group(io);
+        app.add_option("--report", f.report,
+                       "Also write JSON saying why each final group won: its label cost h, members' data costs D, "
+                       "Potts weights V inside and across its border, dominance, each member's runner-up label, "
+                       "and the energy change if it were dissolved (lib/gestalt/explain.h)")
+            ->check(gf::OutputPath)
+            ->group(io);
+        app.add_option("--explain", f.explain,
+                       "Print the --report entry of final group N (its index in the groups file) as text on "
+                       "standard output")
+            ->check(CLI::NonNegativeNumber)
             ->group(io);
         app.add_option("--elements", f.elements,
                        "What an element is: auto (the file's own parts: OBJ o/g, glTF node primitives; PLY/OFF "
@@ -97,6 +111,8 @@ int main(int argc, char** argv) {
       [&](gf::CommonOptions& common) {
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o GROUPS.json");
         if (f.output == "-") common.quiet = true;
+        if (f.output == "-" && f.explain >= 0)
+          throw gf::UsageError("--explain", "prints on standard output: give -o a file");
         const auto mode = gf::mesh::parse_element_mode(f.elements == "auto" ? "automatic" : f.elements);
         std::optional<gf::mesh::UpGuess> up_guess;
         const gf::mesh::Model model = gf::mesh::read_model(f.input, f.read, mode, gf::mesh::parse_up_choice(f.up),
@@ -137,10 +153,25 @@ int main(int argc, char** argv) {
         info.version = gf::version_string();
         info.args = common.command_line;
         info.seed = common.seed;
+        nlohmann::json report;
+        if (!f.report.empty() || f.explain >= 0) {
+          report = gs::explain_groups(model, grouping);
+          if (f.explain >= 0 && static_cast<std::size_t>(f.explain) >= grouping.groups.size())
+            throw gf::InputError(f.input, "--explain " + std::to_string(f.explain) + ": the model has " +
+                                              std::to_string(grouping.groups.size()) + " final groups (0.." +
+                                              std::to_string(static_cast<long>(grouping.groups.size()) - 1) + ")");
+          report["generator"] = {{"tool", "gestalt-group"},
+                                 {"version", gf::version_string()},
+                                 {"args", common.command_line},
+                                 {"seed", common.seed}};
+        }
         gf::OutputSet outputs;
         outputs.add(f.output, gs::dump_groups(gs::groups_document(model, grouping, info)));
+        if (!f.report.empty()) outputs.add(f.report, report.dump(1) + "\n");
         if (!f.preview.empty()) outputs.add(f.preview, gs::group_preview_png(model, grouping.descriptors, grouping.group_of));
         outputs.commit();
+        if (f.explain >= 0)
+          std::fputs(gs::explain_text(report["groups"][static_cast<std::size_t>(f.explain)]).c_str(), stdout);
       },
       /*presets=*/false);
 }
