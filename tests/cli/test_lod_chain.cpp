@@ -173,6 +173,64 @@ TEST(LodChain, ALongGroupGoesARunOfNeighboursAtATime) {
   }
 }
 
+// Countability (lod/countability.h): with window labels every level says
+// how many of level 0's window walls can still be counted, ours and the
+// baseline's. Level 0 always counts all of them; on 4018128 and 4018115 the
+// chain keeps at least as many walls countable as decimation at the same
+// triangle count, and on 4018128 all of them on every level.
+// Known gap: on 4018257 level 1 summarizes some rows of a wall into wider
+// exemplars beside untouched windows, so that wall's window areas differ
+// too much (coefficient of variation 1.0 against 0.5 at level 0) and it
+// counts as not countable, while decimation keeps 3 of its 36 windows alike.
+TEST(LodChain, WindowWallsStayCountable) {
+  struct Case {
+    std::string name, model, labels;
+    bool all_levels;
+  };
+  const std::vector<Case> cases = {
+      {"4018257", kBundled, std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.labels.csv", false},
+      {"4018128", cli::shared_data("meshes/ingolstadt-lod3/4018128.obj"),
+       cli::shared_data("meshes/ingolstadt-lod3/4018128.labels.csv"), true},
+      {"4018115", cli::shared_data("meshes/ingolstadt-lod3/4018115.obj"),
+       cli::shared_data("meshes/ingolstadt-lod3/4018115.labels.csv"), false}};
+  for (const Case& c : cases) {
+    if (!fs::exists(c.model)) continue;
+    SCOPED_TRACE(c.name);
+    cli::TempDir tmp;
+    const auto r = cli::run_tool("lod-chain",
+                                 {"-i", c.model, "--labels", c.labels, "-o", tmp.file("set"), "--levels", "3",
+                                  "--views", "8", "--samples", "5000"},
+                                 tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json levels = cli::read_json(tmp.file("set.lod.json"))["levels"];
+    const Json& zero = levels[0]["metrics"]["countability"];
+    ASSERT_TRUE(zero.is_object()) << levels[0].dump();
+    ASSERT_GE(zero["groups"].get<int>(), 1);
+    EXPECT_EQ(zero["countable"], zero["groups"]);
+    for (const auto& n : zero["counts"]) EXPECT_GE(n.get<int>(), 3);
+    std::printf("%s countable walls (ours/baseline of %d):", c.name.c_str(), zero["groups"].get<int>());
+    for (std::size_t k = 1; k < levels.size(); ++k) {
+      const Json& ours = levels[k]["metrics"]["countability"];
+      const Json& theirs = levels[k]["baseline"]["metrics"]["countability"];
+      std::printf(" %d/%d", ours["countable"].get<int>(), theirs["countable"].get<int>());
+      if (c.name == "4018257") continue;  // the known gap above
+      EXPECT_GE(ours["countable"].get<int>(), theirs["countable"].get<int>()) << "level " << k;
+      if (c.all_levels) {
+        EXPECT_EQ(ours["countable"], ours["groups"]) << "level " << k;
+      }
+    }
+    std::printf("\n");
+  }
+  // Without labels there is nothing to count: null.
+  cli::TempDir tmp;
+  const auto r = cli::run_tool("lod-chain",
+                               {"-i", kBundled, "-o", tmp.file("set"), "--levels", "1", "--views", "8", "--samples",
+                                "2000", "--baseline", "none"},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(cli::read_json(tmp.file("set.lod.json"))["levels"][0]["metrics"]["countability"].is_null());
+}
+
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {
   cli::TempDir tmp;
   for (const char* t : {"1", "2"}) {

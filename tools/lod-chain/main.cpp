@@ -19,9 +19,11 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include "abstraction/categories.h"
 #include "abstraction/gestalt_groups.h"
 #include "core/error.h"
 #include "core/output.h"
+#include "core/paths.h"
 #include "core/tool.h"
 #include "gestalt/groups_json.h"
 #include "gestalt/intent.h"
@@ -29,6 +31,7 @@
 #include "io/geojson.h"
 #include "lod/baseline.h"
 #include "lod/chain.h"
+#include "lod/countability.h"
 #include "lod/metrics.h"
 #include "lod/preview.h"
 #include "mesh/labels.h"
@@ -112,8 +115,24 @@ std::vector<bool> region_of_elements(const gf::mesh::Model& model, const std::st
   return region;
 }
 
-Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal, const gf::lod::ViewSet& views,
-                  const std::vector<gf::lod::ViewBuffers>& buffers0, std::size_t samples) {
+// Countability of level 0's window walls in `level` (lod/countability.h); null without window labels.
+Json countability_json(const gf::mesh::Model& level, const std::vector<gf::lod::CountGroup>& groups,
+                       const gf::abstraction::CategoryRules& rules) {
+  if (groups.empty()) return nullptr;
+  Json counts = Json::array(), cvs = Json::array();
+  int countable = 0;
+  for (const auto& g : groups) {
+    const gf::lod::Count c = gf::lod::count_in(level, g, rules);
+    counts.push_back(c.count);
+    cvs.push_back(r6(c.cv));
+    countable += c.countable ? 1 : 0;
+  }
+  return {{"groups", groups.size()}, {"countable", countable}, {"counts", counts}, {"cv", cvs}};
+}
+
+Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal,
+                  const gf::lod::ViewSet& views, const std::vector<gf::lod::ViewBuffers>& buffers0, std::size_t samples,
+                  const std::vector<gf::lod::CountGroup>& count_groups, const gf::abstraction::CategoryRules& rules) {
   const gf::lod::Distances d = gf::lod::surface_distances(level0, level, samples);
   const std::vector<gf::lod::ViewBuffers> buffers = gf::lod::view_buffers(level, views);
   std::vector<std::vector<std::uint8_t>> masks0, masks;
@@ -128,7 +147,8 @@ Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, d
           {"depth_share", r6(c.depth_share)},
           {"n10", r6(c.n10)},
           {"normal_mean_deg", r6(c.normal_mean_deg)},
-          {"edge_f1", r6(c.edge_f1)}};
+          {"edge_f1", r6(c.edge_f1)},
+          {"countability", countability_json(level, count_groups, rules)}};
 }
 
 }  // namespace
@@ -358,9 +378,14 @@ int main(int argc, char** argv) {
                                                          (hi[2] - lo[2]) * (hi[2] - lo[2])));
         gf::lod::ViewSet views;
         std::vector<gf::lod::ViewBuffers> masks0;
+        const std::string rules_path = gf::config_file("building-categories.json");
+        const gf::abstraction::CategoryRules rules =
+            gf::abstraction::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
+        std::vector<gf::lod::CountGroup> count_groups;
         if (!f.no_metrics) {
           views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
           masks0 = gf::lod::view_buffers(level0, views);
+          count_groups = gf::lod::count_groups(level0, rules);
         }
 
         gf::OutputSet outputs;
@@ -389,14 +414,16 @@ int main(int argc, char** argv) {
                         {"operations", ops},
                         {"groups", L.groups}};
           if (!f.no_metrics) {
-            const Json ours = metrics_json(L.model, level0, diagonal, views, masks0, f.samples);
+            const Json ours = metrics_json(L.model, level0, diagonal, views, masks0, f.samples, count_groups, rules);
             level["metrics"] = ours;
             level["geometric_error"] = ours["hausdorff_m"];
             if (f.baseline != "none" && k > 0) {
               const gf::lod::BaselineResult b =
                   gf::lod::decimate(level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
-              level["baseline"] = {{"method", b.method}, {"triangles", b.triangles},
-                                   {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples)}};
+              level["baseline"] = {
+                  {"method", b.method},
+                  {"triangles", b.triangles},
+                  {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples, count_groups, rules)}};
               if (f.preview) baselines[k] = b.model, has_baseline[k] = true;
             }
           }
