@@ -73,11 +73,14 @@ std::vector<Pixel2> resampled(const std::vector<Pixel2>& p) {
   return out;
 }
 
-struct IdBuffer {
-  int w = 0, h = 0;
-  std::vector<std::int32_t> id;   // element, -1 = nothing
-  std::vector<double> depth;      // along the camera's forward axis, metres
-};
+io::Camera scaled(const io::Camera& c, double s) {
+  io::Camera out = c;
+  out.width = std::max(8, static_cast<int>(std::lround(c.width * s)));
+  out.height = std::max(8, static_cast<int>(std::lround(c.height * s)));
+  return out;
+}
+
+}  // namespace
 
 // The camera's ID buffer: per pixel the nearest element, or among parts
 // met within 1 % of the scene's radius of it the smallest (coplanar layers).
@@ -121,15 +124,6 @@ IdBuffer id_buffer(const mesh::Model& model, const io::Camera& cam) {
     }
   return b;
 }
-
-io::Camera scaled(const io::Camera& c, double s) {
-  io::Camera out = c;
-  out.width = std::max(8, static_cast<int>(std::lround(c.width * s)));
-  out.height = std::max(8, static_cast<int>(std::lround(c.height * s)));
-  return out;
-}
-
-}  // namespace
 
 const char* stroke_kind_name(StrokeKind k) {
   switch (k) {

@@ -76,6 +76,17 @@ struct StrokeSet {
 
 std::vector<StrokeSet> stroke_sets(const Sketch& sketch);
 
+// The camera's ID buffer: per pixel (row-major, w x h) the nearest element,
+// or among parts met within 1 % of the scene's radius of it the smallest
+// (coplanar layers: a window in its wall's plane shows), -1 for nothing;
+// and its depth along the camera's forward axis, metres.
+struct IdBuffer {
+  int w = 0, h = 0;
+  std::vector<std::int32_t> id;
+  std::vector<double> depth;
+};
+IdBuffer id_buffer(const mesh::Model& model, const io::Camera& cam);
+
 struct GroupMatch {
   std::size_t group = 0;  // index into the groups given
   double precision = 0, recall = 0, f1 = 0;

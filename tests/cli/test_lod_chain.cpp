@@ -386,6 +386,68 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
   EXPECT_FALSE(fs::exists(tmp.file("bad.lod.json")));
 }
 
+// The headless lasso: a camera in front of a wall with two window grids and
+// a third grid on its back, the lasso around the left grid. What the camera
+// sees inside it (the left grid, the wall between) may change; the right
+// grid and the back grid behind the lasso stay vertex for vertex.
+TEST(LodChain, LassoTakesWhatTheCameraSeesInsideIt) {
+  cli::TempDir tmp;
+  std::ostringstream obj;
+  int base = 1;
+  cli::obj_box(obj, base, "wall", 0, 0, 0, 26, 0.3, 10);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 5; ++c) {
+      const std::string rc = std::to_string(r) + "_" + std::to_string(c);
+      cli::obj_box(obj, base, "left_" + rc, 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+      cli::obj_box(obj, base, "right_" + rc, 14.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+      cli::obj_box(obj, base, "back_" + rc, 1.0 + 2.2 * c, 0.3, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+    }
+  cli::write_text(tmp.file("walls.obj"), obj.str());
+  // 0.05 m a pixel, image centre at x = 13 m, z = 5 m: the left grid spans pixels 20..236.
+  const std::string camera =
+      R"({"position": [13, -40, 5], "target": [13, 0, 5], "ortho_height": 12, "size": [520, 240]})";
+  cli::write_text(tmp.file("lasso.json"),
+                  "{\"camera\": " + camera + ", \"lasso\": [[8, 4], [250, 4], [250, 236], [8, 236], [8, 10]]}");
+  cli::write_text(tmp.file("open.json"), "{\"camera\": " + camera + ", \"lasso\": [[8, 4], [250, 4], [250, 236]]}");
+  auto parts = [&](const std::string& file) {
+    std::map<std::string, std::string> out;
+    for (const auto& [name, p] : obj_parts(file))
+      if (p.vertices > 0) out[name] = p.v_lines;
+    return out;
+  };
+  const auto r = cli::run_tool("lod-chain",
+                               {"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("set"), "--levels", "2",
+                                "--no-metrics", "--format", "obj", "--region-lasso", tmp.file("lasso.json")},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto level0 = parts(tmp.file("set-lod0.obj"));
+  const Json manifest = cli::read_json(tmp.file("set.lod.json"));
+  ASSERT_GE(manifest["levels"].size(), 2u);
+  EXPECT_EQ(manifest["parameters"]["region"]["lasso"], "lasso.json");
+  for (std::size_t k = 1; k < manifest["levels"].size(); ++k) {
+    const auto level = parts(tmp.file("set-lod" + std::to_string(k) + ".obj"));
+    int left = 0;
+    for (const auto& [name, vertices] : level0) {
+      if (name.rfind("left", 0) == 0) left += level.count(name) ? 1 : 0;
+      if (name.rfind("right", 0) != 0 && name.rfind("back", 0) != 0) continue;
+      ASSERT_TRUE(level.count(name)) << name << " is gone from level " << k;
+      EXPECT_EQ(level.at(name), vertices) << name << " changed in level " << k;
+    }
+    EXPECT_LT(left, 20) << "level " << k << " left the lasso's windows as they were";
+  }
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("bad"), "--levels",
+                                  "1",  "--no-metrics"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return cli::run_tool("lod-chain", args, tmp);
+  };
+  const auto open = run({"--region-lasso", tmp.file("open.json")});
+  EXPECT_EQ(open.code, 1);
+  EXPECT_NE(open.err.find("not closed"), std::string::npos) << open.err;
+  EXPECT_EQ(run({"--region-lasso", tmp.file("lasso.json"), "--region-box", "0,-1,0,12.5,1,10"}).code, 2);
+  EXPECT_FALSE(fs::exists(tmp.file("bad.lod.json")));
+}
+
 // A region that holds the windows of the bundled building but not its walls:
 // many of its windows sit in holes of their walls, which abstracting them
 // would fill (as the chain without a region does). Every wall, roof and door

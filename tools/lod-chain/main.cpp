@@ -21,6 +21,7 @@
 
 #include "abstraction/categories.h"
 #include "abstraction/gestalt_groups.h"
+#include "abstraction/lasso.h"
 #include "core/error.h"
 #include "core/output.h"
 #include "core/paths.h"
@@ -46,7 +47,7 @@ namespace ab = gf::abstraction;
 
 struct Flags {
   std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto",
-                                     camera, region_box, region_elements, directions = "auto";
+                                     camera, region_box, region_elements, region_lasso, directions = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
@@ -239,6 +240,14 @@ int main(int argc, char** argv) {
                        "the rest stays as it is in every level")
             ->excludes(box)
             ->group(rg);
+        app.add_option("--region-lasso", f.region_lasso,
+                       "JSON {\"camera\": {...}, \"lasso\": [[x, y], ...]}: a closed polyline in the camera's pixels; "
+                       "the parts the camera sees inside it are abstracted, the rest stays as it is in every level "
+                       "(lib/abstraction/lasso.h)")
+            ->check(gf::InputPath)
+            ->excludes(box)
+            ->excludes("--region-elements")
+            ->group(rg);
         const std::string c = "Chain";
         app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
         app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
@@ -276,7 +285,12 @@ int main(int argc, char** argv) {
         if (f.preview) set.push_back({"-o", f.output + ".lod.png"});
         for (int k = 0; k <= (f.levels > 0 ? f.levels : 64); ++k)
           set.push_back({"-o", f.output + "-lod" + std::to_string(k) + "." + f.format});
-        gf::check_paths({{"-i", f.input}, {"-g", f.groups}, {"--labels", f.labels}, {"--camera", f.camera}}, set);
+        gf::check_paths({{"-i", f.input},
+                         {"-g", f.groups},
+                         {"--labels", f.labels},
+                         {"--camera", f.camera},
+                         {"--region-lasso", f.region_lasso}},
+                        set);
 
         // Level 0 as the groups file says it was read, or as the flags say.
         gf::gestalt::GroupsFile file;
@@ -316,11 +330,16 @@ int main(int argc, char** argv) {
         } else if (!f.region_elements.empty()) {
           region = region_of_elements(model, f.region_elements);
           region_json = {{"elements", f.region_elements}};
+        } else if (!f.region_lasso.empty()) {
+          region = ab::lasso_region(model, ab::parse_lasso(gf::io::read_json_file(f.region_lasso), f.region_lasso));
+          region_json = {{"lasso", f.region_lasso.substr(f.region_lasso.find_last_of('/') + 1)}};
         }
         if (!region.empty()) {
           const auto inside = std::count(region.begin(), region.end(), true);
           if (inside == 0)
-            throw gf::InputError(f.region_box.empty() ? f.region_elements : "--region-box",
+            throw gf::InputError(!f.region_lasso.empty() ? f.region_lasso
+                                 : f.region_box.empty()  ? f.region_elements
+                                                         : "--region-box",
                                  "the region selects no element of " + f.input);
           common.info("region: " + std::to_string(inside) + " of " + std::to_string(region.size()) + " elements");
         }
