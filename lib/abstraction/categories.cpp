@@ -258,8 +258,9 @@ std::vector<Group> constrain_groups(const mesh::Model& m, const std::vector<Grou
 }
 
 AbstractResult abstract_in_category(const mesh::Model& m, std::vector<Group> groups, const AbstractOptions& options,
-                                    const CategoryRules& rules, const CategoryRule& rule, std::vector<std::string>& notes) {
-  const Features before = features(m, rules);
+                                    const CategoryRules& rules, const CategoryRule& rule,
+                                    std::vector<std::string>& notes, const Features* reference) {
+  const Features before = reference ? *reference : features(m, rules);
   AbstractOptions o = options;
   const bool asked = !options.requests.empty();
   for (;;) {

@@ -90,7 +90,10 @@ std::vector<Group> constrain_groups(const mesh::Model& model, const std::vector<
 // abstract_model under the rule's tolerances: while a tolerated feature
 // leaves its band, the last operation that changed windows is undone (its
 // group left out) and the model abstracted again. `notes` says what was undone.
+// `reference`: the features the tolerances hold to (lod-chain: level 0's, so
+// levels do not drift); null = the model's own before the abstraction.
 AbstractResult abstract_in_category(const mesh::Model& model, std::vector<Group> groups, const AbstractOptions& options,
-                                    const CategoryRules& rules, const CategoryRule& rule, std::vector<std::string>& notes);
+                                    const CategoryRules& rules, const CategoryRule& rule,
+                                    std::vector<std::string>& notes, const Features* reference = nullptr);
 
 }  // namespace gf::abstraction

@@ -122,6 +122,8 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
   chain.levels.push_back(std::move(zero));
   const int bound = o.levels > 0 ? o.levels : o.max_levels;
   std::vector<bool> region = o.region;  // of the current level's elements
+  const abstraction::Features reference =
+      o.category && o.rules ? abstraction::features(chain.levels.front().model, *o.rules) : abstraction::Features{};
   for (int k = 0;; ++k) {
     const mesh::Model& current = chain.levels.back().model;
     const std::size_t n = current.elements.size();
@@ -156,7 +158,14 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];
     ao.keep_triangles = true;
     ao.summary_above = o.summary_above;
-    abstraction::AbstractResult r = abstraction::abstract_model(current, groups, ao);
+    std::vector<std::string> notes;
+    abstraction::AbstractResult r;
+    if (o.category && o.rules) {
+      groups = abstraction::constrain_groups(current, groups, *o.rules, *o.category, notes);
+      r = abstraction::abstract_in_category(current, groups, ao, *o.rules, *o.category, notes, &reference);
+    } else {
+      r = abstraction::abstract_model(current, groups, ao);
+    }
     if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;
     if (!region.empty()) {
       // Untouched elements keep their ids (the level before's indices); new parts come from the region.
@@ -167,6 +176,7 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     }
     Level next;
     next.groups = groups.size();
+    next.category_notes = std::move(notes);
     next.model = renumbered(std::move(r.model));
     next.operations = std::move(r.operations);
     next.extras = std::move(r.extras);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "abstraction/abstract.h"
+#include "abstraction/categories.h"
 #include "core/progress.h"
 #include "gestalt/grouping.h"
 #include "mesh/model.h"
@@ -55,6 +56,11 @@ struct ChainOptions {
   // The lattice direction of the summaries made for level k + 1: entry k,
   // the last one for the levels after (empty = automatic; Fig. 3.20).
   std::vector<abstraction::AbstractOptions::Direction> directions;
+  // --category (abstract's, thesis ch. 4): every level's groups constrained
+  // by the rule and abstracted under its tolerances, held to level 0's
+  // features (abstraction/categories.h). Null = none.
+  const abstraction::CategoryRules* rules = nullptr;
+  const abstraction::CategoryRule* category = nullptr;
 };
 
 struct Level {
@@ -63,6 +69,7 @@ struct Level {
   std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
                                                          // ({group, operation, label, level, source_count})
   std::size_t groups = 0;                                // final groups found on the level before
+  std::vector<std::string> category_notes;               // what the category kept whole or undone
 };
 
 struct Chain {

@@ -13,7 +13,11 @@
 #include <tuple>
 #include <vector>
 
+#include "abstraction/categories.h"
 #include "cli_util.h"
+#include "core/paths.h"
+#include "io/geojson.h"
+#include "mesh/read.h"
 
 namespace {
 
@@ -229,6 +233,52 @@ TEST(LodChain, WindowWallsStayCountable) {
                                tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(cli::read_json(tmp.file("set.lod.json"))["levels"][0]["metrics"]["countability"].is_null());
+}
+
+// --category BWS on 4018115 (shops below, flats above): every level keeps
+// the ground/upper window-area ratio within 20 % of level 0's, read back
+// from the level files' labels; the free chain does not. Without window
+// labels the chain exits 1 and writes nothing.
+TEST(LodChain, CategoryHoldsEveryLevelToLevelZero) {
+  cli::TempDir tmp;
+  const auto unlabelled = cli::run_tool(
+      "lod-chain", {"-i", kBundled, "-o", tmp.file("u"), "--levels", "1", "--no-metrics", "--category", "BWS"}, tmp);
+  EXPECT_EQ(unlabelled.code, 1);
+  EXPECT_NE(unlabelled.err.find("labels"), std::string::npos) << unlabelled.err;
+  EXPECT_FALSE(fs::exists(tmp.file("u.lod.json")));
+  const std::string model = cli::shared_data("meshes/ingolstadt-lod3/4018115.obj");
+  const std::string labels = cli::shared_data("meshes/ingolstadt-lod3/4018115.labels.csv");
+  if (!fs::exists(model) || !fs::exists(labels)) GTEST_SKIP() << "no shared data";
+  const std::string rules_path = gf::config_file("building-categories.json");
+  const auto rules = gf::abstraction::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
+  double worst[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args{"-i",       model, "--labels",    labels, "-o", tmp.file(i ? "bws" : "free"),
+                                  "--levels", "3",   "--no-metrics"};
+    if (i == 1) args.insert(args.end(), {"--category", "BWS"});
+    const auto r = cli::run_tool("lod-chain", args, tmp);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json levels = cli::read_json(tmp.file(std::string(i ? "bws" : "free") + ".lod.json"))["levels"];
+    ASSERT_GE(levels.size(), 2u);
+    double before = 0;
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const gf::mesh::Model m = gf::mesh::read_model(tmp.file(levels[k]["file"].get<std::string>()));
+      const double ratio = gf::abstraction::features(m, rules).ground_upper_ratio;
+      if (k == 0) {
+        before = ratio;
+      } else {
+        worst[i] = std::max(worst[i], std::abs(ratio / before - 1));
+      }
+      if (i == 1 && k > 0) {
+        EXPECT_TRUE(levels[k].contains("category_notes")) << k;
+      }
+    }
+    ASSERT_GT(before, 0);
+  }
+  std::printf("4018115 ground/upper window-area ratio, worst level against level 0: free %.3f, BWS %.3f\n", worst[0],
+              worst[1]);
+  EXPECT_LE(worst[1], 0.2);
+  EXPECT_GT(worst[0], 0.2) << "the free chain keeps the ratio too: the test shows nothing";
 }
 
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {

@@ -46,8 +46,9 @@ using Json = nlohmann::json;
 namespace ab = gf::abstraction;
 
 struct Flags {
-  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, elements = "auto", up = "auto",
-                                     camera, region_box, region_elements, region_lasso, directions = "auto";
+  std::string input, groups, output, format = "glb", baseline = "meshopt", labels, category, elements = "auto",
+                                     up = "auto", camera, region_box, region_elements, region_lasso,
+                                     directions = "auto";
   double step = 0.2, strength = 0.5;
   int levels = 0, views = 32, resolution = 256, threads = 0;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
@@ -223,6 +224,13 @@ int main(int argc, char** argv) {
                        "CSV with a class label per element (columns group and label, or ifc_class)")
             ->check(gf::InputPath)
             ->group(io);
+        app.add_option(
+               "--category", f.category,
+               "Keep what makes the building's category on every level, as abstract --category (thesis ch. 4; "
+               "configs/building-categories.json): OFB, MFB, RT, BWS, OFF or IF, its tolerances held to level 0. "
+               "Needs window labels")
+            ->check(CLI::IsMember({"OFB", "MFB", "RT", "BWS", "OFF", "IF"}))
+            ->group(io);
         app.add_option("--camera", f.camera,
                        "JSON camera ({\"position\": [x,y,z], \"target\": [x,y,z]} or {\"direction\": [x,y,z]}, the "
                        "model's frame): every level's dominance from that view only (thesis 3.7.3), so the parts it "
@@ -359,7 +367,20 @@ int main(int argc, char** argv) {
             first_grouped = false;
           }
         }
+        const std::string rules_path = gf::config_file("building-categories.json");
+        const gf::abstraction::CategoryRules rules =
+            gf::abstraction::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
         gf::lod::ChainOptions o;
+        if (!f.category.empty()) {
+          const bool labelled = std::any_of(model.elements.begin(), model.elements.end(),
+                                            [&](const auto& e) { return ab::part_class(rules, e.label) == "window"; });
+          if (!labelled)
+            throw gf::InputError(
+                f.input, "--category " + f.category +
+                             " needs window labels: give --labels CSV (columns group, label) or glTF extras.label");
+          o.rules = &rules;
+          o.category = &rules.categories.at(f.category);
+        }
         o.step = f.step;
         o.levels = f.levels;
         o.target_elements = f.target_elements;
@@ -397,9 +418,6 @@ int main(int argc, char** argv) {
                                                          (hi[2] - lo[2]) * (hi[2] - lo[2])));
         gf::lod::ViewSet views;
         std::vector<gf::lod::ViewBuffers> masks0;
-        const std::string rules_path = gf::config_file("building-categories.json");
-        const gf::abstraction::CategoryRules rules =
-            gf::abstraction::parse_category_rules(gf::io::read_json_file(rules_path), rules_path);
         std::vector<gf::lod::CountGroup> count_groups;
         if (!f.no_metrics) {
           views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
@@ -432,6 +450,7 @@ int main(int argc, char** argv) {
                         {"bytes", bytes.size()},
                         {"operations", ops},
                         {"groups", L.groups}};
+          if (!f.category.empty() && k > 0) level["category_notes"] = L.category_notes;
           if (!f.no_metrics) {
             const Json ours = metrics_json(L.model, level0, diagonal, views, masks0, f.samples, count_groups, rules);
             level["metrics"] = ours;
@@ -483,6 +502,7 @@ int main(int argc, char** argv) {
               {"metrics", !f.no_metrics},
               {"groups", f.groups},
               {"region", region_json},
+              {"category", f.category.empty() ? Json(nullptr) : Json(f.category)},
               {"directions", f.directions},
               {"camera", !o.grouping.settings.visibility.has_camera
                              ? Json(nullptr)
