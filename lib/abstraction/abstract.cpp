@@ -33,6 +33,7 @@ using mesh::sub;
 constexpr double kPlanar = 0.1;       // sigma3 / sigma2 at most for a base shape
 constexpr double kThin = 0.25;        // member width / spacing below which a regular group is thin
 constexpr double kMaxScale = 3.0;     // a summary that needs more becomes base shape
+constexpr double kFarApart = 2.0;  // largest spanning-tree gap / median member diagonal above which nothing is embraced
 constexpr double kFrontGap = 0.005;   // metres in front of a filled host's surface
 
 double r6(double v) {
@@ -336,6 +337,22 @@ class Abstracter {
 
   Made embraced(const mesh::Model& now, const Members& m, EmbraceShape shape, const std::string& why, bool fall_back) {
     Made made;
+    if (fall_back && m.ids.size() >= 2) {
+      // Parts far apart for their size (like buildings across a district) are
+      // no cluster a person would draw one shape around: any shape of them
+      // is mostly empty space.
+      std::vector<double> sizes;
+      for (const std::uint32_t id : m.ids) sizes.push_back(gather_members(now, {id}).diagonal);
+      std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
+      const double median = sizes[sizes.size() / 2], gap = wrap_alpha(now, m);
+      if (gap > kFarApart * median) {
+        made.op = "none";
+        made.reason = why + "; its members lie too far apart to embrace (largest gap on their spanning tree " +
+                      fixed(gap) + " m > " + fixed(kFarApart, 0) + " x the median member's " + fixed(median) +
+                      " m): left as it is";
+        return made;
+      }
+    }
     // wrap -> hull -> box: the first that has fewer triangles than the members.
     std::vector<EmbraceShape> chain{shape};
     if (fall_back) {

@@ -27,6 +27,10 @@
 // - every other group: embracing, shape by choose_embrace_shape; never more
 //   triangles than the members (wrap -> hull -> box; a group no shape makes
 //   smaller is left as it is, with the reason).
+// The automatic rules embrace no group whose members lie far apart for their
+// size: the largest gap on their spanning tree (embrace.h wrap_alpha) above
+// 2 x the median member's box diagonal (like buildings across a district,
+// whose shape would be mostly empty space); such a group is left as it is.
 // An embracing shape never buries a part that is seen (it falls back to the
 // next shape, or the group is left as it is); hidden parts it buries are
 // taken in (AbstractOptions::hidden).

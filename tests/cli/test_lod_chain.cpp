@@ -281,6 +281,60 @@ TEST(LodChain, CategoryHoldsEveryLevelToLevelZero) {
   EXPECT_GT(worst[0], 0.2) << "the free chain keeps the ratio too: the test shows nothing";
 }
 
+// lod-chain score: models scored against a level 0, each beside decimation
+// at its triangle count. Level 0 against itself is perfect; a chain level
+// scores as the chain's manifest says.
+TEST(LodChain, ScoreRatesModelsAgainstALevelZero) {
+  cli::TempDir tmp;
+  auto r = cli::run_tool(
+      "lod-chain", {"-i", kBundled, "-o", tmp.file("set"), "--levels", "1", "--views", "8", "--samples", "5000"}, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json chain = cli::read_json(tmp.file("set.lod.json"))["levels"][1];
+  r = cli::run_tool("lod-chain",
+                    {"score", kBundled, tmp.file(chain["file"].get<std::string>()), "-o", tmp.file("s.json"), "--views",
+                     "8", "--samples", "5000", "--up", "z"},
+                    tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("sil.mean"), std::string::npos) << r.out;
+  const Json s = cli::read_json(tmp.file("s.json"));
+  ASSERT_EQ(s["models"].size(), 2u);
+  EXPECT_EQ(s["models"][0]["metrics"]["silhouette"]["mean"], 1.0);
+  EXPECT_EQ(s["models"][0]["metrics"]["hausdorff_pct"], 0.0);
+  EXPECT_TRUE(s["models"][0]["baseline"].is_null());
+  const Json& one = s["models"][1];
+  EXPECT_EQ(one["triangles"], chain["triangles"]);
+  EXPECT_NEAR(one["metrics"]["silhouette"]["mean"].get<double>(), chain["metrics"]["silhouette"]["mean"].get<double>(),
+              1e-6);
+  EXPECT_NEAR(one["metrics"]["n10"].get<double>(), chain["metrics"]["n10"].get<double>(), 1e-6);
+  EXPECT_EQ(one["baseline"]["triangles"], chain["baseline"]["triangles"]);
+  // One model is no comparison; no output file: usage errors.
+  EXPECT_EQ(cli::run_tool("lod-chain", {"score", kBundled, "-o", tmp.file("t.json")}, tmp).code, 2);
+  EXPECT_EQ(cli::run_tool("lod-chain", {"score", kBundled, kBundled}, tmp).code, 2);
+  EXPECT_FALSE(fs::exists(tmp.file("t.json")));
+
+  // 3DBAG's hand-made LoD1.3 (224 triangles) and LoD1.2 (180) against its LoD2.2 (348).
+  const std::string dir = cli::shared_data("meshes/cityjson-cjio");
+  if (!fs::exists(dir + "/multi_lod_lod2.2.obj")) GTEST_SKIP() << "no shared data";
+  r = cli::run_tool("lod-chain",
+                    {"score", dir + "/multi_lod_lod2.2.obj", dir + "/multi_lod_lod1.3.obj",
+                     dir + "/multi_lod_lod1.2.obj", "-o", tmp.file("bag.json"), "--views", "16", "--samples", "20000"},
+                    tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  const Json bag = cli::read_json(tmp.file("bag.json"))["models"];
+  ASSERT_EQ(bag.size(), 3u);
+  EXPECT_EQ(bag[1]["triangles"], 224);
+  EXPECT_EQ(bag[2]["triangles"], 180);
+  for (int i : {1, 2}) {
+    const double sil = bag[i]["metrics"]["silhouette"]["mean"].get<double>();
+    EXPECT_GT(sil, 0.8) << bag[i].dump();
+    EXPECT_LT(sil, 0.99) << "flat roofs against pitched ones must show: " << bag[i].dump();
+    EXPECT_LE(bag[i]["baseline"]["triangles"].get<int>(), bag[i]["triangles"].get<int>() * 105 / 100);
+  }
+  // LoD1.2 is the coarser: further from LoD2.2 than LoD1.3.
+  EXPECT_GT(bag[2]["metrics"]["hausdorff_pct"].get<double>(), bag[1]["metrics"]["hausdorff_pct"].get<double>());
+}
+
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {
   cli::TempDir tmp;
   for (const char* t : {"1", "2"}) {

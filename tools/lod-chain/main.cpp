@@ -186,10 +186,88 @@ void print_summary(const std::vector<std::string>& manifests) {
   }
 }
 
+// lod-chain score LEVEL0 MODEL...: every model against level 0, beside the baseline at its triangle count.
+void score_models(const Flags& f, const std::vector<std::string>& paths, gf::CommonOptions& common) {
+  if (f.output.empty() || f.output == "-") throw gf::UsageError("-o", "give the scores' file: -o SCORES.json");
+  std::vector<gf::PathUse> inputs;
+  for (const auto& p : paths) inputs.push_back({"score", p});
+  gf::check_paths(inputs, {{"-o", f.output}});
+  std::optional<gf::mesh::UpGuess> up_guess;
+  const gf::mesh::Model level0 =
+      gf::mesh::read_model(paths[0], f.read, gf::mesh::ElementMode::automatic, gf::mesh::parse_up_choice(f.up),
+                           gf::mesh::default_weld_tolerance, &up_guess);
+  if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
+  const std::size_t t0 = gf::lod::triangle_count(level0);
+  if (t0 == 0) throw gf::InputError(paths[0], "has no triangles: nothing to score against");
+  gf::mesh::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& e : level0.elements)
+    for (const auto& p : e.positions)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const double diagonal =
+      std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                               (hi[2] - lo[2]) * (hi[2] - lo[2])));
+  const gf::lod::ViewSet views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
+  const std::vector<gf::lod::ViewBuffers> buffers0 = gf::lod::view_buffers(level0, views);
+  const gf::abstraction::CategoryRules none;
+  Json models = Json::array();
+  std::printf("%-32s %8s %9s %8s %8s %8s %8s  %-24s %9s %8s %8s %8s\n", "model", "elements", "triangles", "sil.mean",
+              "sil.p5", "haus.%", "n10", "baseline", "triangles", "sil.mean", "haus.%", "n10");
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    // Every model in level 0's frame: its up axis, whatever the file's own cues say.
+    const gf::mesh::Model m = i == 0 ? level0
+                                     : gf::mesh::read_model(paths[i], f.read, gf::mesh::ElementMode::automatic,
+                                                            gf::mesh::parse_up_choice(gf::mesh::up_name(level0.up)));
+    const std::size_t tris = gf::lod::triangle_count(m);
+    const std::string name = paths[i].substr(paths[i].find_last_of('/') + 1);
+    Json entry = {{"file", name},
+                  {"elements", m.elements.size()},
+                  {"triangles", tris},
+                  {"metrics", metrics_json(m, level0, diagonal, views, buffers0, f.samples, {}, none)}};
+    Json base = nullptr;
+    if (i > 0 && f.baseline != "none" && tris > 0 && tris < t0) {
+      const gf::lod::BaselineResult b = gf::lod::decimate(
+          level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
+      base = {{"method", b.method},
+              {"triangles", b.triangles},
+              {"metrics", metrics_json(b.model, level0, diagonal, views, buffers0, f.samples, {}, none)}};
+    }
+    entry["baseline"] = base;
+    const Json& x = entry["metrics"];
+    std::printf("%-32s %8zu %9zu %8.3f %8.3f %8.3f %8.3f  %-24s %9s %8.3f %8.3f %8.3f\n", name.c_str(),
+                m.elements.size(), tris, x["silhouette"]["mean"].get<double>(), x["silhouette"]["p5"].get<double>(),
+                x["hausdorff_pct"].get<double>(), x["n10"].get<double>(),
+                base.is_null() ? "-" : base["method"].get<std::string>().c_str(),
+                base.is_null() ? "-" : std::to_string(base["triangles"].get<std::size_t>()).c_str(),
+                base.is_null() ? NAN : base["metrics"]["silhouette"]["mean"].get<double>(),
+                base.is_null() ? NAN : base["metrics"]["hausdorff_pct"].get<double>(),
+                base.is_null() ? NAN : base["metrics"]["n10"].get<double>());
+    models.push_back(std::move(entry));
+  }
+  const Json doc = {{"level0", paths[0].substr(paths[0].find_last_of('/') + 1)},
+                    {"diagonal_m", r6(diagonal)},
+                    {"models", models},
+                    {"parameters",
+                     {{"views", f.views},
+                      {"resolution", f.resolution},
+                      {"samples", f.samples},
+                      {"baseline", f.baseline},
+                      {"up", gf::mesh::up_name(level0.up)}}},
+                    {"generator",
+                     {{"tool", "lod-chain"},
+                      {"version", gf::version_string()},
+                      {"args", common.command_line},
+                      {"seed", common.seed}}}};
+  gf::OutputSet out;
+  out.add(f.output, doc.dump(1) + "\n");
+  out.commit();
+}
+
 int main(int argc, char** argv) {
   Flags f;
   std::vector<std::string> manifests;
   CLI::App* summary = nullptr;
+  CLI::App* score = nullptr;
+  std::vector<std::string> scored;
   return gf::run_tool(
       "lod-chain",
       "Level-of-detail sets that keep what a person sees (thesis 3.7.2): gestalt-group's groups abstracted\n"
@@ -199,6 +277,17 @@ int main(int argc, char** argv) {
       [&](CLI::App& app, gf::CommonOptions&) {
         summary = app.add_subcommand("summary", "Print one line per model and level of lod-chain manifests (PREFIX.lod.json)");
         summary->add_option("manifests", manifests, "Manifests to tabulate")->required();
+        score = app.add_subcommand(
+            "score",
+            "Score models against a level 0 (e.g. hand-made LoDs: 3DBAG's LoD1.2 and LoD1.3 against "
+            "its LoD2.2): the metrics of every model, each beside the baseline decimation of level 0 "
+            "to its triangle count; -o SCORES.json, --views, --resolution, --samples, --baseline and "
+            "--up as for a chain (read in level 0's frame), and a table on standard output");
+        score->add_option("models", scored, "LEVEL0 MODEL...: level 0 first")
+            ->required()
+            ->expected(2, 1 << 20)
+            ->check(gf::InputPath);
+        score->fallthrough();
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Model: .obj, .gltf, .glb, .ply, .off (metres)")
             ->check(gf::InputPath)
@@ -283,6 +372,7 @@ int main(int argc, char** argv) {
       },
       [&](gf::CommonOptions& common) {
         if (summary->parsed()) return print_summary(manifests);
+        if (score->parsed()) return score_models(f, scored, common);
         std::unique_ptr<tbb::global_control> threads;
         if (f.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o PREFIX");

@@ -427,6 +427,28 @@ TEST(AbstractionAutomatic, ACommonRegionBecomesItsOutlinesOnTheClosedWall) {
   EXPECT_NEAR(area, 1.5 + 1.5 + 5.0, 1e-6);
 }
 
+// Like parts far apart for their size (buildings across a district) are
+// left as they are: any shape around them is mostly empty space. Closer
+// than twice their size, they are embraced.
+TEST(AbstractionAutomatic, PartsFarApartAreNotEmbraced) {
+  for (const double gap : {0.5, 1.5, 2.5, 4.0, 20.0}) {
+    SCOPED_TRACE(gap);
+    // Box diagonal sqrt(3) = 1.73 m: embraced up to a gap of 3.46 m.
+    const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({1 + gap, 0, 0}, {1, 1, 1}),
+                              gestalt_test::box({2 + 2 * gap, 0, 0}, {1, 1, 1})});
+    ab::Group g;
+    g.id = 0, g.type = "similarity", g.elements = {0, 1, 2}, g.dominance = 0.1;
+    const ab::AbstractResult r = ab::abstract_model(m, {g}, {});
+    ASSERT_EQ(r.operations.size(), 1u);
+    if (gap < 2 * std::sqrt(3.0)) {
+      EXPECT_EQ(r.operations[0].op, "box") << r.operations[0].reason;
+    } else {
+      EXPECT_EQ(r.operations[0].op, "none");
+      EXPECT_NE(r.operations[0].reason.find("too far apart"), std::string::npos) << r.operations[0].reason;
+    }
+  }
+}
+
 TEST(AbstractionAutomatic, RowsOfMoreThanTwentyAreSummarizedAndHiddenOnesHarder) {
   std::vector<Element> boxes;
   for (int i = 0; i < 24; ++i) boxes.push_back(gestalt_test::box({2.0 * i, 0, 0}, {1, 1, 1}));
