@@ -88,6 +88,14 @@ std::string encode_png(const std::vector<std::uint8_t>& mask, int width, int hei
 
 }  // namespace
 
+void refuse_no_data(const Raster& r, const std::string& what) {
+  if (r.no_data.empty()) return;
+  std::size_t n = 0;
+  for (const std::uint8_t v : r.no_data) n += v;
+  throw InputError(r.path,
+                   "has " + std::to_string(n) + " no-data (NaN) pixels; " + what + " must hold data everywhere");
+}
+
 double GeoReference::pixel_area() const { return std::fabs(pixel_x * pixel_y - rotation_x * rotation_y); }
 
 std::string georeference_problem(const GeoReference& g, int width, int height) {
@@ -218,8 +226,28 @@ Raster read_raster(const std::string& path, std::uint64_t max_pixels) {
   if (!read || !error.empty())
     throw InputError(path, "cannot decode the image" + (error.empty() ? std::string() : ": " + error));
   in->close();
-  for (const float v : r.data)
-    if (!std::isfinite(v)) throw InputError(path, "the image holds a pixel value that is not a finite number");
+  // NaN is no data (float GeoTIFFs); infinities are damage.
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < r.data.size(); ++i) {
+    const float v = r.data[i];
+    if (std::isnan(v)) {
+      if (r.no_data.empty()) r.no_data.assign(static_cast<std::size_t>(pixels), 0);
+      const std::size_t p = i / static_cast<std::size_t>(r.channels);
+      missing += r.no_data[p] ? 0 : 1;
+      r.no_data[p] = 1;
+      r.data[i] = 0.0f;
+    } else if (!std::isfinite(v)) {
+      throw InputError(path, "the image holds an infinite pixel value");
+    }
+  }
+  if (missing > 0 && missing == static_cast<std::size_t>(pixels))
+    throw InputError(path, "holds no data: every pixel is NaN (no data)");
+  // A band that is NaN where the others are not: the whole pixel is no data.
+  if (!r.no_data.empty())
+    for (std::size_t p = 0; p < r.no_data.size(); ++p)
+      if (r.no_data[p])
+        for (int c = 0; c < r.channels; ++c)
+          r.data[p * static_cast<std::size_t>(r.channels) + static_cast<std::size_t>(c)] = 0.0f;
   // The file's own georeference (GeoTIFF tags, or any format GDAL reads),
   // else a world file, with the CRS of the .prj beside it or of the file.
   const GeoReference own = raster_georeference(path);

@@ -375,7 +375,11 @@ CoverageResult classify(const CoverageModel& model, const Raster& raster, const 
   r.bands_used = resolve_bands(raster, options.bands);
   if (m.use_nir && r.bands_used != BandLayout::rgbn)
     throw InputError(raster.path, "the model needs a NIR band (4 bands read as rgbn)");
-  const Bands b = split_bands(raster, options.bands);
+  Bands b = split_bands(raster, options.bands);
+  if (!raster.no_data.empty()) {  // NaN pixels: no data, as alpha 0
+    if (b.valid.empty()) b.valid.assign(raster.no_data.size(), 1);
+    for (std::size_t i = 0; i < b.valid.size(); ++i) b.valid[i] = b.valid[i] && !raster.no_data[i];
+  }
   const int w = r.width, h = r.height;
   if (m.onnx) {
     r.index.assign(static_cast<std::size_t>(w) * h, 0.0f);

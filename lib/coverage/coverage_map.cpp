@@ -87,6 +87,10 @@ CoverageResult coverage_map(const Raster& raster, const CoverageOptions& options
     valid.resize(n);
     for (std::size_t i = 0; i < n; ++i) valid[i] = raster.data[i * raster.channels + 3] > 0.0f;
   }
+  if (!raster.no_data.empty()) {  // NaN pixels: no data, as alpha 0
+    if (valid.empty()) valid.assign(n, 1);
+    for (std::size_t i = 0; i < n; ++i) valid[i] = valid[i] && !raster.no_data[i];
+  }
   r.index = index_image(raster, r.index_used, 3);
   using Threshold = CoverageOptions::Threshold;
   r.automatic_threshold = options.threshold_mode != Threshold::fixed;

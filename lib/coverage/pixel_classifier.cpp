@@ -80,6 +80,7 @@ std::vector<LabelledImage> read_training_list(const std::string& path, std::uint
       Raster r;
       try {
         r = read_raster(resolve(file), left);
+        refuse_no_data(r, "a training image or mask");
       } catch (const InputError& e) {
         if (left < max_pixels && std::string(e.what()).find("--max-pixels") != std::string::npos)
           throw InputError(where, "the images of the list hold more than " + std::to_string(max_pixels) +

@@ -60,6 +60,10 @@ struct Raster {
   std::vector<float> data;  // interleaved, row by row; integer formats scaled to [0, 1]
   std::vector<std::string> channel_names;  // as the file names them ("R", "G", "B", "A", ...)
   GeoReference georef;
+  // Per pixel, 1 where a band holds NaN, the no-data value of float rasters
+  // (GDAL's convention for float GeoTIFFs); its values are set to 0. Empty
+  // when every pixel holds data.
+  std::vector<std::uint8_t> no_data;
 
   float at(int x, int y, int c) const {
     return data[(static_cast<std::size_t>(y) * width + x) * channels + c];
@@ -79,13 +83,19 @@ struct Raster {
 // kMaxRasterBands bands or 4 x max_pixels values (pixels x bands: the
 // floats are allocated before decoding; checked from the header); any
 // decoder error (a strip beyond the end of the file, an unknown
-// compression, a file cut short); a non-finite pixel value; a georeference
+// compression, a file cut short); an infinite pixel value (NaN is no data,
+// see Raster::no_data), or no pixel with data at all; a georeference
 // that raster_georeference refuses; a world file that georeference_problem
 // refuses; a world file or .prj that is not a regular file of at most 64 kB;
 // a .prj that PROJ cannot read.
 inline constexpr std::uint64_t kMaxRasterPixels = 100'000'000;
 inline constexpr int kMaxRasterBands = 16;
 Raster read_raster(const std::string& path, std::uint64_t max_pixels = kMaxRasterPixels);
+
+// For readers that take no no-data pixels (reference masks, training images,
+// map backgrounds): throws InputError(raster.path, ...) counting them, with
+// `what` saying what the raster was read as.
+void refuse_no_data(const Raster& raster, const std::string& what);
 
 // The georeference a raster file carries itself, as GDAL reads it (any GDAL
 // raster format; GeoTIFF: ModelTiepoint + ModelPixelScale or

@@ -446,6 +446,7 @@ CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {
 void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
   Inputs in = read_inputs(f, common, nullptr);
   const cov::Raster map = cov::read_raster(f.image, f.max_pixels);
+  cov::refuse_no_data(map, "a coverage map");
   const cov::GeoReference& g = map.georef;
   if (!g.valid) throw gf::InputError(f.image, "is not georeferenced (GeoTIFF tags or a world file are needed)");
   if (g.rotated()) throw gf::InputError(f.image, "rotated georeferences are not supported");
@@ -537,6 +538,7 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
     cov::Raster back;
     if (!f.background.empty()) {
       back = cov::read_raster(f.background, f.max_pixels);
+      cov::refuse_no_data(back, "a background");
       if (back.width != map.width || back.height != map.height || back.channels < 3)
         throw gf::InputError(f.background, "must be an RGB image of the map's size");
     }

@@ -65,6 +65,7 @@ cov::BandLayout parse_bands(const std::string& s) {
 std::vector<std::uint8_t> read_truth(const std::string& path, const std::string& colour, int width, int height,
                                      std::uint64_t max_pixels) {
   const cov::Raster t = cov::read_raster(path, max_pixels);
+  cov::refuse_no_data(t, "a reference mask");
   if (t.width != width || t.height != height)
     throw gf::InputError(path, "the reference is " + std::to_string(t.width) + "x" + std::to_string(t.height) +
                                    ", the image " + std::to_string(width) + "x" + std::to_string(height));
