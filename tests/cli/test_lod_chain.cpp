@@ -335,6 +335,34 @@ TEST(LodChain, ScoreRatesModelsAgainstALevelZero) {
   EXPECT_GT(bag[2]["metrics"]["hausdorff_pct"].get<double>(), bag[1]["metrics"]["hausdorff_pct"].get<double>());
 }
 
+// View-dependent on the Rotterdam block (3.7.3): from a camera looking north
+// and down, level 1 takes the houses it cannot see, so its own view keeps
+// its silhouette (>= 0.99) while the generic views lose more.
+TEST(LodChain, CameraViewKeepsItsSilhouetteOnTheRotterdamBlock) {
+  const std::string model = cli::shared_data("meshes/cityjson-cjio/rotterdam_subset.obj");
+  if (!fs::exists(model)) GTEST_SKIP() << "no shared data";
+  cli::TempDir tmp;
+  cli::write_text(tmp.file("cam.json"), R"({"direction": [0, 1, -0.3]})");
+  const auto r = cli::run_tool("lod-chain",
+                               {"-i", model, "-o", tmp.file("set"), "--levels", "1", "--views", "16", "--samples",
+                                "20000", "--camera", tmp.file("cam.json")},
+                               tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json levels = cli::read_json(tmp.file("set.lod.json"))["levels"];
+  ASSERT_EQ(levels.size(), 2u);
+  EXPECT_EQ(levels[0]["metrics"]["camera_silhouette"], 1.0);
+  const Json& one = levels[1]["metrics"];
+  std::printf("rotterdam level 1 from the camera: camera view %.3f, generic views %.3f\n",
+              one["camera_silhouette"].get<double>(), one["silhouette"]["mean"].get<double>());
+  EXPECT_GE(one["camera_silhouette"].get<double>(), 0.99) << one.dump();
+  EXPECT_LT(one["silhouette"]["mean"].get<double>(), one["camera_silhouette"].get<double>() - 0.005) << one.dump();
+  // Without a camera there is no camera view.
+  const auto plain = cli::run_tool(
+      "lod-chain", {"-i", model, "-o", tmp.file("p"), "--levels", "1", "--views", "8", "--samples", "5000"}, tmp);
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_TRUE(cli::read_json(tmp.file("p.lod.json"))["levels"][1]["metrics"]["camera_silhouette"].is_null());
+}
+
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {
   cli::TempDir tmp;
   for (const char* t : {"1", "2"}) {

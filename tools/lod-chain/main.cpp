@@ -132,9 +132,16 @@ Json countability_json(const gf::mesh::Model& level, const std::vector<gf::lod::
   return {{"groups", groups.size()}, {"countable", countable}, {"counts", counts}, {"cv", cvs}};
 }
 
+// The camera's own view (--camera): silhouette IoU against level 0 there, framed as the other views.
+struct CameraView {
+  gf::lod::ViewSet view;  // one direction; no direction without a camera
+  std::vector<std::vector<std::uint8_t>> masks0;
+};
+
 Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, double diagonal,
                   const gf::lod::ViewSet& views, const std::vector<gf::lod::ViewBuffers>& buffers0, std::size_t samples,
-                  const std::vector<gf::lod::CountGroup>& count_groups, const gf::abstraction::CategoryRules& rules) {
+                  const std::vector<gf::lod::CountGroup>& count_groups, const gf::abstraction::CategoryRules& rules,
+                  const CameraView* camera = nullptr) {
   const gf::lod::Distances d = gf::lod::surface_distances(level0, level, samples);
   const std::vector<gf::lod::ViewBuffers> buffers = gf::lod::view_buffers(level, views);
   std::vector<std::vector<std::uint8_t>> masks0, masks;
@@ -150,7 +157,11 @@ Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, d
           {"n10", r6(c.n10)},
           {"normal_mean_deg", r6(c.normal_mean_deg)},
           {"edge_f1", r6(c.edge_f1)},
-          {"countability", countability_json(level, count_groups, rules)}};
+          {"countability", countability_json(level, count_groups, rules)},
+          {"camera_silhouette",
+           camera && !camera->view.directions.empty()
+               ? Json(r6(gf::lod::silhouette_iou(camera->masks0, gf::lod::silhouettes(level, camera->view)).mean))
+               : Json(nullptr)}};
 }
 
 }  // namespace
@@ -514,6 +525,13 @@ int main(int argc, char** argv) {
           masks0 = gf::lod::view_buffers(level0, views);
           count_groups = gf::lod::count_groups(level0, rules);
         }
+        CameraView camera_view;
+        if (!f.no_metrics && o.grouping.settings.visibility.has_camera) {
+          camera_view.view = views;
+          const auto& d = o.grouping.settings.visibility.camera_direction;
+          camera_view.view.directions = {{d[0], d[1], d[2]}};
+          camera_view.masks0 = gf::lod::silhouettes(level0, camera_view.view);
+        }
 
         gf::OutputSet outputs;
         const std::string generator = "gestalt-forest lod-chain " + std::string(gf::version_string());
@@ -542,16 +560,17 @@ int main(int argc, char** argv) {
                         {"groups", L.groups}};
           if (!f.category.empty() && k > 0) level["category_notes"] = L.category_notes;
           if (!f.no_metrics) {
-            const Json ours = metrics_json(L.model, level0, diagonal, views, masks0, f.samples, count_groups, rules);
+            const Json ours =
+                metrics_json(L.model, level0, diagonal, views, masks0, f.samples, count_groups, rules, &camera_view);
             level["metrics"] = ours;
             level["geometric_error"] = ours["hausdorff_m"];
             if (f.baseline != "none" && k > 0) {
               const gf::lod::BaselineResult b =
                   gf::lod::decimate(level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
-              level["baseline"] = {
-                  {"method", b.method},
-                  {"triangles", b.triangles},
-                  {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples, count_groups, rules)}};
+              level["baseline"] = {{"method", b.method},
+                                   {"triangles", b.triangles},
+                                   {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples,
+                                                            count_groups, rules, &camera_view)}};
               if (f.preview) baselines[k] = b.model, has_baseline[k] = true;
             }
           }
