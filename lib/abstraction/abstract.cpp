@@ -30,11 +30,11 @@ using mesh::normalised;
 using mesh::scale;
 using mesh::sub;
 
-constexpr double kPlanar = 0.1;       // sigma3 / sigma2 at most for a base shape
-constexpr double kThin = 0.25;        // member width / spacing below which a regular group is thin
-constexpr double kMaxScale = 3.0;     // a summary that needs more becomes base shape
+constexpr double kPlanar = 0.1;    // sigma3 / sigma2 at most for a base shape
+constexpr double kThin = 0.25;     // member width / spacing below which a regular group is thin
+constexpr double kMaxScale = 3.0;  // a summary that needs more becomes base shape
 constexpr double kFarApart = 2.0;  // largest spanning-tree gap / median member diagonal above which nothing is embraced
-constexpr double kFrontGap = 0.005;   // metres in front of a filled host's surface
+constexpr double kFrontGap = 0.005;  // metres in front of a filled host's surface
 
 double r6(double v) {
   const double r = std::round(v * 1e6) / 1e6;
@@ -71,7 +71,8 @@ double mean_width(const mesh::Model& model, const std::vector<std::uint32_t>& id
   double sum = 0;
   for (const std::uint32_t id : ids) {
     double lo = INFINITY, hi = -INFINITY;
-    for (const Vec3& p : model.elements.at(id).positions) lo = std::min(lo, dot(p, dir)), hi = std::max(hi, dot(p, dir));
+    for (const Vec3& p : model.elements.at(id).positions)
+      lo = std::min(lo, dot(p, dir)), hi = std::max(hi, dot(p, dir));
     if (std::isfinite(lo)) sum += hi - lo;
   }
   return ids.empty() ? 0.0 : sum / static_cast<double>(ids.size());
@@ -207,7 +208,8 @@ class Abstracter {
       if (after > rec.triangles_before) {
         openings_ = openings_before;
         for (auto& [host, copy] : host_copy) current_[host] = std::move(copy);
-        rec.reason += "; left out: " + std::to_string(after) + " triangles would replace " + std::to_string(rec.triangles_before);
+        rec.reason +=
+            "; left out: " + std::to_string(after) + " triangles would replace " + std::to_string(rec.triangles_before);
         rec.op = "none";
         rec.sources.clear(), rec.hosts.clear();
         rec.holes_filled = 0, rec.triangles_after = 0;
@@ -220,7 +222,8 @@ class Abstracter {
     const std::size_t index = records_.size();
     const std::string base = g.display_name() + "." + made.op;
     std::vector<std::string> labels, materials;
-    for (const std::uint32_t id : sources) labels.push_back(current_[id].label), materials.push_back(current_[id].material);
+    for (const std::uint32_t id : sources)
+      labels.push_back(current_[id].label), materials.push_back(current_[id].material);
     for (std::size_t i = 0; i < made.elements.size(); ++i) {
       mesh::Element& e = made.elements[i];
       e.name = made.elements.size() > 1 || made.op == "summary" ? base + "." + std::to_string(i) : base;
@@ -319,7 +322,8 @@ class Abstracter {
       const EmbraceChoice c = choose_embrace_shape(now, part, g.dominance);
       Made one = embraced(now, part, c.shape, "", true);
       if (one.op == "none") {  // this plane's members stay as they are
-        made.reason += "; " + std::to_string(ids.size()) + " kept (" + one.reason.substr(one.reason.rfind(';') + 2) + ")";
+        made.reason +=
+            "; " + std::to_string(ids.size()) + " kept (" + one.reason.substr(one.reason.rfind(';') + 2) + ")";
         made.kept.insert(made.kept.end(), ids.begin(), ids.end());
         continue;
       }
@@ -391,7 +395,8 @@ class Abstracter {
       for (const std::uint32_t id : hidden) absorbed_triangles += current_[id].triangle_count();
       if (!buried.empty()) {
         const std::string what = std::string(embrace_shape_name(s)) + " would bury " + std::to_string(buried.size()) +
-                                 " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] + (buried.size() > 1 ? ", ..." : "") + ")";
+                                 " other part" + (buried.size() > 1 ? "s" : "") + " (" + buried[0] +
+                                 (buried.size() > 1 ? ", ..." : "") + ")";
         if (fall_back) {
           note += what + "; ";
           continue;
@@ -399,8 +404,8 @@ class Abstracter {
         made.warnings.push_back(what);
       }
       if (fall_back && e.mesh.triangle_count() > m.triangles + absorbed_triangles) {
-        note += std::string(embrace_shape_name(s)) + " has " + std::to_string(e.mesh.triangle_count()) + " triangles, more than the members' " +
-                std::to_string(m.triangles) + "; ";
+        note += std::string(embrace_shape_name(s)) + " has " + std::to_string(e.mesh.triangle_count()) +
+                " triangles, more than the members' " + std::to_string(m.triangles) + "; ";
         continue;
       }
       made.op = embrace_shape_name(s);
@@ -541,12 +546,18 @@ class Abstracter {
   Made requested(const mesh::Model& now, const Group& g, const Members& m, const OperationRequest& q) {
     const std::string asked = "asked for (--op " + std::to_string(g.id) + ":" + operator_name(q.op) + ")";
     switch (q.op) {
-      case Operator::embrace: return embraced_by_facet(now, g, m, asked + ": ");
-      case Operator::box: return embraced(now, m, EmbraceShape::box, asked, false);
-      case Operator::aabb: return embraced(now, m, EmbraceShape::aabb, asked, false);
-      case Operator::obb: return embraced(now, m, EmbraceShape::obb, asked, false);
-      case Operator::hull: return embraced(now, m, EmbraceShape::hull, asked, false);
-      case Operator::wrap: return embraced(now, m, EmbraceShape::wrap, asked, false);
+      case Operator::embrace:
+        return embraced_by_facet(now, g, m, asked + ": ");
+      case Operator::box:
+        return embraced(now, m, EmbraceShape::box, asked, false);
+      case Operator::aabb:
+        return embraced(now, m, EmbraceShape::aabb, asked, false);
+      case Operator::obb:
+        return embraced(now, m, EmbraceShape::obb, asked, false);
+      case Operator::hull:
+        return embraced(now, m, EmbraceShape::hull, asked, false);
+      case Operator::wrap:
+        return embraced(now, m, EmbraceShape::wrap, asked, false);
       case Operator::summary: {
         if (g.type != "regularity")
           throw InputError("", "group " + std::to_string(g.id) + " is a " + g.type +
@@ -604,29 +615,33 @@ class Abstracter {
       const bool planar = p <= kPlanar;
       if (planar && spacing > 0 && width < kThin * spacing) {
         const std::string why = "regular group of thin members (width " + fixed(width) + " m < " + fixed(kThin, 2) +
-                                " x spacing " + fixed(spacing) + " m) on a plane (sigma3/sigma2 " + fixed(p) + "): base shape (3.5.2)";
+                                " x spacing " + fixed(spacing) + " m) on a plane (sigma3/sigma2 " + fixed(p) +
+                                "): base shape (3.5.2)";
         Made r = relief(now, m, 0, why);
         if (r.elements.front().triangle_count() <= m.triangles) return r;
-        return embraced_by_facet(now, g, m, why + ", but the relief has " + std::to_string(r.elements.front().triangle_count()) +
-                                                " triangles, more than the members' " + std::to_string(m.triangles) + ": ");
+        return embraced_by_facet(now, g, m,
+                                 why + ", but the relief has " + std::to_string(r.elements.front().triangle_count()) +
+                                     " triangles, more than the members' " + std::to_string(m.triangles) + ": ");
       }
       if (static_cast<int>(g.elements.size()) > options_.summary_above && spacing > 0) {
         const int n = axis.cells;
         const int k = summary_count(n, options_.strength, g.dominance);
         const std::string why = "regular group of " + std::to_string(g.elements.size()) + " > " +
-                                std::to_string(options_.summary_above) + ", dominance " +
-                                fixed(g.dominance) + ": " + std::to_string(n) + " cells along its " +
-                                summary_direction_name(dir) + " become " + std::to_string(k);
+                                std::to_string(options_.summary_above) + ", dominance " + fixed(g.dominance) + ": " +
+                                std::to_string(n) + " cells along its " + summary_direction_name(dir) + " become " +
+                                std::to_string(k);
         if (k < n) {
           const SummaryResult summary = summarize(now, g.lattice, dir, k);
           const double s_new = summary.scale;
           if (s_new <= kMaxScale) return summarized(now, summary, why);
           if (planar) {
-            Made r = relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
+            Made r =
+                relief(now, m, 0, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: base shape instead");
             if (r.elements.front().triangle_count() <= m.triangles) return r;
           }
           const EmbraceChoice c = choose_embrace_shape(now, m, g.dominance);
-          return embraced(now, m, c.shape, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: " + c.reason, true);
+          return embraced(now, m, c.shape, why + ", but that needs a scale of " + fixed(s_new, 2) + " > 3: " + c.reason,
+                          true);
         }
       }
     }
@@ -668,7 +683,7 @@ class Abstracter {
   FrontOf front_;
   std::vector<std::uint32_t> group_;  // the group being abstracted, sorted
   OpeningIndex openings_;
-  mesh::Model now_;                                  // the model as operations have left it so far
+  mesh::Model now_;                                      // the model as operations have left it so far
   std::vector<mesh::Element>& current_ = now_.elements;  // its elements, by input id (replaced ones stay until finish)
   std::vector<bool> removed_, host_;
   std::vector<std::vector<Inserted>> inserted_;
@@ -679,8 +694,8 @@ class Abstracter {
 
 bool parse_operator(const std::string& s, Operator& op) {
   static const std::map<std::string, Operator> names = {
-      {"embrace", Operator::embrace}, {"box", Operator::box},         {"aabb", Operator::aabb},
-      {"obb", Operator::obb},         {"hull", Operator::hull},       {"wrap", Operator::wrap},
+      {"embrace", Operator::embrace}, {"box", Operator::box},           {"aabb", Operator::aabb},
+      {"obb", Operator::obb},         {"hull", Operator::hull},         {"wrap", Operator::wrap},
       {"summary", Operator::summary}, {"summarize", Operator::summary}, {"relief", Operator::relief},
       {"base", Operator::relief}};
   const auto it = names.find(s);
@@ -691,14 +706,22 @@ bool parse_operator(const std::string& s, Operator& op) {
 
 const char* operator_name(Operator op) {
   switch (op) {
-    case Operator::embrace: return "embrace";
-    case Operator::box: return "box";
-    case Operator::aabb: return "aabb";
-    case Operator::obb: return "obb";
-    case Operator::hull: return "hull";
-    case Operator::wrap: return "wrap";
-    case Operator::summary: return "summary";
-    case Operator::relief: return "relief";
+    case Operator::embrace:
+      return "embrace";
+    case Operator::box:
+      return "box";
+    case Operator::aabb:
+      return "aabb";
+    case Operator::obb:
+      return "obb";
+    case Operator::hull:
+      return "hull";
+    case Operator::wrap:
+      return "wrap";
+    case Operator::summary:
+      return "summary";
+    case Operator::relief:
+      return "relief";
   }
   return "embrace";
 }
@@ -713,7 +736,8 @@ bool parse_summary_preference(const std::string& s, AbstractOptions::Direction& 
   return false;
 }
 
-AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options) {
+AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups,
+                              const AbstractOptions& options) {
   Abstracter a(model, options);
   // Rising dominance, ties by id: hidden groups first (3.2, 3.6.3).
   auto key = [&](std::uint32_t g) { return groups[g].cost >= 0 ? groups[g].cost : groups[g].dominance; };

@@ -66,7 +66,7 @@ struct Group {
   double spacing = 0;                   // metres, regularity only
   double dominance = 0;                 // tau-bar in [0, 1]
   bool region = false;                  // similarity: the openings of one surface (common region, candidates.h)
-  double cost = -1;                     // order key of the automatic run when >= 0 (lod-chain: cost to the eye), else dominance
+  double cost = -1;  // order key of the automatic run when >= 0 (lod-chain: cost to the eye), else dominance
 
   std::string display_name() const { return name.empty() ? "group-" + std::to_string(id) : name; }
 };
@@ -81,9 +81,9 @@ const char* operator_name(Operator op);
 struct OperationRequest {
   std::uint32_t group = 0;  // index into the groups given (not the group's id)
   Operator op = Operator::embrace;
-  int k = 0;                // summary: exemplars per line (0 = summary_count)
+  int k = 0;  // summary: exemplars per line (0 = summary_count)
   SummaryDirection direction = SummaryDirection::automatic;
-  double depth = 0;         // relief: d, metres (0 = half the plate's thickness)
+  double depth = 0;  // relief: d, metres (0 = half the plate's thickness)
 };
 
 struct AbstractOptions {
@@ -123,11 +123,11 @@ bool parse_summary_preference(const std::string& s, AbstractOptions::Direction& 
 
 struct OperationRecord {
   std::uint32_t group = 0;
-  std::string group_name;               // Group::display_name()
+  std::string group_name;  // Group::display_name()
   std::int64_t transferred_from = -1;
   std::string group_type;
-  std::string op;               // "box", ..., "summary", "relief", or "none" (left as it is)
-  nlohmann::json parameters;    // the operator's parameters and measures
+  std::string op;             // "box", ..., "summary", "relief", or "none" (left as it is)
+  nlohmann::json parameters;  // the operator's parameters and measures
   std::string reason;
   std::vector<std::uint32_t> sources;  // element ids replaced
   std::vector<std::string> results;    // names of the new elements
@@ -151,6 +151,7 @@ struct AbstractResult {
 // Visibility at or below which a part counts as hidden (AbstractOptions::hidden).
 inline constexpr double kHiddenVisibility = 0.01;
 
-AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups, const AbstractOptions& options);
+AbstractResult abstract_model(const mesh::Model& model, const std::vector<Group>& groups,
+                              const AbstractOptions& options);
 
 }  // namespace gf::abstraction

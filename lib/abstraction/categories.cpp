@@ -67,7 +67,8 @@ CategoryRules parse_category_rules(const nlohmann::json& doc, const std::string&
       rule.ground_upper_window_ratio = c.value("ground_upper_window_ratio", 0.0);
       rule.window_to_wall_ratio = c.value("window_to_wall_ratio", 0.0);
       for (const std::string& k : rule.keep)
-        if (k != "ground_floor" && !r.classes.count(k)) throw InputError(where, "category " + code + " keeps unknown class '" + k + "'");
+        if (k != "ground_floor" && !r.classes.count(k))
+          throw InputError(where, "category " + code + " keeps unknown class '" + k + "'");
       r.categories[code] = rule;
     }
   } catch (const nlohmann::json::exception& e) {
@@ -151,7 +152,8 @@ Features features(const mesh::Model& m, const CategoryRules& rules) {
   std::vector<Vec2> xy;
   double zmin = INFINITY, zmax = -INFINITY;
   for (const auto& e : m.elements)
-    for (const Vec3& p : e.positions) xy.push_back({p[0], p[1]}), zmin = std::min(zmin, p[2]), zmax = std::max(zmax, p[2]);
+    for (const Vec3& p : e.positions)
+      xy.push_back({p[0], p[1]}), zmin = std::min(zmin, p[2]), zmax = std::max(zmax, p[2]);
   if (xy.empty()) return f;
   const std::vector<Vec2> hull = convex_hull_2d(xy);
   for (std::size_t i = 0; i < hull.size(); ++i)
@@ -186,7 +188,8 @@ Features features(const mesh::Model& m, const CategoryRules& rules) {
   std::sort(f.windows_per_facade.rbegin(), f.windows_per_facade.rend());
   f.mean_window_area = windows.empty() ? 0.0 : window_total / static_cast<double>(windows.size());
   double wall = 0;
-  for (const std::uint32_t id : of_class(m, rules, "wall")) wall += surface_area({m.elements[id].positions, m.elements[id].triangles});
+  for (const std::uint32_t id : of_class(m, rules, "wall"))
+    wall += surface_area({m.elements[id].positions, m.elements[id].triangles});
   f.window_to_wall = window_total + wall > 0 ? window_total / (window_total + wall) : 0.0;
   f.entrances = static_cast<int>(of_class(m, rules, "door").size());
   f.balconies = static_cast<int>(of_class(m, rules, "balcony").size());
@@ -196,7 +199,8 @@ Features features(const mesh::Model& m, const CategoryRules& rules) {
   f.roof = roofs.empty() ? "none" : "flat";
   for (const std::uint32_t id : roofs) {
     const Members one = gather_members(m, {id});
-    if (one.soup.positions.size() >= 3 && std::abs(one.pca.axes[2][2]) < std::cos(10.0 * M_PI / 180.0)) f.roof = "pitched";
+    if (one.soup.positions.size() >= 3 && std::abs(one.pca.axes[2][2]) < std::cos(10.0 * M_PI / 180.0))
+      f.roof = "pitched";
   }
   return f;
 }
@@ -234,10 +238,12 @@ std::vector<Group> constrain_groups(const mesh::Model& m, const std::vector<Grou
       });
       if (ground_windows) {
         const auto before = ids.size();
-        ids.erase(std::remove_if(ids.begin(), ids.end(), [&](std::uint32_t id) { return part_class(rules, m.elements[id].label) == "door"; }),
+        ids.erase(std::remove_if(ids.begin(), ids.end(),
+                                 [&](std::uint32_t id) { return part_class(rules, m.elements[id].label) == "door"; }),
                   ids.end());
         if (ids.size() != before)
-          notes.push_back(g.display_name() + ": " + std::to_string(before - ids.size()) + " doors left apart from its ground-floor windows");
+          notes.push_back(g.display_name() + ": " + std::to_string(before - ids.size()) +
+                          " doors left apart from its ground-floor windows");
       }
     }
     if (kept) notes.push_back(g.display_name() + ": " + std::to_string(kept) + " parts kept as the category asks");
@@ -245,8 +251,8 @@ std::vector<Group> constrain_groups(const mesh::Model& m, const std::vector<Grou
       std::vector<std::uint32_t> low, high;
       for (const std::uint32_t id : ids) (ground(id) ? low : high).push_back(id);
       if (!low.empty() && !high.empty()) {
-        notes.push_back(g.display_name() + ": cut at the ground-floor line (" + std::to_string(low.size()) + " below, " +
-                        std::to_string(high.size()) + " above)");
+        notes.push_back(g.display_name() + ": cut at the ground-floor line (" + std::to_string(low.size()) +
+                        " below, " + std::to_string(high.size()) + " above)");
         if (low.size() >= 2) out.push_back(restricted(g, low, ".ground"));
         if (high.size() >= 2) out.push_back(restricted(g, high, ".upper"));
         continue;
@@ -270,25 +276,31 @@ AbstractResult abstract_in_category(const mesh::Model& m, std::vector<Group> gro
     std::string broken;
     auto outside = [](double b, double a, double tol) { return tol > 0 && b > 0 && std::abs(a / b - 1.0) > tol; };
     if (outside(before.ground_upper_ratio, after.ground_upper_ratio, rule.ground_upper_window_ratio))
-      broken = "ground/upper window-area ratio " + std::to_string(after.ground_upper_ratio) + " (was " + std::to_string(before.ground_upper_ratio) + ")";
+      broken = "ground/upper window-area ratio " + std::to_string(after.ground_upper_ratio) + " (was " +
+               std::to_string(before.ground_upper_ratio) + ")";
     else if (outside(before.window_to_wall, after.window_to_wall, rule.window_to_wall_ratio))
-      broken = "window-to-wall ratio " + std::to_string(after.window_to_wall) + " (was " + std::to_string(before.window_to_wall) + ")";
+      broken = "window-to-wall ratio " + std::to_string(after.window_to_wall) + " (was " +
+               std::to_string(before.window_to_wall) + ")";
     if (broken.empty()) return r;
     // Undo the last operation that changed windows.
     const OperationRecord* last = nullptr;
     for (const auto& op : r.operations)
-      if (op.op != "none" && std::any_of(op.sources.begin(), op.sources.end(),
-                                         [&](std::uint32_t id) { return part_class(rules, m.elements[id].label) == "window"; }))
+      if (op.op != "none" && std::any_of(op.sources.begin(), op.sources.end(), [&](std::uint32_t id) {
+            return part_class(rules, m.elements[id].label) == "window";
+          }))
         last = &op;
     if (!last) return r;  // nothing left to undo
     notes.push_back(broken + " out of bounds: " + last->group_name + " (" + last->op + ") undone");
     const std::string name = last->group_name;
     if (o.requests.empty()) {
-      groups.erase(std::remove_if(groups.begin(), groups.end(), [&](const Group& g) { return g.display_name() == name; }), groups.end());
+      groups.erase(
+          std::remove_if(groups.begin(), groups.end(), [&](const Group& g) { return g.display_name() == name; }),
+          groups.end());
     } else {
-      o.requests.erase(std::remove_if(o.requests.begin(), o.requests.end(),
-                                      [&](const OperationRequest& q) { return groups.at(q.group).display_name() == name; }),
-                       o.requests.end());
+      o.requests.erase(
+          std::remove_if(o.requests.begin(), o.requests.end(),
+                         [&](const OperationRequest& q) { return groups.at(q.group).display_name() == name; }),
+          o.requests.end());
     }
   }
 }

@@ -64,9 +64,9 @@ CategoryRules parse_category_rules(const nlohmann::json& doc, const std::string&
 std::string part_class(const CategoryRules& rules, const std::string& label);
 
 struct Floors {
-  std::vector<double> bands;   // centre heights of the window bands, bottom up
+  std::vector<double> bands;  // centre heights of the window bands, bottom up
   bool has_ground = false;
-  double ground_line = 0;      // z below which a part is on the ground floor (has_ground)
+  double ground_line = 0;  // z below which a part is on the ground floor (has_ground)
 };
 Floors floors_of(const mesh::Model& model, const CategoryRules& rules);
 
@@ -85,7 +85,8 @@ Features features(const mesh::Model& model, const CategoryRules& rules);
 // go; a split group's parts keep its lattice (cells restricted) and are
 // named "<name>.ground" / "<name>.upper".
 std::vector<Group> constrain_groups(const mesh::Model& model, const std::vector<Group>& groups,
-                                    const CategoryRules& rules, const CategoryRule& rule, std::vector<std::string>& notes);
+                                    const CategoryRules& rules, const CategoryRule& rule,
+                                    std::vector<std::string>& notes);
 
 // abstract_model under the rule's tolerances: while a tolerated feature
 // leaves its band, the last operation that changed windows is undone (its

@@ -36,14 +36,16 @@ double depth_inside(const TriangleMesh& m, const Vec3& p) {
   if (inside < 2) return 0;
   double best = INFINITY;
   for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3)
-    best = std::min(best, mesh::point_triangle_distance_squared(p, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]],
-                                                                m.positions[m.triangles[t + 2]]));
+    best = std::min(
+        best, mesh::point_triangle_distance_squared(p, m.positions[m.triangles[t]], m.positions[m.triangles[t + 1]],
+                                                    m.positions[m.triangles[t + 2]]));
   return std::isfinite(best) ? std::sqrt(best) : 0.0;
 }
 
 bool behind_plate(const TriangleMesh& m, const Vec3& p, double max_depth) {
   for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
-    const Vec3 &a = m.positions[m.triangles[t]], &b = m.positions[m.triangles[t + 1]], &c = m.positions[m.triangles[t + 2]];
+    const Vec3 &a = m.positions[m.triangles[t]], &b = m.positions[m.triangles[t + 1]],
+               &c = m.positions[m.triangles[t + 2]];
     const Vec3 n = cross(sub(b, a), sub(c, a));
     const double len = norm(n);
     if (!(len > 0)) continue;

@@ -67,7 +67,9 @@ TriangleMesh plate(const std::vector<Vec2>& polygon, const PlaneFrame& f) {
   return out;
 }
 
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
 
 // The bounding rectangle of `hull` along direction (c, s) and its normal.
 std::vector<Vec2> rectangle_along(const std::vector<Vec2>& hull, double c, double s, double* area) {
@@ -114,7 +116,8 @@ double hull_volume(const std::vector<Vec3>& points) {
     double v = 0;
     for (std::size_t t = 0; t + 2 < h.triangles.size(); t += 3)
       v += dot(sub(h.positions[h.triangles[t]], o),
-               cross(sub(h.positions[h.triangles[t + 1]], o), sub(h.positions[h.triangles[t + 2]], o))) / 6.0;
+               cross(sub(h.positions[h.triangles[t + 1]], o), sub(h.positions[h.triangles[t + 2]], o))) /
+           6.0;
     return std::abs(v);
   } catch (const InputError&) {
     return 0.0;  // flat or too few points: no volume
@@ -143,11 +146,16 @@ double closest_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) 
 
 const char* embrace_shape_name(EmbraceShape s) {
   switch (s) {
-    case EmbraceShape::box: return "box";
-    case EmbraceShape::aabb: return "aabb";
-    case EmbraceShape::obb: return "obb";
-    case EmbraceShape::hull: return "hull";
-    case EmbraceShape::wrap: return "wrap";
+    case EmbraceShape::box:
+      return "box";
+    case EmbraceShape::aabb:
+      return "aabb";
+    case EmbraceShape::obb:
+      return "obb";
+    case EmbraceShape::hull:
+      return "hull";
+    case EmbraceShape::wrap:
+      return "wrap";
   }
   return "box";
 }
@@ -163,9 +171,7 @@ TriangleMesh box_mesh(const OrientedBox& b) {
   for (int k = 0; k < 3; ++k)
     for (int side = 0; side < 2; ++side) {
       const int a = (k + 1) % 3, c = (k + 2) % 3;
-      auto corner = [&](int ba, int bc) {
-        return static_cast<std::uint32_t>((side << k) | (ba << a) | (bc << c));
-      };
+      auto corner = [&](int ba, int bc) { return static_cast<std::uint32_t>((side << k) | (ba << a) | (bc << c)); };
       std::uint32_t q[4] = {corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)};
       // (a, c, k) is a cyclic permutation of (0, 1, 2): q turns counter-clockwise about +axes[k].
       if (side == 0) std::swap(q[1], q[3]);
@@ -212,8 +218,12 @@ Embraced embrace(const mesh::Model& model, const Members& m, EmbraceShape shape,
     const std::vector<Vec2> hull = convex_hull_2d(project(m.soup.positions, f));
     if (hull.size() < 3) throw InputError("", "the group's vertices lie on a line: no shape holds them");
     switch (shape) {
-      case EmbraceShape::hull: out.mesh = plate(hull, f); break;
-      case EmbraceShape::obb: out.mesh = plate(min_area_rectangle(hull), f); break;
+      case EmbraceShape::hull:
+        out.mesh = plate(hull, f);
+        break;
+      case EmbraceShape::obb:
+        out.mesh = plate(min_area_rectangle(hull), f);
+        break;
       case EmbraceShape::aabb: {
         const Vec3 d = sub(m.hi, m.lo);
         if (std::min({d[0], d[1], d[2]}) > 1e-9 * std::max(1.0, m.diagonal)) {
@@ -230,12 +240,16 @@ Embraced embrace(const mesh::Model& model, const Members& m, EmbraceShape shape,
         out.mesh = plate(rectangle_along(hull, l > 0 ? c / l : 1.0, l > 0 ? s / l : 0.0, nullptr), f);
         break;
       }
-      default: out.mesh = plate(rectangle_along(hull, 1, 0, nullptr), f); break;
+      default:
+        out.mesh = plate(rectangle_along(hull, 1, 0, nullptr), f);
+        break;
     }
     return out;
   }
   switch (shape) {
-    case EmbraceShape::box: out.mesh = box_mesh(upright_box(m.soup.positions)); break;
+    case EmbraceShape::box:
+      out.mesh = box_mesh(upright_box(m.soup.positions));
+      break;
     case EmbraceShape::aabb: {
       OrientedBox b;
       b.centre = scale(add(m.lo, m.hi), 0.5);
@@ -243,8 +257,12 @@ Embraced embrace(const mesh::Model& model, const Members& m, EmbraceShape shape,
       out.mesh = box_mesh(b);
       break;
     }
-    case EmbraceShape::obb: out.mesh = box_mesh(oriented_bounding_box(m.soup.positions)); break;
-    case EmbraceShape::hull: out.mesh = convex_hull(m.soup.positions); break;
+    case EmbraceShape::obb:
+      out.mesh = box_mesh(oriented_bounding_box(m.soup.positions));
+      break;
+    case EmbraceShape::hull:
+      out.mesh = convex_hull(m.soup.positions);
+      break;
     case EmbraceShape::wrap:
       out.alpha = wrap_alpha(model, m);
       out.offset = out.alpha / 30.0;
@@ -260,7 +278,8 @@ double hull_fill(const mesh::Model& model, const Members& m) {
     const PlaneFrame f = plane_frame(m, away_from(m.pca.mean));
     const double whole = polygon_area(convex_hull_2d(project(m.soup.positions, f)));
     double parts = 0;
-    for (const std::uint32_t id : m.ids) parts += polygon_area(convex_hull_2d(project(model.elements.at(id).positions, f)));
+    for (const std::uint32_t id : m.ids)
+      parts += polygon_area(convex_hull_2d(project(model.elements.at(id).positions, f)));
     return whole > 0 ? std::clamp(parts / whole, 0.0, 1.0) : 0.0;
   }
   const double whole = hull_volume(m.soup.positions);
@@ -278,7 +297,8 @@ double wrap_alpha(const mesh::Model& model, const Members& m) {
   std::vector<std::vector<Vec3>> pts(n);
   std::vector<Vec3> centre(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (model.elements.at(m.ids[i]).positions.empty()) throw InputError("", "member " + model.elements[m.ids[i]].name + " has no vertices");
+    if (model.elements.at(m.ids[i]).positions.empty())
+      throw InputError("", "member " + model.elements[m.ids[i]].name + " has no vertices");
     pts[i] = spread_vertices(model.elements.at(m.ids[i]), 64);
     centre[i] = surface_centroid(model.elements.at(m.ids[i]));
   }
@@ -298,7 +318,8 @@ double wrap_alpha(const mesh::Model& model, const Members& m) {
       others.resize(9);
     }
     for (const std::uint32_t j : others)
-      if (j > i || (n > 200 && j != i)) links.push_back({closest_distance(pts[i], pts[j]), std::min(i, j), std::max(i, j)});
+      if (j > i || (n > 200 && j != i))
+        links.push_back({closest_distance(pts[i], pts[j]), std::min(i, j), std::max(i, j)});
   }
   std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) {
     return x.d < y.d || (x.d == y.d && (x.a < y.a || (x.a == y.a && x.b < y.b)));

@@ -48,8 +48,8 @@ struct Embraced {
 
 struct EmbraceChoice {
   EmbraceShape shape = EmbraceShape::box;
-  double fill = 0;       // members' share of their hull, in [0, 1]
-  std::string reason;    // why, in words, for the report
+  double fill = 0;     // members' share of their hull, in [0, 1]
+  std::string reason;  // why, in words, for the report
 };
 
 Embraced embrace(const mesh::Model& model, const Members& members, EmbraceShape shape, const FrontOf& front);

@@ -51,9 +51,11 @@ std::vector<Group> groups_of(const gestalt::Grouping& grouping, const std::vecto
     const gestalt::FinalGroup& f = list[k];
     double dominance = grouping.candidate_dominance.empty() ? 0.0 : grouping.candidate_dominance.at(f.candidate);
     for (std::size_t j = 0; j < grouping.groups.size(); ++j)
-      if (grouping.groups[j].candidate == f.candidate && grouping.groups[j].elements == f.elements && j < grouping.group_dominance.size())
+      if (grouping.groups[j].candidate == f.candidate && grouping.groups[j].elements == f.elements &&
+          j < grouping.group_dominance.size())
         dominance = grouping.group_dominance[j];
-    out.push_back(group_of_candidate(grouping.candidates.at(f.candidate), f.elements, static_cast<std::uint32_t>(k), dominance));
+    out.push_back(
+        group_of_candidate(grouping.candidates.at(f.candidate), f.elements, static_cast<std::uint32_t>(k), dominance));
   }
   return out;
 }

@@ -21,7 +21,8 @@ Group group_of_candidate(const gestalt::CandidateGroup& candidate, const std::ve
 
 // Final groups of a labeling of grouping.energy (default: the grouping's own): a group that
 // is one of the grouping's keeps its measured dominance, any other its candidate's.
-std::vector<Group> groups_of(const gestalt::Grouping& grouping, const std::vector<gestalt::FinalGroup>* finals = nullptr);
+std::vector<Group> groups_of(const gestalt::Grouping& grouping,
+                             const std::vector<gestalt::FinalGroup>* finals = nullptr);
 
 // Per element: hidden, its visibility at most kHiddenVisibility
 // (AbstractOptions::hidden); empty when the grouping cast no rays.

@@ -22,9 +22,7 @@ using mesh::scale;
 using mesh::sub;
 
 using Key = std::tuple<long long, long long, long long>;
-Key key_of(const Vec3& p) {
-  return {std::llround(p[0] * 1e6), std::llround(p[1] * 1e6), std::llround(p[2] * 1e6)};
-}
+Key key_of(const Vec3& p) { return {std::llround(p[0] * 1e6), std::llround(p[1] * 1e6), std::llround(p[2] * 1e6)}; }
 
 struct Frame {
   Vec3 o, e1, e2, n;
@@ -58,7 +56,8 @@ double iou(const std::array<double, 4>& a, const std::array<double, 4>& b) {
 std::vector<std::vector<std::uint32_t>> boundary_loops(const mesh::Element& e) {
   std::map<Key, std::uint32_t> rep;
   std::vector<std::uint32_t> canon(e.positions.size());
-  for (std::uint32_t i = 0; i < e.positions.size(); ++i) canon[i] = rep.try_emplace(key_of(e.positions[i]), i).first->second;
+  for (std::uint32_t i = 0; i < e.positions.size(); ++i)
+    canon[i] = rep.try_emplace(key_of(e.positions[i]), i).first->second;
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
   for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3)
     for (int k = 0; k < 3; ++k) {
@@ -173,7 +172,8 @@ OpeningIndex::OpeningIndex(const mesh::Model& model, const FrontOf& front) {
   filled_.assign(holes_.size(), false);
 }
 
-std::vector<std::size_t> OpeningIndex::holes_of(const mesh::Element& part, const std::vector<std::uint32_t>& exclude) const {
+std::vector<std::size_t> OpeningIndex::holes_of(const mesh::Element& part,
+                                                const std::vector<std::uint32_t>& exclude) const {
   std::vector<std::size_t> out;
   if (part.positions.empty()) return out;
   const Vec3 c = surface_centroid(part);
@@ -201,7 +201,8 @@ void OpeningIndex::fill(std::size_t h, mesh::Element& host) {
   };
   auto signed_area = [](const std::vector<Vec2>& loop) {
     double a = 0;
-    for (std::size_t i = 0; i < loop.size(); ++i) a += loop[i][0] * loop[(i + 1) % loop.size()][1] - loop[(i + 1) % loop.size()][0] * loop[i][1];
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      a += loop[i][0] * loop[(i + 1) % loop.size()][1] - loop[(i + 1) % loop.size()][0] * loop[i][1];
     return 0.5 * a;
   };
 

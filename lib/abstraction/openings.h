@@ -6,10 +6,9 @@
 // A hole is a boundary loop of a host element (edges of one triangle,
 // vertices joined by position to 1e-6 m) that is not the host's largest
 // loop (its outline), lies inside the outline in the outline's plane and
-// runs against it (a loop that does not is another panel of the element). A part sits in a hole when, in the loop's best-fit
-// plane, the 2D boxes of the loop and of the part's vertices overlap with
-// IoU >= 0.5, and the part's centroid lies within max(0.3 m, half the loop's
-// diagonal) of that plane. Filling a hole of a host that is one plane polygon
+// runs against it (a loop that does not is another panel of the element). A part sits in a hole when, in the loop's
+// best-fit plane, the 2D boxes of the loop and of the part's vertices overlap with IoU >= 0.5, and the part's centroid
+// lies within max(0.3 m, half the loop's diagonal) of that plane. Filling a hole of a host that is one plane polygon
 // with holes (every vertex within 1 mm of the outline's plane, triangles
 // covering exactly the outline minus the holes, within 1 %) triangulates the
 // host again from its outline and the holes still open (constrained
@@ -32,12 +31,12 @@ namespace gf::abstraction {
 using Vec3 = mesh::Vec3;
 
 struct Hole {
-  std::uint32_t host = 0;             // element id
-  std::vector<std::uint32_t> loop;    // vertex indices into the host, in the host's edge direction
+  std::uint32_t host = 0;                   // element id
+  std::vector<std::uint32_t> loop;          // vertex indices into the host, in the host's edge direction
   Vec3 centroid{0, 0, 0}, normal{0, 0, 1};  // loop plane; normal to the outside
-  Vec3 e1{1, 0, 0}, e2{0, 1, 0};      // in-plane axes
-  std::array<double, 4> box{0, 0, 0, 0};  // the loop's 2D box in (e1, e2) about the centroid: x0, y0, x1, y1
-  double diagonal = 0;                // of that box, metres
+  Vec3 e1{1, 0, 0}, e2{0, 1, 0};            // in-plane axes
+  std::array<double, 4> box{0, 0, 0, 0};    // the loop's 2D box in (e1, e2) about the centroid: x0, y0, x1, y1
+  double diagonal = 0;                      // of that box, metres
 };
 
 class OpeningIndex {

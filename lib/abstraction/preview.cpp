@@ -17,7 +17,8 @@ namespace {
 
 std::vector<int> layers_by_area(const mesh::Model& m) {
   std::vector<mesh::Descriptor> d(m.elements.size());
-  for (std::size_t e = 0; e < d.size(); ++e) d[e].area = surface_area({m.elements[e].positions, m.elements[e].triangles});
+  for (std::size_t e = 0; e < d.size(); ++e)
+    d[e].area = surface_area({m.elements[e].positions, m.elements[e].triangles});
   return gestalt::element_layers(d);
 }
 
@@ -39,7 +40,8 @@ std::string abstraction_preview_png(const mesh::Model& before, const std::vector
   double lo = INFINITY, hi = -INFINITY;
   for (const auto* m : {&before, &after.model})
     for (const auto& e : m->elements)
-      for (const Vec3& p : e.positions) lo = std::min(lo, p[0] * right[0] + p[1] * right[1]), hi = std::max(hi, p[0] * right[0] + p[1] * right[1]);
+      for (const Vec3& p : e.positions)
+        lo = std::min(lo, p[0] * right[0] + p[1] * right[1]), hi = std::max(hi, p[0] * right[0] + p[1] * right[1]);
   const double shift = std::isfinite(lo) ? 1.15 * (hi - lo) + 1.0 : 0.0;
 
   std::vector<io::RenderMesh> meshes;

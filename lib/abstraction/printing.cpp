@@ -44,9 +44,10 @@ std::vector<double> ray_lengths(const mesh::Element& e, const gestalt::detail::E
   if (!(total > 0)) return out;
   for (std::size_t i = 0; i < kSamples; ++i) {
     const double r = rng.uniform() * total;
-    const std::size_t k = std::min<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(),
-                                                cumulative.size() - 1);
-    const Vec3 &a = e.positions[e.triangles[3 * k]], &b = e.positions[e.triangles[3 * k + 1]], &c = e.positions[e.triangles[3 * k + 2]];
+    const std::size_t k = std::min<std::size_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(), cumulative.size() - 1);
+    const Vec3 &a = e.positions[e.triangles[3 * k]], &b = e.positions[e.triangles[3 * k + 1]],
+               &c = e.positions[e.triangles[3 * k + 2]];
     const double s = std::sqrt(rng.uniform()), u = rng.uniform();
     const Vec3 p = add(add(scale(a, 1 - s), scale(b, s * (1 - u))), scale(c, s * u));
     const Vec3 n = normalised(cross(sub(b, a), sub(c, a)), Vec3{0, 0, 1});
@@ -97,8 +98,10 @@ Watertight watertight(const mesh::Model& model, double min_feature) {
   // CGAL's wrap grows with (diagonal / alpha)^2: past 2,000 it runs out of memory and time.
   if (diagonal / w.alpha > 2000.0) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "the minimum feature (%.4g m in the model) is under 1/2000 of the model's %.4g m diagonal: "
-                  "too fine to wrap; print at a smaller scale or a coarser feature", w.alpha, diagonal);
+    std::snprintf(buf, sizeof buf,
+                  "the minimum feature (%.4g m in the model) is under 1/2000 of the model's %.4g m diagonal: "
+                  "too fine to wrap; print at a smaller scale or a coarser feature",
+                  w.alpha, diagonal);
     throw InputError("", buf);
   }
   w.offset = w.alpha / 2;
@@ -115,13 +118,19 @@ PrintCheck check_print(const TriangleMesh& m, double min_feature) {
   e.triangles = m.triangles;
   c.thickness = part_thickness(e);
   char buf[160];
-  if (!c.mesh.closed) c.failure = "not closed";
-  else if (!c.mesh.manifold) c.failure = "not 2-manifold";
-  else if (!c.mesh.outward) c.failure = "not oriented outward";
-  else if (c.mesh.self_intersecting) c.failure = "self-intersecting";
-  else if (!(c.mesh.volume > 0)) c.failure = "no volume";
+  if (!c.mesh.closed)
+    c.failure = "not closed";
+  else if (!c.mesh.manifold)
+    c.failure = "not 2-manifold";
+  else if (!c.mesh.outward)
+    c.failure = "not oriented outward";
+  else if (c.mesh.self_intersecting)
+    c.failure = "self-intersecting";
+  else if (!(c.mesh.volume > 0))
+    c.failure = "no volume";
   else if (min_feature > 0 && c.thickness < 0.9 * min_feature) {
-    std::snprintf(buf, sizeof buf, "%.4f m thick at its thinnest 5 %%, under 0.9 x the minimum feature %.4f m", c.thickness, min_feature);
+    std::snprintf(buf, sizeof buf, "%.4f m thick at its thinnest 5 %%, under 0.9 x the minimum feature %.4f m",
+                  c.thickness, min_feature);
     c.failure = buf;
   }
   c.passed = c.failure.empty();
@@ -146,7 +155,8 @@ std::string thicken(mesh::Element& e, double min_feature, const FrontOf& front) 
     const Vec3 out = outward_normal(m, front);
     bool flip = false;
     for (std::size_t k = 0; k + 2 < e.triangles.size(); k += 3) {
-      const Vec3 &a = e.positions[e.triangles[k]], &b = e.positions[e.triangles[k + 1]], &c = e.positions[e.triangles[k + 2]];
+      const Vec3 &a = e.positions[e.triangles[k]], &b = e.positions[e.triangles[k + 1]],
+                 &c = e.positions[e.triangles[k + 2]];
       const Vec3 nn = cross(sub(b, a), sub(c, a));
       if (norm(nn) > 0) {
         flip = mesh::dot(nn, out) < 0;

@@ -48,7 +48,7 @@ struct PrintCheck {
   double thickness = 0;    // part_thickness of the whole, metres
   double min_feature = 0;  // metres (0 = no thickness demand)
   bool passed = false;
-  std::string failure;     // the first check that failed, in words; empty when passed
+  std::string failure;  // the first check that failed, in words; empty when passed
 };
 
 PrintCheck check_print(const TriangleMesh& mesh, double min_feature);

@@ -42,7 +42,8 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
   const bool given = norm(options.normal) > 0;
   if (!given && r.planarity > 0.1) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "the group is not on a plane: sigma3/sigma2 = %.3f (a base shape needs at most 0.1)", r.planarity);
+    std::snprintf(buf, sizeof buf, "the group is not on a plane: sigma3/sigma2 = %.3f (a base shape needs at most 0.1)",
+                  r.planarity);
     throw InputError("", buf);
   }
   // Frame: n to the outside, e1 horizontal where it can be.
@@ -134,7 +135,8 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
   }
 
   // Heights met at each 2D point: its triangles', and the back for points on the rim.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> edge_tris;  // undirected edge -> triangles
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>>
+      edge_tris;  // undirected edge -> triangles
   for (std::size_t t3 = 0; t3 < nt; ++t3)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = sub2.triangles[3 * t3 + k], b = sub2.triangles[3 * t3 + (k + 1) % 3];
@@ -175,8 +177,10 @@ Relief base_shape(const mesh::Model& model, const Members& m, const FrontOf& fro
       const double hi = tri_h[t3];
       if (!(hi > lo)) continue;
       std::vector<double> ca, cb;
-      for (const double h : levels[a]) if (h >= lo && h <= hi) ca.push_back(h);
-      for (const double h : levels[b]) if (h >= lo && h <= hi) cb.push_back(h);
+      for (const double h : levels[a])
+        if (h >= lo && h <= hi) ca.push_back(h);
+      for (const double h : levels[b])
+        if (h >= lo && h <= hi) cb.push_back(h);
       std::size_t i = 0, j = 0;
       while (i + 1 < ca.size() || j + 1 < cb.size()) {
         const bool up_b = i + 1 >= ca.size() || (j + 1 < cb.size() && cb[j + 1] <= ca[i + 1]);

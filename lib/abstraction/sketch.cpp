@@ -39,7 +39,8 @@ double polyline_length(const std::vector<Pixel2>& p) {
 
 double polygon_area(const std::vector<Pixel2>& p) {
   double a = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) a += p[i][0] * p[(i + 1) % p.size()][1] - p[(i + 1) % p.size()][0] * p[i][1];
+  for (std::size_t i = 0; i < p.size(); ++i)
+    a += p[i][0] * p[(i + 1) % p.size()][1] - p[(i + 1) % p.size()][0] * p[i][1];
   return 0.5 * std::abs(a);
 }
 
@@ -48,7 +49,8 @@ void fill_loop(Mask& m, const std::vector<Pixel2>& loop) {
   if (loop.size() < 3) return;
   double y0 = INFINITY, y1 = -INFINITY;
   for (const Pixel2& p : loop) y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
-  for (int j = std::max(0, static_cast<int>(std::floor(y0))); j < std::min(m.height(), static_cast<int>(std::ceil(y1)) + 1); ++j) {
+  for (int j = std::max(0, static_cast<int>(std::floor(y0)));
+       j < std::min(m.height(), static_cast<int>(std::ceil(y1)) + 1); ++j) {
     const double y = j + 0.5;
     std::vector<double> xs;
     for (std::size_t i = 0; i < loop.size(); ++i) {
@@ -57,7 +59,8 @@ void fill_loop(Mask& m, const std::vector<Pixel2>& loop) {
     }
     std::sort(xs.begin(), xs.end());
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2)
-      for (int i = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5))); i <= std::min(m.width() - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5))); ++i)
+      for (int i = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
+           i <= std::min(m.width() - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5))); ++i)
         m.set(i, j);
   }
 }
@@ -67,7 +70,8 @@ std::vector<Pixel2> resampled(const std::vector<Pixel2>& p) {
   std::vector<Pixel2> out;
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil(dist2(p[i], p[i + 1]))));
-    for (int k = 0; k < n; ++k) out.push_back({p[i][0] + (p[i + 1][0] - p[i][0]) * k / n, p[i][1] + (p[i + 1][1] - p[i][1]) * k / n});
+    for (int k = 0; k < n; ++k)
+      out.push_back({p[i][0] + (p[i + 1][0] - p[i][0]) * k / n, p[i][1] + (p[i + 1][1] - p[i][1]) * k / n});
   }
   if (!p.empty()) out.push_back(p.back());
   return out;
@@ -119,17 +123,21 @@ IdBuffer id_buffer(const mesh::Model& model, const io::Camera& cam) {
       double t = near;
       for (std::size_t k = 0; k < hits.size(); ++k)
         if (static_cast<std::int64_t>(hits[k]) == best) t = dist[k];
-      b.depth[at] = t * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]) +
-                    ((o[0] - cam.position[0]) * f[0] + (o[1] - cam.position[1]) * f[1] + (o[2] - cam.position[2]) * f[2]);
+      b.depth[at] =
+          t * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]) +
+          ((o[0] - cam.position[0]) * f[0] + (o[1] - cam.position[1]) * f[1] + (o[2] - cam.position[2]) * f[2]);
     }
   return b;
 }
 
 const char* stroke_kind_name(StrokeKind k) {
   switch (k) {
-    case StrokeKind::line: return "line";
-    case StrokeKind::closed: return "closed";
-    case StrokeKind::zigzag: return "zigzag";
+    case StrokeKind::line:
+      return "line";
+    case StrokeKind::closed:
+      return "closed";
+    case StrokeKind::zigzag:
+      return "zigzag";
   }
   return "line";
 }
@@ -154,16 +162,19 @@ Sketch parse_sketch(const nlohmann::json& doc, const std::string& where) {
       if (!std::isfinite(x) || !std::isfinite(y)) throw InputError(where, at + ": a point is not finite");
       if (x < 0 || y < 0 || x > s.camera.width || y > s.camera.height)
         throw InputError(where, at + ": point (" + fixed(x, 1) + ", " + fixed(y, 1) + ") lies off the " +
-                                    std::to_string(s.camera.width) + " x " + std::to_string(s.camera.height) + " image");
+                                    std::to_string(s.camera.width) + " x " + std::to_string(s.camera.height) +
+                                    " image");
       st.points.push_back({x, y});
     }
     if (st.points.size() < 2) throw InputError(where, at + ": a stroke needs at least 2 points");
     if (!js.contains("t") || !js.at("t").is_array() || js.at("t").size() != st.points.size())
       throw InputError(where, at + ": \"t\" needs one time (seconds) per point");
     for (const auto& t : js.at("t")) {
-      if (!t.is_number() || !std::isfinite(t.get<double>())) throw InputError(where, at + ": a time is not a finite number");
+      if (!t.is_number() || !std::isfinite(t.get<double>()))
+        throw InputError(where, at + ": a time is not a finite number");
       const double v = t.get<double>();
-      if (v < last_t) throw InputError(where, at + ": times go back (" + fixed(v) + " s after " + fixed(last_t) + " s)");
+      if (v < last_t)
+        throw InputError(where, at + ": times go back (" + fixed(v) + " s after " + fixed(last_t) + " s)");
       st.t.push_back(last_t = v);
     }
     s.strokes.push_back(std::move(st));
@@ -177,10 +188,12 @@ StrokeKind classify_stroke(const Stroke& st, double diagonal) {
     if (dist2(q, p.back()) >= 0.005 * diagonal) p.push_back(q);
   if (p.size() == 1 || dist2(st.points.back(), p.back()) > 0) p.push_back(st.points.back());
   const double length = polyline_length(st.points);
-  if (length > 0 && dist2(st.points.front(), st.points.back()) <= 0.1 * length && p.size() >= 3) return StrokeKind::closed;
+  if (length > 0 && dist2(st.points.front(), st.points.back()) <= 0.1 * length && p.size() >= 3)
+    return StrokeKind::closed;
   int turns = 0;
   for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    const double ax = p[i][0] - p[i - 1][0], ay = p[i][1] - p[i - 1][1], bx = p[i + 1][0] - p[i][0], by = p[i + 1][1] - p[i][1];
+    const double ax = p[i][0] - p[i - 1][0], ay = p[i][1] - p[i - 1][1], bx = p[i + 1][0] - p[i][0],
+                 by = p[i + 1][1] - p[i][1];
     const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
     if (la > 0 && lb > 0 && (ax * bx + ay * by) / (la * lb) < std::cos(120.0 * M_PI / 180.0)) ++turns;
   }
@@ -196,7 +209,8 @@ std::vector<StrokeSet> stroke_sets(const Sketch& s) {
       const Stroke& prev = s.strokes[sets.back().strokes.back()];
       if (s.strokes[i].t.front() - prev.t.back() <= 1.0)
         for (const std::size_t k : sets.back().strokes)
-          for (const Pixel2& q : s.strokes[k].points) join = join || dist2(q, s.strokes[i].points.front()) <= 0.03 * diagonal;
+          for (const Pixel2& q : s.strokes[k].points)
+            join = join || dist2(q, s.strokes[i].points.front()) <= 0.03 * diagonal;
     }
     if (!join) sets.emplace_back();
     sets.back().strokes.push_back(i);
@@ -211,7 +225,8 @@ std::vector<StrokeSet> stroke_sets(const Sketch& s) {
       pts.insert(pts.end(), s.strokes[k].points.begin(), s.strokes[k].points.end());
     }
     set.kind = any_zigzag ? StrokeKind::zigzag : (all_closed ? StrokeKind::closed : StrokeKind::line);
-    for (const Pixel2& p : pts) set.centre[0] += p[0] / static_cast<double>(pts.size()), set.centre[1] += p[1] / static_cast<double>(pts.size());
+    for (const Pixel2& p : pts)
+      set.centre[0] += p[0] / static_cast<double>(pts.size()), set.centre[1] += p[1] / static_cast<double>(pts.size());
     set.area = polygon_area(convex_hull_2d(pts));
   }
   return sets;
@@ -221,7 +236,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
                               std::size_t alternatives) {
   SketchIntent out;
   out.sets = stroke_sets(sketch);
-  const double scale = std::min(1.0, static_cast<double>(kMaskSide) / std::max(sketch.camera.width, sketch.camera.height));
+  const double scale =
+      std::min(1.0, static_cast<double>(kMaskSide) / std::max(sketch.camera.width, sketch.camera.height));
   const io::Camera cam = scaled(sketch.camera, scale);
   const double diagonal = std::hypot(cam.width, cam.height);
 
@@ -229,12 +245,14 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
   Mask a(cam.width, cam.height);
   std::vector<Pixel2> all;
   // The masks' own scale per axis (their sides are rounded to whole pixels).
-  const double sx = static_cast<double>(cam.width) / sketch.camera.width, sy = static_cast<double>(cam.height) / sketch.camera.height;
+  const double sx = static_cast<double>(cam.width) / sketch.camera.width,
+               sy = static_cast<double>(cam.height) / sketch.camera.height;
   for (const Stroke& st : sketch.strokes) {
     std::vector<Pixel2> p;
     for (const Pixel2& q : st.points) p.push_back({q[0] * sx, q[1] * sy});
     a.stroke(p, 0.005 * diagonal);
-    if (classify_stroke(st, std::hypot(sketch.camera.width, sketch.camera.height)) == StrokeKind::closed) fill_loop(a, p);
+    if (classify_stroke(st, std::hypot(sketch.camera.width, sketch.camera.height)) == StrokeKind::closed)
+      fill_loop(a, p);
     const auto r = resampled(p);
     all.insert(all.end(), r.begin(), r.end());
   }
@@ -260,11 +278,13 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
         double x, y, depth;
         if (!io::project(cam, {p[0], p[1], p[2]}, x, y, depth)) continue;
         mp.push_back({x, y});
-        nearest = std::min(nearest, (p[0] - cam.position[0]) * f[0] + (p[1] - cam.position[1]) * f[1] + (p[2] - cam.position[2]) * f[2]);
+        nearest = std::min(nearest, (p[0] - cam.position[0]) * f[0] + (p[1] - cam.position[1]) * f[1] +
+                                        (p[2] - cam.position[2]) * f[2]);
       }
       if (mp.empty()) continue;
       double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-      for (const Pixel2& q : mp) x0 = std::min(x0, q[0]), y0 = std::min(y0, q[1]), x1 = std::max(x1, q[0]), y1 = std::max(y1, q[1]);
+      for (const Pixel2& q : mp)
+        x0 = std::min(x0, q[0]), y0 = std::min(y0, q[1]), x1 = std::max(x1, q[0]), y1 = std::max(y1, q[1]);
       largest = std::max(largest, std::hypot(x1 - x0, y1 - y0));
       areas.push_back(polygon_area(convex_hull_2d(mp)));
       pts.insert(pts.end(), mp.begin(), mp.end());
@@ -283,7 +303,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
         if (!b.at(i, j)) continue;
         const std::size_t at = static_cast<std::size_t>(j) * cam.width + i;
         const std::int32_t e = ids.id[at];
-        if (e >= 0 && !std::binary_search(groups[g].elements.begin(), groups[g].elements.end(), static_cast<std::uint32_t>(e)) &&
+        if (e >= 0 &&
+            !std::binary_search(groups[g].elements.begin(), groups[g].elements.end(), static_cast<std::uint32_t>(e)) &&
             ids.depth[at] < nearest - in_front)
           b.set(i, j, false);
       }
@@ -296,7 +317,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
     m.f1 = 2 * m.precision * m.recall / (m.precision + m.recall);
     out.ranking.push_back(m);
   }
-  std::stable_sort(out.ranking.begin(), out.ranking.end(), [](const GroupMatch& x, const GroupMatch& y) { return x.f1 > y.f1; });
+  std::stable_sort(out.ranking.begin(), out.ranking.end(),
+                   [](const GroupMatch& x, const GroupMatch& y) { return x.f1 > y.f1; });
   if (out.ranking.empty()) throw InputError("", "the strokes meet no group");
   // The operation the sets ask of one group.
   auto choose = [&](const GroupMatch& best) {
@@ -304,7 +326,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
     const Group& g = groups[best.group];
     choice.group = best.group;
     choice.request.group = static_cast<std::uint32_t>(best.group);
-    const std::string which = g.display_name() + " (F1 " + fixed(best.f1) + ", P " + fixed(best.precision) + ", R " + fixed(best.recall) + ")";
+    const std::string which = g.display_name() + " (F1 " + fixed(best.f1) + ", P " + fixed(best.precision) + ", R " +
+                              fixed(best.recall) + ")";
     int zigzags = 0, lines = 0, elementish = 0;
     const double element_px = member_area_px[best.group] / (sx * sy);  // back in the image's pixels
     for (const StrokeSet& s : out.sets) {
@@ -335,7 +358,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
       choice.request.op = Operator::summary;
       choice.request.k = k;
       choice.request.direction = axis.direction;
-      choice.reason = which + ": " + why + ": summary, k = " + std::to_string(k) + " along its " + summary_direction_name(axis.direction);
+      choice.reason = which + ": " + why + ": summary, k = " + std::to_string(k) + " along its " +
+                      summary_direction_name(axis.direction);
       return true;
     };
     const bool regular = g.type == "regularity" && !g.lattice.cells.empty();
@@ -343,7 +367,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
       choice.request.op = Operator::relief;
       choice.reason = which + ": zig-zag and line sets together: base shape";
     } else if (regular && elementish >= 2 && summary(elementish, std::to_string(elementish) + " element-shaped sets")) {
-    } else if (regular && lines >= 2 && best.recall >= 0.9 && summary(lines, std::to_string(lines) + " line sets over the group")) {
+    } else if (regular && lines >= 2 && best.recall >= 0.9 &&
+               summary(lines, std::to_string(lines) + " line sets over the group")) {
     } else {
       choice.request.op = Operator::embrace;
       choice.reason = which + ": " + (zigzags ? "zig-zag" : "closed or line") + " strokes: embracing";
@@ -354,7 +379,8 @@ SketchIntent interpret_sketch(const mesh::Model& model, const std::vector<Group>
   out.group = first.group;
   out.request = first.request;
   out.reason = first.reason;
-  for (std::size_t i = 1; i < out.ranking.size() && i <= alternatives; ++i) out.alternatives.push_back(choose(out.ranking[i]));
+  for (std::size_t i = 1; i < out.ranking.size() && i <= alternatives; ++i)
+    out.alternatives.push_back(choose(out.ranking[i]));
   return out;
 }
 

@@ -70,8 +70,8 @@ StrokeKind classify_stroke(const Stroke& stroke, double image_diagonal);
 struct StrokeSet {
   std::vector<std::size_t> strokes;  // indices into Sketch::strokes
   StrokeKind kind = StrokeKind::line;
-  Pixel2 centre{0, 0};               // mean of its points
-  double area = 0;                   // pixels^2: the 2D hull of its points
+  Pixel2 centre{0, 0};  // mean of its points
+  double area = 0;      // pixels^2: the 2D hull of its points
 };
 
 std::vector<StrokeSet> stroke_sets(const Sketch& sketch);
@@ -99,8 +99,8 @@ struct SketchChoice {
 };
 
 struct SketchIntent {
-  std::size_t group = 0;         // the winner, index into the groups given
-  OperationRequest request;      // its operation (request.group = group)
+  std::size_t group = 0;     // the winner, index into the groups given
+  OperationRequest request;  // its operation (request.group = group)
   std::string reason;
   std::vector<StrokeSet> sets;
   std::vector<GroupMatch> ranking;         // every group with R > 0, best first

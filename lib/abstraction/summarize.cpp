@@ -44,9 +44,12 @@ Vec3 scaling_axis(const mesh::Element& e, const Vec3& dir) {
 
 const char* summary_direction_name(SummaryDirection d) {
   switch (d) {
-    case SummaryDirection::automatic: return "auto";
-    case SummaryDirection::rows: return "rows";
-    case SummaryDirection::columns: return "columns";
+    case SummaryDirection::automatic:
+      return "auto";
+    case SummaryDirection::rows:
+      return "rows";
+    case SummaryDirection::columns:
+      return "columns";
   }
   return "auto";
 }
@@ -100,7 +103,8 @@ SummaryResult summarize(const mesh::Model& model, const Lattice& l, SummaryDirec
 
   double x_min = INFINITY, x_max = -INFINITY, length_sum = 0;
   for (const std::uint32_t id : l.order) {
-    if (model.elements.at(id).positions.empty()) throw InputError("", "member " + model.elements[id].name + " has no vertices");
+    if (model.elements.at(id).positions.empty())
+      throw InputError("", "member " + model.elements[id].name + " has no vertices");
     double lo = INFINITY, hi = -INFINITY;
     for (const Vec3& p : model.elements.at(id).positions) {
       const double x = dot(p, dir);

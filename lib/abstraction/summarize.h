@@ -39,14 +39,14 @@ using Vec3 = mesh::Vec3;
 enum class SummaryDirection { automatic, rows, columns };
 
 struct Lattice {
-  std::vector<std::uint32_t> order;        // member ids, row-major
-  std::vector<std::array<int, 2>> cells;   // [row, column] per member of `order`
-  Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};   // metres; step_v zero for a path
+  std::vector<std::uint32_t> order;       // member ids, row-major
+  std::vector<std::array<int, 2>> cells;  // [row, column] per member of `order`
+  Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};  // metres; step_v zero for a path
   int rows = 0, columns = 0;
 };
 
 struct Exemplar {
-  mesh::Element element;   // the scaled, moved copy (name and id of its source)
+  mesh::Element element;  // the scaled, moved copy (name and id of its source)
   std::uint32_t source = 0;
   int line = 0, index = 0;  // lattice line (row or column) and place in it
 };
@@ -54,7 +54,7 @@ struct Exemplar {
 struct SummaryResult {
   std::vector<Exemplar> exemplars;  // line by line, along the direction
   SummaryDirection direction = SummaryDirection::columns;
-  int n = 0, k = 0;                 // cells along the direction, exemplars per line
+  int n = 0, k = 0;                            // cells along the direction, exemplars per line
   double spacing = 0, length = 0, extent = 0;  // s, L, E (metres)
   double new_spacing = 0, new_length = 0;      // s', L'
   double scale = 1;                            // s' / s
@@ -72,9 +72,9 @@ SummaryDirection resolve_direction(const Lattice& lattice, SummaryDirection dire
 
 struct LatticeAxis {
   SummaryDirection direction = SummaryDirection::columns;  // resolved
-  bool along_columns = true;  // places are columns (cells[1]); else rows (cells[0])
-  Vec3 step{0, 0, 0};         // the lattice step along the places, metres
-  int cells = 0;              // n: places from the lowest to the highest one taken
+  bool along_columns = true;                               // places are columns (cells[1]); else rows (cells[0])
+  Vec3 step{0, 0, 0};                                      // the lattice step along the places, metres
+  int cells = 0;                                           // n: places from the lowest to the highest one taken
 };
 LatticeAxis lattice_axis(const Lattice& lattice, SummaryDirection direction);
 

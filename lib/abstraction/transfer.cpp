@@ -25,7 +25,9 @@ using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS
 struct Rigid {
   double c = 1, s = 0;  // cos, sin of the turn about z
   Vec3 shift{0, 0, 0};
-  Vec3 apply(const Vec3& p) const { return {c * p[0] - s * p[1] + shift[0], s * p[0] + c * p[1] + shift[1], p[2] + shift[2]}; }
+  Vec3 apply(const Vec3& p) const {
+    return {c * p[0] - s * p[1] + shift[0], s * p[0] + c * p[1] + shift[1], p[2] + shift[2]};
+  }
   Vec3 turn(const Vec3& v) const { return {c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]}; }
 };
 
@@ -51,9 +53,10 @@ Rigid fit_rigid(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
 
 }  // namespace
 
-std::vector<Match> like_configurations(const std::vector<mesh::Descriptor>& d, const std::vector<gestalt::ProximityEdge>& edges,
-                                       const std::vector<std::uint32_t>& pattern, const std::vector<std::uint32_t>& exclude,
-                                       const TransferOptions& o) {
+std::vector<Match> like_configurations(const std::vector<mesh::Descriptor>& d,
+                                       const std::vector<gestalt::ProximityEdge>& edges,
+                                       const std::vector<std::uint32_t>& pattern,
+                                       const std::vector<std::uint32_t>& exclude, const TransferOptions& o) {
   std::vector<Match> out;
   if (pattern.size() < 2) return out;
   const std::uint32_t n = static_cast<std::uint32_t>(d.size());
@@ -93,7 +96,8 @@ std::vector<Match> like_configurations(const std::vector<mesh::Descriptor>& d, c
   };
   std::size_t tree_edges = 0;
   for (const auto& e : inner) {
-    const auto a = find(static_cast<std::uint32_t>(in_pattern[e.a])), b = find(static_cast<std::uint32_t>(in_pattern[e.b]));
+    const auto a = find(static_cast<std::uint32_t>(in_pattern[e.a])),
+               b = find(static_cast<std::uint32_t>(in_pattern[e.b]));
     if (a == b) continue;
     root[std::max(a, b)] = std::min(a, b);
     boost::add_edge(in_pattern[e.a], in_pattern[e.b], small);

@@ -57,6 +57,7 @@ std::vector<Match> like_configurations(const std::vector<mesh::Descriptor>& desc
 // `g` (whose members are `pattern`, sorted) carried to a match: members and
 // lattice order mapped, cells kept, lattice steps turned; named
 // "<g's name>.t<index>", dominance g's.
-Group transferred_group(const Group& g, const std::vector<std::uint32_t>& pattern, const Match& match, std::size_t index);
+Group transferred_group(const Group& g, const std::vector<std::uint32_t>& pattern, const Match& match,
+                        std::size_t index);
 
 }  // namespace gf::abstraction

@@ -78,8 +78,7 @@ TriangleMesh alpha_wrap(const TriangleMesh& soup, double alpha, double offset) {
   for (Mesh::Face_index f : wrap.faces()) {
     // The wrap is a triangle mesh.
     const Mesh::Halfedge_index h = wrap.halfedge(f);
-    std::array<std::uint32_t, 3> t{index[wrap.target(h)], index[wrap.target(wrap.next(h))],
-                                   index[wrap.source(h)]};
+    std::array<std::uint32_t, 3> t{index[wrap.target(h)], index[wrap.target(wrap.next(h))], index[wrap.source(h)]};
     std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
     tris.push_back(t);
   }

@@ -292,8 +292,7 @@ using Frame = std::array<Vec3, 3>;  // orthonormal axes
 
 // The tight box of `points` with the given axes.
 OrientedBox box_along(const std::vector<Point3>& points, const Frame& axes) {
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::max()};
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
   Vec3 hi = scaled(lo, -1);
   for (const Point3& p : points) {
     const Vec3 v = to_vec(p);
@@ -344,8 +343,7 @@ Frame frame_flush_with(const std::vector<Point3>& points, const Vec3& n) {
     // A side of the minimum rectangle lies along a hull edge; the first
     // side gives the rectangle's direction.
     const double dx = rect[1].x() - rect[0].x(), dy = rect[1].y() - rect[0].y();
-    if (dx != 0 || dy != 0)
-      a = normalised(Vec3{dx * u[0] + dy * v[0], dx * u[1] + dy * v[1], dx * u[2] + dy * v[2]});
+    if (dx != 0 || dy != 0) a = normalised(Vec3{dx * u[0] + dy * v[0], dx * u[1] + dy * v[1], dx * u[2] + dy * v[2]});
   }
   return {a, cross(n, a), n};
 }
@@ -362,8 +360,7 @@ Vec3 canonical_sign(const Vec3& a) {
 // Axes by decreasing extent, signs canonical, right-handed.
 OrientedBox canonical(const OrientedBox& box) {
   std::array<std::size_t, 3> order{0, 1, 2};
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return box.half[a] > box.half[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return box.half[a] > box.half[b]; });
   OrientedBox out;
   out.centre = box.centre;
   for (std::size_t k = 0; k < 3; ++k) out.half[k] = box.half[order[k]];
@@ -464,9 +461,7 @@ OrientedBox oriented_bounding_box(const std::vector<Vec3>& points) {
   const IndexedHull hull = hull_3(pts);
   ObbTraits::Aff_transformation_3 rotation;
   CGAL::oriented_bounding_box(hull.vertices, rotation,
-                              CGAL::parameters::geom_traits(ObbTraits())
-                                  .use_convex_hull(false)
-                                  .random_seed(20110101u));
+                              CGAL::parameters::geom_traits(ObbTraits()).use_convex_hull(false).random_seed(20110101u));
   // The rotation maps the points into the frame where their box is axis-aligned:
   // its rows are the box's axes.
   Frame axes;

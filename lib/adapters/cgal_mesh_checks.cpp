@@ -6,9 +6,9 @@
 // input (the kind worth checking) from failing the conversion, and
 // triangles that share a vertex index count as adjacent exactly as given.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/box_intersection_d.h>
 #include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
 #include <CGAL/Intersections_3/Triangle_3_Triangle_3.h>
+#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <array>
@@ -88,7 +88,7 @@ bool self_intersecting(const std::vector<Tri>& tris, const std::vector<Point>& p
   for (std::size_t k = 0; k < tris.size(); ++k) {
     const Tri& t = tris[k];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // no triangle to intersect
-    if (CGAL::collinear(p[t[0]], p[t[1]], p[t[2]])) continue;     // no area: CGAL's predicates refuse it
+    if (CGAL::collinear(p[t[0]], p[t[1]], p[t[2]])) continue;    // no area: CGAL's predicates refuse it
     boxes.emplace_back(p[t[0]].bbox() + p[t[1]].bbox() + p[t[2]].bbox(), k);
   }
   // Stop at the first intersection: the callback throws a small marker.
@@ -180,7 +180,8 @@ MeshCheck check_mesh(const TriangleMesh& mesh) {
     for (std::uint32_t v : t) used[v] = 1;
   for (std::size_t v = 0; v < n; ++v)
     if (used[v] && !root_seen[vertices.find(v)]) root_seen[vertices.find(v)] = 1, ++check.components;
-  for (const Tri& t : tris) check.area += std::sqrt(CGAL::to_double(Triangle(points[t[0]], points[t[1]], points[t[2]]).squared_area()));
+  for (const Tri& t : tris)
+    check.area += std::sqrt(CGAL::to_double(Triangle(points[t[0]], points[t[1]], points[t[2]]).squared_area()));
 
   // Edges: each undirected edge must be used twice, once in each direction
   // for a consistent orientation.
@@ -196,8 +197,10 @@ MeshCheck check_mesh(const TriangleMesh& mesh) {
   for (std::size_t e = 0; e < edges.size() && closed;) {
     std::size_t f = e;
     while (f < edges.size() && edges[f][0] == edges[e][0] && edges[f][1] == edges[e][1]) ++f;
-    if (f - e != 2) closed = false;
-    else if (edges[e][2] == edges[e + 1][2]) consistent = false;
+    if (f - e != 2)
+      closed = false;
+    else if (edges[e][2] == edges[e + 1][2])
+      consistent = false;
     e = f;
   }
   check.closed = closed;

@@ -82,9 +82,8 @@ bool face_block(Face f, Polygon& block) {
   if (outers.empty()) return false;
   // A bounded face has one outer boundary; keep the largest ring should
   // rounding ever produce more.
-  auto largest = std::max_element(outers.begin(), outers.end(), [](const Ring& a, const Ring& b) {
-    return signed_area(a) < signed_area(b);
-  });
+  auto largest = std::max_element(outers.begin(), outers.end(),
+                                  [](const Ring& a, const Ring& b) { return signed_area(a) < signed_area(b); });
   block.outer = std::move(*largest);
   return true;
 }

@@ -78,7 +78,8 @@ std::vector<std::uint8_t> render_rgb(const std::vector<RenderMesh>& meshes, cons
   std::vector<int> layer_of;   // by geometry id
   for (const RenderMesh& m : meshes) {
     if (m.indices.size() < 3) continue;
-    if (m.layer < 0 || m.layer > 31) throw InputError("preview", "layer " + std::to_string(m.layer) + " is not in 0..31");
+    if (m.layer < 0 || m.layer > 31)
+      throw InputError("preview", "layer " + std::to_string(m.layer) + " is not in 0..31");
     RTCGeometry g = rtcNewGeometry(es.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryMask(g, 1u << m.layer);
     const std::size_t nv = m.positions.size() / 3, nt = m.indices.size() / 3;

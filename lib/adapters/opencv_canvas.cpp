@@ -63,19 +63,25 @@ std::vector<cv::Point> ring_points(const Canvas& c, const geo::Ring& ring) {
 void Canvas::fill_polygon(const geo::Polygon& polygon, Rgb colour) {
   std::vector<std::vector<cv::Point>> rings{ring_points(*this, polygon.outer)};
   for (const geo::Ring& h : polygon.holes) rings.push_back(ring_points(*this, h));
-  impl_->mark([&](cv::Mat& m) { cv::fillPoly(m, rings, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), cv::LINE_AA, kShift); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::fillPoly(m, rings, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), cv::LINE_AA, kShift);
+  });
 }
 
 void Canvas::stroke_ring(const geo::Ring& ring, Rgb colour, double width_px) {
   const std::vector<std::vector<cv::Point>> rings{ring_points(*this, ring)};
   const int t = std::max(1, static_cast<int>(std::lround(width_px)));
-  impl_->mark([&](cv::Mat& m) { cv::polylines(m, rings, true, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::polylines(m, rings, true, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift);
+  });
 }
 
 void Canvas::stroke_polyline(const std::vector<geo::Vec2>& line, Rgb colour, double width_px) {
   const std::vector<std::vector<cv::Point>> lines{ring_points(*this, line)};
   const int t = std::max(1, static_cast<int>(std::lround(width_px)));
-  impl_->mark([&](cv::Mat& m) { cv::polylines(m, lines, false, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::polylines(m, lines, false, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift);
+  });
 }
 
 void Canvas::stroke_ring_metres(const geo::Ring& ring, Rgb colour, double width_m) {
@@ -86,7 +92,9 @@ void Canvas::fill_circle(geo::Vec2 centre, double radius_m, Rgb colour) {
   const auto q = to_pixel(centre);
   const cv::Point c(static_cast<int>(std::lround(q[0] * kSub)), static_cast<int>(std::lround(q[1] * kSub)));
   const int r = std::max(1, static_cast<int>(std::lround(radius_m * scale_ * kSub)));
-  impl_->mark([&](cv::Mat& m) { cv::circle(m, c, r, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), cv::FILLED, cv::LINE_AA, kShift); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::circle(m, c, r, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), cv::FILLED, cv::LINE_AA, kShift);
+  });
 }
 
 void Canvas::stroke_circle(geo::Vec2 centre, double radius_m, Rgb colour, double width_px) {
@@ -94,19 +102,25 @@ void Canvas::stroke_circle(geo::Vec2 centre, double radius_m, Rgb colour, double
   const cv::Point c(static_cast<int>(std::lround(q[0] * kSub)), static_cast<int>(std::lround(q[1] * kSub)));
   const int r = std::max(1, static_cast<int>(std::lround(radius_m * scale_ * kSub)));
   const int t = std::max(1, static_cast<int>(std::lround(width_px)));
-  impl_->mark([&](cv::Mat& m) { cv::circle(m, c, r, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::circle(m, c, r, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA, kShift);
+  });
 }
 
 void Canvas::text(int x, int y, const std::string& s, Rgb colour, double size_px) {
   const double scale = size_px / 22.0;  // FONT_HERSHEY_SIMPLEX is about 22 px high at scale 1
   const int t = std::max(1, static_cast<int>(std::lround(size_px / 12.0)));
   impl_->mark([&](cv::Mat& m) {
-    cv::putText(m, s, cv::Point(x, y), cv::FONT_HERSHEY_SIMPLEX, scale, m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA);
+    cv::putText(m, s, cv::Point(x, y), cv::FONT_HERSHEY_SIMPLEX, scale,
+                m.channels() == 1 ? cv::Scalar(255) : bgr(colour), t, cv::LINE_AA);
   });
 }
 
 void Canvas::fill_rect_px(int x0, int y0, int x1, int y1, Rgb colour) {
-  impl_->mark([&](cv::Mat& m) { cv::rectangle(m, cv::Point(x0, y0), cv::Point(x1, y1), m.channels() == 1 ? cv::Scalar(255) : bgr(colour), cv::FILLED); });
+  impl_->mark([&](cv::Mat& m) {
+    cv::rectangle(m, cv::Point(x0, y0), cv::Point(x1, y1), m.channels() == 1 ? cv::Scalar(255) : bgr(colour),
+                  cv::FILLED);
+  });
 }
 
 void Canvas::begin_layer() {

@@ -22,7 +22,9 @@ void binarise(Mask& mask) {
   for (auto& v : mask) v = v ? 255 : 0;
 }
 
-cv::Mat disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)); }
+cv::Mat disc(int radius) {
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+}
 
 // Joins regions that touch only at a corner (a 2x2 block "10/01" or "01/10")
 // by switching on one of the two off pixels, so that 8- and 4-connectivity
@@ -33,8 +35,10 @@ void bridge_diagonals(cv::Mat& m) {
     std::uint8_t* r1 = m.ptr<std::uint8_t>(y + 1);
     for (int x = 0; x + 1 < m.cols; ++x) {
       const bool a = r0[x], b = r0[x + 1], c = r1[x], d = r1[x + 1];
-      if (a && d && !b && !c) r0[x + 1] = 255;
-      else if (b && c && !a && !d) r0[x] = 255;
+      if (a && d && !b && !c)
+        r0[x + 1] = 255;
+      else if (b && c && !a && !d)
+        r0[x] = 255;
     }
   }
 }
@@ -87,7 +91,9 @@ PixelRing to_pixel_edges(const std::vector<cv::Point>& pts, bool hole) {
 // background) so the chain is 4-connected, then drop collinear points.
 std::vector<cv::Point> four_connected(const std::vector<cv::Point>& chain, const cv::Mat& m) {
   auto on = [&](int x, int y) { return x >= 0 && y >= 0 && x < m.cols && y < m.rows && m.at<std::uint8_t>(y, x) != 0; };
-  auto border = [&](int x, int y) { return on(x, y) && (!on(x - 1, y) || !on(x + 1, y) || !on(x, y - 1) || !on(x, y + 1)); };
+  auto border = [&](int x, int y) {
+    return on(x, y) && (!on(x - 1, y) || !on(x + 1, y) || !on(x, y - 1) || !on(x, y + 1));
+  };
   std::vector<cv::Point> path;
   path.reserve(chain.size() * 2);
   for (std::size_t i = 0, n = chain.size(); i < n; ++i) {
@@ -179,7 +185,8 @@ std::vector<PixelPolygon> trace_regions(const Mask& mask, int width, int height,
       k.polygon.holes.push_back(to_pixel_edges(simplified(contours[h]), true));
     out.push_back(std::move(k));
   }
-  std::sort(out.begin(), out.end(), [](const Keyed& a, const Keyed& b) { return std::tie(a.top, a.left) < std::tie(b.top, b.left); });
+  std::sort(out.begin(), out.end(),
+            [](const Keyed& a, const Keyed& b) { return std::tie(a.top, a.left) < std::tie(b.top, b.left); });
   std::vector<PixelPolygon> polygons;
   polygons.reserve(out.size());
   for (auto& k : out) polygons.push_back(std::move(k.polygon));
@@ -207,7 +214,8 @@ std::string render_coverage_preview(const std::vector<std::uint8_t>& rgb, const 
     cv::resize(on, on, size, 0, 0, cv::INTER_NEAREST);
   }
   cv::Mat tinted;
-  cv::addWeighted(image, 1.0 - style.tint_opacity, cv::Mat(image.size(), CV_8UC3, cv::Scalar(style.tint_b, style.tint_g, style.tint_r)),
+  cv::addWeighted(image, 1.0 - style.tint_opacity,
+                  cv::Mat(image.size(), CV_8UC3, cv::Scalar(style.tint_b, style.tint_g, style.tint_r)),
                   style.tint_opacity, 0.0, tinted);
   tinted.copyTo(image, on);
   std::vector<std::vector<cv::Point>> contours;

@@ -77,9 +77,9 @@ bool ParamModel::trained() const {
   return true;
 }
 
-void ParamModel::train(const std::vector<std::vector<double>>& features, const std::vector<std::array<double, 6>>& targets,
-                       const std::vector<ppm::Strategy>& strategies, std::uint64_t seed,
-                       const ParamModelOptions& options) {
+void ParamModel::train(const std::vector<std::vector<double>>& features,
+                       const std::vector<std::array<double, 6>>& targets, const std::vector<ppm::Strategy>& strategies,
+                       std::uint64_t seed, const ParamModelOptions& options) {
   const std::size_t n = features.size();
   if (targets.size() != n || strategies.size() != n)
     throw InputError("parameter model", "features, targets and strategies differ in length");
@@ -100,7 +100,8 @@ void ParamModel::train(const std::vector<std::vector<double>>& features, const s
     }
     cv::Mat var_type(1, kFeatures + 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
     var_type.at<uchar>(kFeatures) = cv::ml::VAR_CATEGORICAL;
-    auto data = cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, labels, cv::noArray(), cv::noArray(), cv::noArray(), var_type);
+    auto data =
+        cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, labels, cv::noArray(), cv::noArray(), cv::noArray(), var_type);
     impl_->classifier = make_forest(options.classifier_trees, options.classifier_depth, options.min_samples, 0);
     seed_rng(0);
     impl_->classifier->train(data);
@@ -109,15 +110,16 @@ void ParamModel::train(const std::vector<std::vector<double>>& features, const s
     std::vector<int> rows;
     for (std::size_t i = 0; i < n; ++i)
       if (strategy_uses(strategies[i], k)) rows.push_back(static_cast<int>(i));
-    if (rows.size() < 4) throw InputError("parameter model", std::string("too few training pairs use ") + kRegressorNodes[k]);
+    if (rows.size() < 4)
+      throw InputError("parameter model", std::string("too few training pairs use ") + kRegressorNodes[k]);
     cv::Mat xs(static_cast<int>(rows.size()), kInputs, CV_32F), ys(static_cast<int>(rows.size()), 1, CV_32F);
     for (std::size_t r = 0; r < rows.size(); ++r) {
       fill_row(xs.ptr<float>(static_cast<int>(r)), features[rows[r]], static_cast<int>(strategies[rows[r]]));
       ys.at<float>(static_cast<int>(r)) = static_cast<float>(targets[rows[r]][k]);
     }
     auto data = cv::ml::TrainData::create(xs, cv::ml::ROW_SAMPLE, ys);
-    impl_->regressors[k] = make_forest(options.regressor_trees, options.regressor_depth, options.min_samples,
-                                       std::max(1, kInputs / 3));
+    impl_->regressors[k] =
+        make_forest(options.regressor_trees, options.regressor_depth, options.min_samples, std::max(1, kInputs / 3));
     seed_rng(k + 1);
     impl_->regressors[k]->train(data);
   }
@@ -166,16 +168,20 @@ std::vector<ParamPrediction> ParamModel::predict(const std::vector<std::vector<d
   return out;
 }
 
-ParamPrediction ParamModel::predict(const std::vector<double>& features) const { return predict(std::vector<std::vector<double>>{features})[0]; }
+ParamPrediction ParamModel::predict(const std::vector<double>& features) const {
+  return predict(std::vector<std::vector<double>>{features})[0];
+}
 
 void ParamModel::save(const std::string& path) const {
   if (!trained()) throw WriteError(path, "the parameter model is not trained");
   adapters::write_storage(path, "parameter model", [&](cv::FileStorage& fs) {
     fs << "format" << kFormatName << "version" << kFormatVersion;
-    fs << "features" << "[";
+    fs << "features"
+       << "[";
     for (const char* name : lot_feature_names()) fs << name;
     fs << "]";
-    fs << "strategy" << "{";
+    fs << "strategy"
+       << "{";
     impl_->classifier->write(fs);
     fs << "}";
     for (std::size_t k = 0; k < model_params.size(); ++k) {
@@ -214,7 +220,8 @@ ParamModel ParamModel::load(const std::string& path) {
       return f;
     };
     model.impl_->classifier = read_forest("strategy", kFeatures);
-    for (std::size_t k = 0; k < model_params.size(); ++k) model.impl_->regressors[k] = read_forest(kRegressorNodes[k], kInputs);
+    for (std::size_t k = 0; k < model_params.size(); ++k)
+      model.impl_->regressors[k] = read_forest(kRegressorNodes[k], kInputs);
   } catch (const cv::Exception& e) {
     throw InputError(path, std::string("the parameter model does not load: ") + e.what());
   }

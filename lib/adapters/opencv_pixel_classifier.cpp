@@ -34,8 +34,8 @@ bool ends_with_onnx(const std::string& path) {
 
 // The raster's R, G, B as one float image (and NIR, alpha validity when present).
 struct Bands {
-  cv::Mat rgb;                // CV_32FC3, R G B order, [0, 1] for 8-bit input
-  cv::Mat nir;                // CV_32F or empty
+  cv::Mat rgb;                      // CV_32FC3, R G B order, [0, 1] for 8-bit input
+  cv::Mat nir;                      // CV_32F or empty
   std::vector<std::uint8_t> valid;  // empty = all valid
 };
 
@@ -226,9 +226,9 @@ std::string CoverageModel::description() const {
 }
 
 std::vector<std::string> pixel_feature_names(bool use_nir) {
-  std::vector<std::string> n = {"chroma_r", "chroma_g", "chroma_b", "red", "green", "blue", "hue", "saturation",
-                                "value",    "lab_l",    "lab_a",    "lab_b", "exg", "vari", "gli", "lab_l_rel",
-                                "exg_rel"};
+  std::vector<std::string> n = {"chroma_r", "chroma_g",   "chroma_b", "red",       "green",  "blue",
+                                "hue",      "saturation", "value",    "lab_l",     "lab_a",  "lab_b",
+                                "exg",      "vari",       "gli",      "lab_l_rel", "exg_rel"};
   for (const double s : kScales) {
     const std::string k = "_s" + std::to_string(static_cast<int>(s));
     for (const char* stat : {"lab_l_mean", "lab_l_std", "exg_mean", "exg_std", "lab_a_mean"}) n.push_back(stat + k);
@@ -284,7 +284,8 @@ CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, c
   cv::Mat y(n, 1, CV_32S, labels.data());
   cv::Mat var_type(1, nf + 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
   var_type.at<uchar>(nf) = cv::ml::VAR_CATEGORICAL;
-  auto data = cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y, cv::noArray(), cv::noArray(), cv::noArray(), var_type);
+  auto data =
+      cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y, cv::noArray(), cv::noArray(), cv::noArray(), var_type);
 
   CoverageModel model;
   auto& f = model.impl->forest = cv::ml::RTrees::create();
@@ -311,10 +312,12 @@ void CoverageModel::save(const std::string& path) const {
   adapters::write_storage(path, "pixel model", [&](cv::FileStorage& fs) {
     fs << "format" << kFormatName << "version" << kFormatVersion;
     fs << "threshold" << impl->threshold << "use_nir" << static_cast<int>(impl->use_nir);
-    fs << "features" << "[";
+    fs << "features"
+       << "[";
     for (const std::string& name : pixel_feature_names(impl->use_nir)) fs << name;
     fs << "]";
-    fs << "forest" << "{";
+    fs << "forest"
+       << "{";
     impl->forest->write(fs);
     fs << "}";
   });
@@ -411,8 +414,7 @@ CoverageResult classify(const CoverageModel& model, const Raster& raster, const 
   }
   const std::size_t n = r.index.size();
   r.mask.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    r.mask[i] = (b.valid.empty() || b.valid[i]) && r.index[i] > r.threshold ? 255 : 0;
+  for (std::size_t i = 0; i < n; ++i) r.mask[i] = (b.valid.empty() || b.valid[i]) && r.index[i] > r.threshold ? 255 : 0;
   r.vegetation_fraction =
       finish_mask(r.mask, w, h, b.valid, options.open_radius, options.close_radius, options.min_region_area);
   return r;

@@ -81,7 +81,8 @@ Model read_openmesh(const std::string& path, Up up, const ReadOptions& options) 
   for (const auto f : mesh.faces()) {
     std::vector<std::uint32_t> poly;
     for (const auto v : mesh.fv_range(f)) poly.push_back(static_cast<std::uint32_t>(v.idx()));
-    for (std::size_t i = 1; i + 1 < poly.size(); ++i) e.triangles.insert(e.triangles.end(), {poly[0], poly[i], poly[i + 1]});
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i)
+      e.triangles.insert(e.triangles.end(), {poly[0], poly[i], poly[i + 1]});
   }
   Model m;
   m.up = up;

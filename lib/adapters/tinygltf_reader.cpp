@@ -66,7 +66,8 @@ Mat4 local_matrix(const tinygltf::Node& n) {
     std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
     return m;
   }
-  const double tx = n.translation.size() == 3 ? n.translation[0] : 0, ty = n.translation.size() == 3 ? n.translation[1] : 0,
+  const double tx = n.translation.size() == 3 ? n.translation[0] : 0,
+               ty = n.translation.size() == 3 ? n.translation[1] : 0,
                tz = n.translation.size() == 3 ? n.translation[2] : 0;
   double x = 0, y = 0, z = 0, w = 1;
   if (n.rotation.size() == 4) x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
@@ -75,7 +76,8 @@ Mat4 local_matrix(const tinygltf::Node& n) {
   const double r00 = 1 - 2 * (y * y + z * z), r01 = 2 * (x * y - z * w), r02 = 2 * (x * z + y * w);
   const double r10 = 2 * (x * y + z * w), r11 = 1 - 2 * (x * x + z * z), r12 = 2 * (y * z - x * w);
   const double r20 = 2 * (x * z - y * w), r21 = 2 * (y * z + x * w), r22 = 1 - 2 * (x * x + y * y);
-  return {r00 * sx, r10 * sx, r20 * sx, 0, r01 * sy, r11 * sy, r21 * sy, 0, r02 * sz, r12 * sz, r22 * sz, 0, tx, ty, tz, 1};
+  return {r00 * sx, r10 * sx, r20 * sx, 0, r01 * sy, r11 * sy, r21 * sy, 0,
+          r02 * sz, r12 * sz, r22 * sz, 0, tx,       ty,       tz,       1};
 }
 
 // ---- The file: GLB layout --------------------------------------------------
@@ -670,7 +672,8 @@ struct Reader {
     if (p.indices >= 0) {
       const tinygltf::Accessor& ia = m.accessors[p.indices];
       const int size = index_size(ia);
-      if (size == 0 || ia.type != TINYGLTF_TYPE_SCALAR) throw InputError(where, "'" + name + "': bad index accessor type");
+      if (size == 0 || ia.type != TINYGLTF_TYPE_SCALAR)
+        throw InputError(where, "'" + name + "': bad index accessor type");
       const unsigned char* is = accessor_data(m, p.indices, size, stride, where);
       idx.resize(ia.count);
       for (std::size_t i = 0; i < ia.count; ++i) {

@@ -214,7 +214,8 @@ std::string write_glb(const Scene& scene) {
   model.scenes.push_back(s);
   model.defaultScene = 0;
   // An empty buffer is not valid glTF: drop it when nothing was written.
-  if (model.buffers[0].data.empty()) model.buffers.clear();
+  if (model.buffers[0].data.empty())
+    model.buffers.clear();
   else
     while (model.buffers[0].data.size() % 4) model.buffers[0].data.push_back(0);
 

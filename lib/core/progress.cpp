@@ -1,8 +1,8 @@
 #include "core/progress.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
-#include <unistd.h>
 
 #include "core/error.h"
 

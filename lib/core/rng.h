@@ -31,9 +31,7 @@ inline std::uint64_t hash_string(std::string_view s) {
 }
 
 // Seed for a named sub-stream (a lot, a layer, a plant) of a global seed.
-inline std::uint64_t derive_seed(std::uint64_t seed, std::string_view name) {
-  return mix64(seed ^ hash_string(name));
-}
+inline std::uint64_t derive_seed(std::uint64_t seed, std::string_view name) { return mix64(seed ^ hash_string(name)); }
 inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index) { return mix64(seed ^ mix64(index + 1)); }
 
 // xoshiro256** (Blackman and Vigna 2018), seeded through SplitMix64: its

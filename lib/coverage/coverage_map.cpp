@@ -17,8 +17,10 @@ BandLayout resolve_bands(const Raster& raster, BandLayout bands) {
     case BandLayout::automatic:
       if (c == 3) return BandLayout::rgb;
       if (c == 4) return BandLayout::rgbn;
-      throw InputError(raster.path, std::to_string(c) + " bands; give --bands rgb, rgbn or rgba to say which are R, G, B (NIR)");
-    case BandLayout::rgb: return BandLayout::rgb;
+      throw InputError(raster.path,
+                       std::to_string(c) + " bands; give --bands rgb, rgbn or rgba to say which are R, G, B (NIR)");
+    case BandLayout::rgb:
+      return BandLayout::rgb;
     case BandLayout::rgbn:
     case BandLayout::rgba:
       if (c < 4) throw InputError(raster.path, "3 bands, but the band layout asks for a fourth (NIR or alpha)");
@@ -65,9 +67,12 @@ std::pair<double, double> plausible_threshold_range(VegetationIndex index) {
   // From the labelled sets (Zurich aerial, Dubai satellite): Otsu outside
   // these ranges split bare ground or water instead of vegetation.
   switch (index) {
-    case VegetationIndex::gli: return {0.015, 0.06};
-    case VegetationIndex::ndvi: return {0.1, 0.5};
-    default: return {0.02, 0.08};  // exg, vari
+    case VegetationIndex::gli:
+      return {0.015, 0.06};
+    case VegetationIndex::ndvi:
+      return {0.1, 0.5};
+    default:
+      return {0.02, 0.08};  // exg, vari
   }
 }
 

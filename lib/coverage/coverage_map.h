@@ -33,9 +33,9 @@ struct CoverageOptions {
   //  otsu: plain Otsu on the index (Woebbecke-style baseline).
   //  fixed: `threshold`.
   enum class Threshold { guarded, otsu, fixed } threshold_mode = Threshold::guarded;
-  double threshold = 0.0;  // used with Threshold::fixed
-  int open_radius = 1;   // pixels; opening removes specks (0 = off)
-  int close_radius = 1;  // pixels; closing fills pin holes (0 = off)
+  double threshold = 0.0;   // used with Threshold::fixed
+  int open_radius = 1;      // pixels; opening removes specks (0 = off)
+  int close_radius = 1;     // pixels; closing fills pin holes (0 = off)
   int min_region_area = 0;  // pixels; smaller regions and holes are removed after morphology (0 = off)
 };
 

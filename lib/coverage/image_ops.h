@@ -6,7 +6,6 @@
 #include <array>
 #include <cstdint>
 #include <string>
-#include <string>
 #include <vector>
 
 namespace gf::coverage {
@@ -49,7 +48,7 @@ struct PreviewStyle {
   std::uint8_t tint_r = 255, tint_g = 0, tint_b = 255;  // coverage tint
   double tint_opacity = 0.45;
   std::uint8_t outline_r = 255, outline_g = 255, outline_b = 0;
-  int max_side = 1600;  // the preview is scaled to this longer side (never enlarged beyond 4x)
+  int max_side = 1600;           // the preview is scaled to this longer side (never enlarged beyond 4x)
   std::vector<PreviewLot> lots;  // outlined in white with their labels
 };
 

@@ -14,11 +14,16 @@ float ratio(float num, float den) { return std::fabs(den) < kTiny ? 0.0f : num /
 
 const char* index_name(VegetationIndex index) {
   switch (index) {
-    case VegetationIndex::automatic: return "auto";
-    case VegetationIndex::exg: return "exg";
-    case VegetationIndex::vari: return "vari";
-    case VegetationIndex::gli: return "gli";
-    case VegetationIndex::ndvi: return "ndvi";
+    case VegetationIndex::automatic:
+      return "auto";
+    case VegetationIndex::exg:
+      return "exg";
+    case VegetationIndex::vari:
+      return "vari";
+    case VegetationIndex::gli:
+      return "gli";
+    case VegetationIndex::ndvi:
+      return "ndvi";
   }
   return "?";
 }
@@ -49,11 +54,20 @@ std::vector<float> index_image(const Raster& raster, VegetationIndex index, int 
   const float* p = raster.data.data();
   for (std::size_t i = 0; i < n; ++i, p += c) {
     switch (index) {
-      case VegetationIndex::exg: out[i] = excess_green(p[0], p[1], p[2]); break;
-      case VegetationIndex::vari: out[i] = vari(p[0], p[1], p[2]); break;
-      case VegetationIndex::gli: out[i] = green_leaf_index(p[0], p[1], p[2]); break;
-      case VegetationIndex::ndvi: out[i] = ndvi(p[0], p[nir_channel]); break;
-      case VegetationIndex::automatic: throw std::logic_error("index_image: resolve 'auto' first");
+      case VegetationIndex::exg:
+        out[i] = excess_green(p[0], p[1], p[2]);
+        break;
+      case VegetationIndex::vari:
+        out[i] = vari(p[0], p[1], p[2]);
+        break;
+      case VegetationIndex::gli:
+        out[i] = green_leaf_index(p[0], p[1], p[2]);
+        break;
+      case VegetationIndex::ndvi:
+        out[i] = ndvi(p[0], p[nir_channel]);
+        break;
+      case VegetationIndex::automatic:
+        throw std::logic_error("index_image: resolve 'auto' first");
     }
   }
   return out;

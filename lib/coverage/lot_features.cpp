@@ -18,64 +18,64 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The features, in order. Comments give units and the parameter each one is
 // meant to inform (thesis Table 5.1 names).
 const std::array<const char*, lot_feature_count> kNames = {
-    "log_area",             //  0 log10 of the inside area, m^2
-    "elongation",           //  1 sqrt of the ratio of the inside pixels' principal second moments (1 = square)
-    "inscribed_radius",     //  2 max E, m
-    "covered_fraction",     //  3 covered / inside (tau, mu)
-    "band_0_1",             //  4 covered share of the inside pixels with E in [0, 1) m (beta)
-    "band_1_2",             //  5 ... [1, 2) m
-    "band_2_4",             //  6 ... [2, 4) m
-    "band_4_6",             //  7 ... [4, 6) m
-    "band_6_10",            //  8 ... [6, 10) m
-    "band_10_inf",          //  9 ... [10, inf) m
-    "component_density",    // 10 covered components per 100 m^2 inside
-    "component_mean_area",  // 11 m^2
-    "component_max_share",  // 12 largest component / covered area
-    "component_mean_radius",// 13 mean equivalent radius sqrt(area / pi), m
-    "log_disks",            // 14 log10(1 + detected disks)
-    "disk_density",         // 15 disks per 100 m^2 inside (mu, tau)
-    "disk_radius_mean",     // 16 m (mu)
-    "disk_radius_std",      // 17 m (sigma)
-    "disk_radius_median",   // 18 m (mu)
-    "disk_radius_p90",      // 19 m (mu + sigma)
-    "disk_radius_max",      // 20 m
-    "coverage_depth_mean",  // 21 mean D over covered pixels, m
-    "centroid_spread",      // 22 rms distance of covered pixels to their centroid / the same for inside pixels
-    "nn_mean",              // 23 mean nearest-neighbour distance of disk centres, m
-    "nn_cv",                // 24 its coefficient of variation (regularity)
-    "nn_packing",           // 25 nn_mean / (2 disk_radius_mean): 1 = touching disks (tau)
-    "nn4_ratio",            // 26 mean 4th / 1st nearest-neighbour distance (~1 on a square lattice)
-    "order4",               // 27 |mean exp(4 i theta)| over vectors to the 4 nearest neighbours (square lattice: 1)
-    "order6",               // 28 |mean exp(6 i theta)| over the 6 nearest (hexagonal packing)
-    "clark_evans",          // 29 nn_mean / (0.5 sqrt(area / disks)), no edge correction
-    "centre_edge_mean",     // 30 mean E at disk centres, m (beta)
-    "centre_edge_p90",      // 31 m (beta)
-    "centre_edge_max",      // 32 m (beta)
-    "covered_edge_p95",     // 33 95th percentile of E over covered pixels, m (beta + r)
-    "centre_edge_max_rel",  // 34 centre_edge_max / inscribed_radius
-    "dilate2_log_count",    // 35 log10(1 + components of the 2 m dilation)
-    "dilate2_radius",       // 36 area-weighted mean equivalent radius of those components - 2 m
-    "dilate2_fraction",     // 37 dilated area / inside area
-    "dilate4_log_count",    // 38 the same at 4 m (clusters: pi)
-    "dilate4_radius",       // 39 (kappa)
-    "dilate4_fraction",     // 40
-    "dilate8_log_count",    // 41 the same at 8 m
-    "dilate8_radius",       // 42
-    "dilate8_fraction",     // 43
-    "cluster_spread",       // 44 rms distance of covered pixels to the centroid of their 4 m dilation component, m (kappa)
-    "cluster_fill",         // 45 covered / 4 m dilated area (tau within clusters)
-    "axis_cover_1",         // 46 share of covered pixels within 1 m of the medial axis (equidistant)
-    "axis_cover_3",         // 47 ... within 3 m
-    "axis_centres",         // 48 share of disk centres within 1.5 m of the medial axis
-    "axis_inside_1",        // 49 share of inside pixels within 1 m of the medial axis (what axis_cover_1 is compared with)
-    "nn_p10_ratio",         // 50 10th percentile / mean nearest-neighbour distance (gaps in thinned rows and lattices: tau)
-    "nn_median_ratio",      // 51 median / mean nearest-neighbour distance
-    "neighbours_2_5r",      // 52 mean count of other disk centres within 2.5 disk_radius_mean (tau in packings)
-    "neighbours_4r",        // 53 ... within 4 disk_radius_mean
-    "neighbours_6r",        // 54 ... within 6 disk_radius_mean
-    "fill_1r",              // 55 covered / inside pixels within disk_radius_mean of a covered pixel (tau)
-    "fill_2r",              // 56 ... within 2 disk_radius_mean
-    "log_covered_area",     // 57 log10(1 + covered area in m^2)
+    "log_area",               //  0 log10 of the inside area, m^2
+    "elongation",             //  1 sqrt of the ratio of the inside pixels' principal second moments (1 = square)
+    "inscribed_radius",       //  2 max E, m
+    "covered_fraction",       //  3 covered / inside (tau, mu)
+    "band_0_1",               //  4 covered share of the inside pixels with E in [0, 1) m (beta)
+    "band_1_2",               //  5 ... [1, 2) m
+    "band_2_4",               //  6 ... [2, 4) m
+    "band_4_6",               //  7 ... [4, 6) m
+    "band_6_10",              //  8 ... [6, 10) m
+    "band_10_inf",            //  9 ... [10, inf) m
+    "component_density",      // 10 covered components per 100 m^2 inside
+    "component_mean_area",    // 11 m^2
+    "component_max_share",    // 12 largest component / covered area
+    "component_mean_radius",  // 13 mean equivalent radius sqrt(area / pi), m
+    "log_disks",              // 14 log10(1 + detected disks)
+    "disk_density",           // 15 disks per 100 m^2 inside (mu, tau)
+    "disk_radius_mean",       // 16 m (mu)
+    "disk_radius_std",        // 17 m (sigma)
+    "disk_radius_median",     // 18 m (mu)
+    "disk_radius_p90",        // 19 m (mu + sigma)
+    "disk_radius_max",        // 20 m
+    "coverage_depth_mean",    // 21 mean D over covered pixels, m
+    "centroid_spread",        // 22 rms distance of covered pixels to their centroid / the same for inside pixels
+    "nn_mean",                // 23 mean nearest-neighbour distance of disk centres, m
+    "nn_cv",                  // 24 its coefficient of variation (regularity)
+    "nn_packing",             // 25 nn_mean / (2 disk_radius_mean): 1 = touching disks (tau)
+    "nn4_ratio",              // 26 mean 4th / 1st nearest-neighbour distance (~1 on a square lattice)
+    "order4",                 // 27 |mean exp(4 i theta)| over vectors to the 4 nearest neighbours (square lattice: 1)
+    "order6",                 // 28 |mean exp(6 i theta)| over the 6 nearest (hexagonal packing)
+    "clark_evans",            // 29 nn_mean / (0.5 sqrt(area / disks)), no edge correction
+    "centre_edge_mean",       // 30 mean E at disk centres, m (beta)
+    "centre_edge_p90",        // 31 m (beta)
+    "centre_edge_max",        // 32 m (beta)
+    "covered_edge_p95",       // 33 95th percentile of E over covered pixels, m (beta + r)
+    "centre_edge_max_rel",    // 34 centre_edge_max / inscribed_radius
+    "dilate2_log_count",      // 35 log10(1 + components of the 2 m dilation)
+    "dilate2_radius",         // 36 area-weighted mean equivalent radius of those components - 2 m
+    "dilate2_fraction",       // 37 dilated area / inside area
+    "dilate4_log_count",      // 38 the same at 4 m (clusters: pi)
+    "dilate4_radius",         // 39 (kappa)
+    "dilate4_fraction",       // 40
+    "dilate8_log_count",      // 41 the same at 8 m
+    "dilate8_radius",         // 42
+    "dilate8_fraction",       // 43
+    "cluster_spread",   // 44 rms distance of covered pixels to the centroid of their 4 m dilation component, m (kappa)
+    "cluster_fill",     // 45 covered / 4 m dilated area (tau within clusters)
+    "axis_cover_1",     // 46 share of covered pixels within 1 m of the medial axis (equidistant)
+    "axis_cover_3",     // 47 ... within 3 m
+    "axis_centres",     // 48 share of disk centres within 1.5 m of the medial axis
+    "axis_inside_1",    // 49 share of inside pixels within 1 m of the medial axis (what axis_cover_1 is compared with)
+    "nn_p10_ratio",     // 50 10th percentile / mean nearest-neighbour distance (gaps in thinned rows and lattices: tau)
+    "nn_median_ratio",  // 51 median / mean nearest-neighbour distance
+    "neighbours_2_5r",  // 52 mean count of other disk centres within 2.5 disk_radius_mean (tau in packings)
+    "neighbours_4r",    // 53 ... within 4 disk_radius_mean
+    "neighbours_6r",    // 54 ... within 6 disk_radius_mean
+    "fill_1r",          // 55 covered / inside pixels within disk_radius_mean of a covered pixel (tau)
+    "fill_2r",          // 56 ... within 2 disk_radius_mean
+    "log_covered_area",  // 57 log10(1 + covered area in m^2)
 };
 
 // 1-D squared Euclidean distance transform of a sampled function
@@ -214,7 +214,8 @@ std::vector<Disk> detect_disks(const LotRaster& r, const std::vector<double>& de
         }
       if (top) peaks.push_back({depth[k], k});
     }
-  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.d != b.d ? a.d > b.d : a.k < b.k; });
+  std::sort(peaks.begin(), peaks.end(),
+            [](const Peak& a, const Peak& b) { return a.d != b.d ? a.d > b.d : a.k < b.k; });
   if (peaks.empty()) return {};
   // Accepted peaks bucketed in cells of the largest radius: a suppressor is in the 3 x 3 cells around.
   const double cell = std::max(1.0, peaks.front().d);
@@ -282,8 +283,7 @@ Neighbours nearest(const std::vector<Disk>& disks, std::size_t k, double cell) {
           if (std::max(std::abs(ai - a), std::abs(bj - b)) != ring) continue;
           if (ai < 0 || bj < 0 || ai >= cw || bj >= ch) continue;
           for (std::uint32_t m : grid[static_cast<std::size_t>(bj) * cw + ai])
-            if (m != n)
-              best.push_back({std::hypot(disks[m].x - disks[n].x, disks[m].y - disks[n].y), m});
+            if (m != n) best.push_back({std::hypot(disks[m].x - disks[n].x, disks[m].y - disks[n].y), m});
         }
       // Everything unvisited is at least ring * cell away.
       if (best.size() >= want) {
@@ -319,11 +319,13 @@ double orientation_order(const Neighbours& nb, std::size_t count, int m) {
 double mean_neighbours_within(const std::vector<Disk>& disks, double radius) {
   if (disks.size() < 2 || !(radius > 0)) return 0.0;
   double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
-  for (const Disk& d : disks) x0 = std::min(x0, d.x), y0 = std::min(y0, d.y), x1 = std::max(x1, d.x), y1 = std::max(y1, d.y);
+  for (const Disk& d : disks)
+    x0 = std::min(x0, d.x), y0 = std::min(y0, d.y), x1 = std::max(x1, d.x), y1 = std::max(y1, d.y);
   const int cw = static_cast<int>((x1 - x0) / radius) + 1, ch = static_cast<int>((y1 - y0) / radius) + 1;
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(cw) * ch);
   for (std::uint32_t n = 0; n < disks.size(); ++n)
-    grid[static_cast<std::size_t>((disks[n].y - y0) / radius) * cw + static_cast<std::size_t>((disks[n].x - x0) / radius)]
+    grid[static_cast<std::size_t>((disks[n].y - y0) / radius) * cw +
+         static_cast<std::size_t>((disks[n].x - x0) / radius)]
         .push_back(n);
   std::size_t count = 0;
   for (std::uint32_t n = 0; n < disks.size(); ++n) {

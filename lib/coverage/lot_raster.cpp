@@ -40,7 +40,8 @@ LotRaster lot_grid(const ppm::Lot& lot, double pixel) {
   if (!(pixel > 0.0) || !std::isfinite(pixel)) throw InputError(where, "raster pixel size must be > 0 metres");
   const geo::Box box = geo::bounds(lot.shape);
   if (box.empty() || !(geo::area(lot.shape) > 0.0)) throw InputError(where, "lot has no area");
-  const double cols = std::ceil(box.width() / pixel) + 2 * kMargin, rows = std::ceil(box.height() / pixel) + 2 * kMargin;
+  const double cols = std::ceil(box.width() / pixel) + 2 * kMargin,
+               rows = std::ceil(box.height() / pixel) + 2 * kMargin;
   if (!std::isfinite(cols * rows) || cols * rows > kMaxPixels)
     throw InputError(where, "lot raster too large (more than 64 million pixels at " + std::to_string(pixel) + " m)");
   LotRaster r;

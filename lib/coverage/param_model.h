@@ -27,19 +27,19 @@
 namespace gf::coverage {
 
 struct ParamModelOptions {
-  int classifier_trees = 40;   // forest sizes (they and min_samples set the file size:
-  int classifier_depth = 14;   // about 4 MB gzipped for 20k pairs)
+  int classifier_trees = 40;  // forest sizes (they and min_samples set the file size:
+  int classifier_depth = 14;  // about 4 MB gzipped for 20k pairs)
   int regressor_trees = 25;
   int regressor_depth = 12;
-  int min_samples = 30;        // a node with fewer samples is not split
+  int min_samples = 30;  // a node with fewer samples is not split
 };
 
 struct ParamPrediction {
   ppm::Strategy strategy = ppm::Strategy::random;
   std::array<double, ppm::strategy_count> probability{};  // vote shares per strategy (enum order), sum 1
-  std::array<double, 6> value{};   // mu, sigma, tau, beta, kappa, pi
-  std::array<bool, 6> used{};      // whether the predicted strategy uses each value (Table 5.2)
-  double operator[](ppm::Param p) const;  // one of the six; throws std::out_of_range otherwise
+  std::array<double, 6> value{};                          // mu, sigma, tau, beta, kappa, pi
+  std::array<bool, 6> used{};                             // whether the predicted strategy uses each value (Table 5.2)
+  double operator[](ppm::Param p) const;                  // one of the six; throws std::out_of_range otherwise
 };
 
 class ParamModel {

@@ -94,7 +94,8 @@ std::vector<LabelledImage> read_training_list(const std::string& path, std::uint
     const Raster mask = read_counted(w[1]);
     if (mask.width != l.image.width || mask.height != l.image.height)
       throw InputError(where, "the mask is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) +
-                                  ", the image " + std::to_string(l.image.width) + "x" + std::to_string(l.image.height));
+                                  ", the image " + std::to_string(l.image.width) + "x" +
+                                  std::to_string(l.image.height));
     l.truth = decode_mask(mask, has_colour ? colour : nullptr);
     out.push_back(std::move(l));
   }

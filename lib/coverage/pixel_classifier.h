@@ -56,9 +56,9 @@ struct PixelTrainOptions {
                                  // fewer when the image has fewer such pixels
   int trees = 30;                // forest size and depth set the file size (~25 kB per tree at depth 12, gzipped)
   int max_depth = 12;
-  int min_samples = 8;           // a node with fewer samples is not split
-  double threshold = 0.5;        // vote share for vegetation, stored in the model
-  bool use_nir = false;          // add NDVI (every training image must then have 4 bands, the 4th NIR)
+  int min_samples = 8;     // a node with fewer samples is not split
+  double threshold = 0.5;  // vote share for vegetation, stored in the model
+  bool use_nir = false;    // add NDVI (every training image must then have 4 bands, the 4th NIR)
 };
 
 // A trained pixel model or a loaded ONNX network.
@@ -77,8 +77,8 @@ class CoverageModel {
   void save(const std::string& path) const;
 
   bool is_onnx() const;
-  bool uses_nir() const;     // pixel model trained with NDVI
-  double threshold() const;  // probability above which a pixel is vegetation
+  bool uses_nir() const;            // pixel model trained with NDVI
+  double threshold() const;         // probability above which a pixel is vegetation
   std::string description() const;  // "pixel model, 40 trees" / "ONNX network"
 
   struct Impl;
@@ -123,7 +123,7 @@ CoverageModel train_pixel_classifier(const std::vector<LabelledImage>& images, c
                                      std::uint64_t seed);
 
 struct ModelCoverageOptions {
-  BandLayout bands = BandLayout::automatic;  // rgba: alpha 0 is no data, never vegetation
+  BandLayout bands = BandLayout::automatic;                    // rgba: alpha 0 is no data, never vegetation
   int open_radius = 1, close_radius = 1, min_region_area = 0;  // as CoverageOptions
   int tile_size = 0;  // ONNX: run in tiles of this many pixels (0 = the whole image at once)
 };

@@ -25,9 +25,9 @@
 namespace gf::coverage {
 
 struct GeoReference {
-  bool valid = false;  // false: no georeference known (the default transform below is pixels)
-  double origin_x = 0.0, origin_y = 0.0;  // world position of the top-left corner
-  double pixel_x = 1.0, pixel_y = -1.0;   // world size of one pixel step along a row / down a column
+  bool valid = false;                         // false: no georeference known (the default transform below is pixels)
+  double origin_x = 0.0, origin_y = 0.0;      // world position of the top-left corner
+  double pixel_x = 1.0, pixel_y = -1.0;       // world size of one pixel step along a row / down a column
   double rotation_x = 0.0, rotation_y = 0.0;  // rotation / shear terms (0 for north-up)
   std::string crs;  // "EPSG:26911" when identified, else WKT 2 (geo::Crs::parse reads both); "" when unknown
 
@@ -57,7 +57,7 @@ GeoReference georeference_from_extent(double minx, double miny, double maxx, dou
 struct Raster {
   std::string path;
   int width = 0, height = 0, channels = 0;
-  std::vector<float> data;  // interleaved, row by row; integer formats scaled to [0, 1]
+  std::vector<float> data;                 // interleaved, row by row; integer formats scaled to [0, 1]
   std::vector<std::string> channel_names;  // as the file names them ("R", "G", "B", "A", ...)
   GeoReference georef;
   // Per pixel, 1 where a band holds NaN, the no-data value of float rasters
@@ -65,9 +65,7 @@ struct Raster {
   // when every pixel holds data.
   std::vector<std::uint8_t> no_data;
 
-  float at(int x, int y, int c) const {
-    return data[(static_cast<std::size_t>(y) * width + x) * channels + c];
-  }
+  float at(int x, int y, int c) const { return data[(static_cast<std::size_t>(y) * width + x) * channels + c]; }
 };
 
 // Reads the first image of a file (any format OpenImageIO reads: TIFF/GeoTIFF,

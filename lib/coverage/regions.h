@@ -26,8 +26,8 @@ struct Region {
 
 struct RegionSet {
   std::vector<Region> regions;  // sorted by their top-left pixel
-  int unsimplified = 0;  // polygons kept exact because simplifying made them invalid
-  int dropped = 0;       // polygons left out because even the exact rings were invalid (should stay 0)
+  int unsimplified = 0;         // polygons kept exact because simplifying made them invalid
+  int dropped = 0;              // polygons left out because even the exact rings were invalid (should stay 0)
 };
 
 // Every ring is checked with geo::polygon_problem (simple, holes inside the

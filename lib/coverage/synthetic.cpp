@@ -36,7 +36,8 @@ const ppm::Presets& synthetic_presets() {
 // Structure does not reach the raster (sampling radii are rendered), so one species does.
 const ppm::SpeciesCatalogue& synthetic_species() {
   static const ppm::SpeciesCatalogue catalogue = ppm::parse_species(
-      nlohmann::json::parse(R"({"species": [{"id": "tree", "kind": "tree", "height_max": 20, "crown_radius_max": 5, "k": 0.05}]})"),
+      nlohmann::json::parse(
+          R"({"species": [{"id": "tree", "kind": "tree", "height_max": 20, "crown_radius_max": 5, "k": 0.05}]})"),
       "synthetic species");
   return catalogue;
 }
@@ -87,7 +88,8 @@ SyntheticLot synthetic_lot(std::uint64_t seed, std::size_t index, const Syntheti
   if (rng.chance(0.5)) {
     // A building inside the solid part, 20-50 % of its sides, off the edges.
     const double bw = solid_a * rng.uniform(0.2, 0.5), bh = solid_b * rng.uniform(0.2, 0.5);
-    const double x0 = rng.uniform(0.1 * solid_a, 0.9 * solid_a - bw), y0 = rng.uniform(0.1 * solid_b, 0.9 * solid_b - bh);
+    const double x0 = rng.uniform(0.1 * solid_a, 0.9 * solid_a - bw),
+                 y0 = rng.uniform(0.1 * solid_b, 0.9 * solid_b - bh);
     std::vector<Vec2> rect = {{x0, y0}, {x0 + bw, y0}, {x0 + bw, y0 + bh}, {x0, y0 + bh}};
     for (Vec2& p : rect) p = p - Vec2{a / 2, b / 2};
     ppm::Building building;
@@ -150,7 +152,8 @@ SyntheticPair synthetic_pair(std::uint64_t seed, std::size_t index, const Synthe
   if (options.count_generated) {
     ppm::Site untouched = s.site;
     untouched.lots[0].patch[Param::tau] = 1.0;
-    const std::vector<ppm::LotPlan> all = ppm::plan_lots(untouched, synthetic_presets(), synthetic_species(), placement);
+    const std::vector<ppm::LotPlan> all =
+        ppm::plan_lots(untouched, synthetic_presets(), synthetic_species(), placement);
     pair.generated =
         std::max(pair.plants, ppm::place_plants(untouched, all, synthetic_species(), placement, quiet)[0].size());
   }

@@ -28,8 +28,8 @@
 namespace gf::coverage {
 
 // The parameters the model predicts, in target order.
-inline constexpr std::array<ppm::Param, 6> model_params = {ppm::Param::mu,    ppm::Param::sigma, ppm::Param::tau,
-                                                          ppm::Param::beta,  ppm::Param::kappa, ppm::Param::pi};
+inline constexpr std::array<ppm::Param, 6> model_params = {ppm::Param::mu,   ppm::Param::sigma, ppm::Param::tau,
+                                                           ppm::Param::beta, ppm::Param::kappa, ppm::Param::pi};
 
 // Their training ranges (the sub-ranges drawn below).
 inline constexpr std::array<std::array<double, 2>, 6> model_param_ranges = {
@@ -40,8 +40,8 @@ inline constexpr std::array<std::array<double, 2>, 6> model_param_ranges = {
 bool strategy_uses(ppm::Strategy strategy, std::size_t k);
 
 struct SyntheticOptions {
-  double pixel = 0.5;     // raster pixel, metres
-  double min_side = 20.0; // lot side range, metres
+  double pixel = 0.5;      // raster pixel, metres
+  double min_side = 20.0;  // lot side range, metres
   double max_side = 150.0;
   // Pairs whose lot got fewer plants are drawn again (lot, strategy and
   // parameters anew, from the next attempt's stream): a raster with no plant

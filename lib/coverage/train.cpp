@@ -39,7 +39,8 @@ double tau_posterior_mean(std::size_t k, std::size_t n, double lo, double hi) {
   std::vector<double> logw(steps + 1);
   for (int j = 0; j <= steps; ++j) {
     const double t = std::min(lo + (hi - lo) * j / steps, 1.0 - 1e-12);
-    logw[static_cast<std::size_t>(j)] = static_cast<double>(k) * std::log(t) + static_cast<double>(n - k) * std::log1p(-t);
+    logw[static_cast<std::size_t>(j)] =
+        static_cast<double>(k) * std::log(t) + static_cast<double>(n - k) * std::log1p(-t);
     top = std::max(top, logw[static_cast<std::size_t>(j)]);
   }
   for (int j = 0; j <= steps; ++j) {
@@ -104,7 +105,8 @@ TrainReport evaluate_param_model(const ParamModel& model, const std::vector<Synt
 }
 
 TrainReport train_param_model(const TrainOptions& options, Progress& progress, ParamModel& model) {
-  if (options.test_seed == options.seed) throw UsageError("train", "the held-out seed must differ from the training seed");
+  if (options.test_seed == options.seed)
+    throw UsageError("train", "the held-out seed must differ from the training seed");
   if (options.pairs < 12) throw UsageError("train", "at least 12 training pairs are needed");
   SyntheticOptions synthetic;
   synthetic.pixel = options.pixel;

@@ -19,13 +19,13 @@
 namespace gf::coverage {
 
 struct TrainOptions {
-  std::uint64_t seed = 1;          // training pairs and forests
-  std::size_t pairs = 20000;       // training pairs (the thesis used 21k)
-  std::size_t test_pairs = 2000;   // held-out pairs
-  std::uint64_t test_seed = 2;     // held-out pairs come from this seed (must differ from seed)
-  std::string model_path;          // where to write the model ("" = do not write)
-  double pixel = 0.5;              // raster pixel, metres
-  ParamModelOptions model;         // forest sizes
+  std::uint64_t seed = 1;         // training pairs and forests
+  std::size_t pairs = 20000;      // training pairs (the thesis used 21k)
+  std::size_t test_pairs = 2000;  // held-out pairs
+  std::uint64_t test_seed = 2;    // held-out pairs come from this seed (must differ from seed)
+  std::string model_path;         // where to write the model ("" = do not write)
+  double pixel = 0.5;             // raster pixel, metres
+  ParamModelOptions model;        // forest sizes
 };
 
 struct TrainReport {

@@ -164,8 +164,8 @@ std::vector<Vec2> parabola_interior(Vec2 p, Vec2 a, Vec2 b, Vec2 v0, Vec2 v1, do
 }
 
 struct GraphEdge {
-  int a = 0, b = 0;         // node indices
-  std::vector<Vec2> pts;    // metres, from node a to node b
+  int a = 0, b = 0;       // node indices
+  std::vector<Vec2> pts;  // metres, from node a to node b
   double len = 0.0;
   bool alive = true;
 };
@@ -320,14 +320,15 @@ std::vector<MedialBranch> medial_axis(const Polygon& polygon, const MedialAxisOp
     std::vector<bp::segment_data<std::int32_t>> input;
     input.reserve(segs.size());
     for (const ISeg& s : segs)
-      input.emplace_back(bp::point_data<std::int32_t>(static_cast<std::int32_t>(s.a.x), static_cast<std::int32_t>(s.a.y)),
-                         bp::point_data<std::int32_t>(static_cast<std::int32_t>(s.b.x), static_cast<std::int32_t>(s.b.y)));
+      input.emplace_back(
+          bp::point_data<std::int32_t>(static_cast<std::int32_t>(s.a.x), static_cast<std::int32_t>(s.a.y)),
+          bp::point_data<std::int32_t>(static_cast<std::int32_t>(s.b.x), static_cast<std::int32_t>(s.b.y)));
     bp::construct_voronoi(input.begin(), input.end(), &vd);
   }
 
   // Vertex classification, cached by vertex pointer.
   struct VertexInfo {
-    Vec2 pos;           // metres
+    Vec2 pos;             // metres
     bool usable = false;  // inside the polygon or on its boundary
     int node = -1;
   };
@@ -336,8 +337,7 @@ std::vector<MedialBranch> medial_axis(const Polygon& polygon, const MedialAxisOp
     auto [it, fresh] = vinfo.try_emplace(v);
     if (fresh) {
       it->second.pos = frame.to_metres({v->x(), v->y()});
-      it->second.usable =
-          distance_to_boundary(polygon, it->second.pos) < eps || contains(polygon, it->second.pos);
+      it->second.usable = distance_to_boundary(polygon, it->second.pos) < eps || contains(polygon, it->second.pos);
     }
     return it->second;
   };
@@ -368,8 +368,8 @@ std::vector<MedialBranch> medial_axis(const Polygon& polygon, const MedialAxisOp
       if (pc->contains_segment()) std::swap(pc, sc);
       if (pc->contains_point() && sc->contains_segment()) {
         const ISeg& s = segs[sc->source_index()];
-        for (Vec2 q : parabola_interior(point_site(pc), to_vec(s.a), to_vec(s.b), {v0->x(), v0->y()},
-                                        {v1->x(), v1->y()}, step))
+        for (Vec2 q :
+             parabola_interior(point_site(pc), to_vec(s.a), to_vec(s.b), {v0->x(), v0->y()}, {v1->x(), v1->y()}, step))
           g.pts.push_back(frame.to_metres(q));
       }
     }

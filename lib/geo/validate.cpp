@@ -54,15 +54,15 @@ struct Edge {
   Vec2 a, b;
   std::uint32_t part = 0;
   std::uint32_t ring = 0;
-  std::uint32_t index = 0;      // position of `a` in its ring
+  std::uint32_t index = 0;  // position of `a` in its ring
   std::uint32_t ring_size = 0;
 };
 
 void add_ring_edges(std::vector<Edge>& edges, const Ring& ring, std::uint32_t part, std::uint32_t ring_index) {
   const std::size_t n = ring.size();
   for (std::size_t i = 0; i < n; ++i)
-    edges.push_back({ring[i], ring[(i + 1) % n], part, ring_index, static_cast<std::uint32_t>(i),
-                     static_cast<std::uint32_t>(n)});
+    edges.push_back(
+        {ring[i], ring[(i + 1) % n], part, ring_index, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n)});
 }
 
 Box edge_box(const Edge& e, double pad) {
@@ -183,10 +183,9 @@ std::string edge_pair_problem(const Edge& e, const Edge& f, double tol, const Po
   if (!c.hit) return {};
   if (e.ring == f.ring) return ring_name(e.ring) + ": self-intersection near " + fmt(c.at);
   const std::uint32_t lo = std::min(e.ring, f.ring), hi = std::max(e.ring, f.ring);
-  if (lo == 0)
-    return ring_name(hi) + (c.proper ? " crosses" : " touches") + " the outer ring near " + fmt(c.at);
-  return "holes " + std::to_string(lo) + " and " + std::to_string(hi) + (c.proper ? " overlap" : " touch") +
-         " near " + fmt(c.at);
+  if (lo == 0) return ring_name(hi) + (c.proper ? " crosses" : " touches") + " the outer ring near " + fmt(c.at);
+  return "holes " + std::to_string(lo) + " and " + std::to_string(hi) + (c.proper ? " overlap" : " touch") + " near " +
+         fmt(c.at);
 }
 
 // Whether the triangles fanned out from the first vertex all but vanish.

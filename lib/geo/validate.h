@@ -45,8 +45,7 @@ std::string polygon_problem(const Polygon& polygon, double tolerance = 1e-9, con
 // As polygon_problem() for every part ("part 2: hole 1: zero area"), and
 // also "parts 0 and 2 overlap near (x, y)" when the interiors of two parts
 // share area. Parts may touch each other at points or along edges.
-std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance = 1e-9,
-                                 const PointFormat& format = {});
+std::string multipolygon_problem(const MultiPolygon& polygons, double tolerance = 1e-9, const PointFormat& format = {});
 
 // Removes consecutive duplicate vertices (closer than or at `tolerance`) and
 // a repeated closing vertex from every ring. Rings may end up with fewer than

@@ -584,7 +584,7 @@ struct Regularity {
       g.rows = 1, g.columns = imax - imin + 1;
     }
     for (const Member& x : m)  // in `order` order, as sorted above
-      g.cells.push_back(two_d ? std::array<int, 2>{x.j - jmin, x.i - imin}
+      g.cells.push_back(two_d          ? std::array<int, 2>{x.j - jmin, x.i - imin}
                         : upright_path ? std::array<int, 2>{x.i - imin, 0}
                                        : std::array<int, 2>{0, x.i - imin});
     out.push_back(std::move(g));
@@ -608,9 +608,12 @@ CandidateGroup restrict_group(const CandidateGroup& c, const std::vector<std::ui
 
 const char* group_type_name(GroupType t) {
   switch (t) {
-    case GroupType::proximity: return "proximity";
-    case GroupType::similarity: return "similarity";
-    case GroupType::regularity: return "regularity";
+    case GroupType::proximity:
+      return "proximity";
+    case GroupType::similarity:
+      return "similarity";
+    case GroupType::regularity:
+      return "regularity";
   }
   return "?";
 }
@@ -634,8 +637,8 @@ std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std
                                              const std::vector<Vec3>& facing) {
   const std::size_t n = model.elements.size();
   if (descriptors.size() != n)
-    throw InputError("candidate_groups", std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) +
-                                             " elements");
+    throw InputError("candidate_groups",
+                     std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) + " elements");
   for (const ProximityEdge& e : edges)
     if (e.a >= n || e.b >= n)
       throw InputError("candidate_groups", "edge " + std::to_string(e.a) + "-" + std::to_string(e.b) +

@@ -90,9 +90,9 @@ struct CandidateGroup {
   std::vector<std::uint32_t> elements;  // sorted ids
   bool common_region = false;           // a similarity group of one host's like-sized parts
   // Regularity only:
-  std::vector<std::uint32_t> order;  // row-major lattice order (paths: along the path)
-  double spacing = 0;                // mean centroid distance between neighbours along u, metres
-  int rows = 0, columns = 0;         // bounding lattice; a path is 1 x n (n x 1 if mostly vertical)
+  std::vector<std::uint32_t> order;       // row-major lattice order (paths: along the path)
+  double spacing = 0;                     // mean centroid distance between neighbours along u, metres
+  int rows = 0, columns = 0;              // bounding lattice; a path is 1 x n (n x 1 if mostly vertical)
   Vec3 step_u{0, 0, 0}, step_v{0, 0, 0};  // lattice basis (metres); step_v zero for a path
   // Per member of `order`, its [row, column] in the bounding lattice, from 0:
   // rows along v, columns along u; a path counts along u in its one row (in
@@ -106,26 +106,26 @@ struct CandidateGroup {
 CandidateGroup restrict_group(const CandidateGroup& c, const std::vector<std::uint32_t>& elements);
 
 struct CandidateOptions {
-  double t_p = 0;               // proximity threshold, metres; <= 0: the default below
+  double t_p = 0;  // proximity threshold, metres; <= 0: the default below
   // Default t_p: t_p_relative x the model's box diagonal, but at most
   // t_p_element x the median element's box diagonal, so that a long street
   // of many facades does not become one proximity group.
   double t_p_relative = 0.03;
   double t_p_element = 1.0;
-  double t_s = 0.9;             // similarity threshold on mesh::descriptor_similarity, in [0, 1]
-  double t_l = 0.15;            // spacing tolerance, relative to the mean spacing (eq. 3.2)
-  double t_angle = 0.15;        // radians: edge direction (eq. 3.3) and PCA-axis tolerance
-  int min_size = 2;             // smallest proximity/similarity group
-  int similarity_k = 8;         // nearest centroids linked for similarity besides G's edges
-  int like_k = 8;               // nearest like flat parts linked in the second round (0: no second round)
+  double t_s = 0.9;                      // similarity threshold on mesh::descriptor_similarity, in [0, 1]
+  double t_l = 0.15;                     // spacing tolerance, relative to the mean spacing (eq. 3.2)
+  double t_angle = 0.15;                 // radians: edge direction (eq. 3.3) and PCA-axis tolerance
+  int min_size = 2;                      // smallest proximity/similarity group
+  int similarity_k = 8;                  // nearest centroids linked for similarity besides G's edges
+  int like_k = 8;                        // nearest like flat parts linked in the second round (0: no second round)
   double t_facing = 0.7853981633974483;  // radians: most angle between the facings of one similarity group
-  double facing_min = 0.35;     // facing length from which an element counts as seen from one side
-  int max_gap = 1;              // missing lattice cells bridged beyond a regular grid (0: none)
-  double region_host = 0.5;     // common region: a part's box diagonal at most this x its host's (0: no regions)
-  double region_depth = 0.3;    // common region: off the host's plane by at most this x the part's diagonal
-  double region_size_octaves = 1.5;   // common region: widest size class (box diagonals), octaves
-  double region_size_step = 1.0;      // common region: widest step between sizes within a class, octaves
-  double region_angle = 0.35;   // common region: radians between a part's plane and its host's
+  double facing_min = 0.35;              // facing length from which an element counts as seen from one side
+  int max_gap = 1;                       // missing lattice cells bridged beyond a regular grid (0: none)
+  double region_host = 0.5;          // common region: a part's box diagonal at most this x its host's (0: no regions)
+  double region_depth = 0.3;         // common region: off the host's plane by at most this x the part's diagonal
+  double region_size_octaves = 1.5;  // common region: widest size class (box diagonals), octaves
+  double region_size_step = 1.0;     // common region: widest step between sizes within a class, octaves
+  double region_angle = 0.35;        // common region: radians between a part's plane and its host's
   mesh::SimilarityWeights weights{};
 };
 

@@ -60,10 +60,14 @@ std::vector<double> extent_costs(const CandidateGroup& g, std::span<const std::v
   lo1.fill(kInf), lo2.fill(kInf), hi1.fill(-kInf), hi2.fill(-kInf);
   for (std::size_t i = 0; i < m; ++i)
     for (int k = 0; k < 3; ++k) {
-      if (lo[i][k] < lo1[k]) lo2[k] = lo1[k], lo1[k] = lo[i][k], lo_arg[k] = i;
-      else lo2[k] = std::min(lo2[k], lo[i][k]);
-      if (hi[i][k] > hi1[k]) hi2[k] = hi1[k], hi1[k] = hi[i][k], hi_arg[k] = i;
-      else hi2[k] = std::max(hi2[k], hi[i][k]);
+      if (lo[i][k] < lo1[k])
+        lo2[k] = lo1[k], lo1[k] = lo[i][k], lo_arg[k] = i;
+      else
+        lo2[k] = std::min(lo2[k], lo[i][k]);
+      if (hi[i][k] > hi1[k])
+        hi2[k] = hi1[k], hi1[k] = hi[i][k], hi_arg[k] = i;
+      else
+        hi2[k] = std::max(hi2[k], hi[i][k]);
     }
   const double whole = box_surface(lo1, hi1);
   if (!(whole > 0)) return cost;  // every member is a point or has no points
@@ -131,7 +135,8 @@ std::vector<double> member_data_costs(const CandidateGroup& g, std::span<const s
 GroupingEnergy grouping_energy(const EnergyInput& in, const EnergyOptions& o) {
   const std::size_t n = in.points.size();
   if (in.descriptors.size() != n)
-    throw InputError("energy", std::to_string(in.descriptors.size()) + " descriptors for " + std::to_string(n) + " elements");
+    throw InputError("energy",
+                     std::to_string(in.descriptors.size()) + " descriptors for " + std::to_string(n) + " elements");
   if (!in.visibility_alone.empty() && in.visibility_alone.size() != n)
     throw InputError("energy", "visibility_alone has " + std::to_string(in.visibility_alone.size()) + " values for " +
                                    std::to_string(n) + " elements");
@@ -216,7 +221,8 @@ GroupingEnergy grouping_energy(const EnergyInput& in, const EnergyOptions& o) {
   }
 
   pb.label_cost.assign(pb.labels, o.singleton_label_cost);
-  for (std::size_t l = 0; l < c; ++l) pb.label_cost[l] = o.group_cost * (1.0 - (in.dominance.empty() ? 0.0 : in.dominance[l]));
+  for (std::size_t l = 0; l < c; ++l)
+    pb.label_cost[l] = o.group_cost * (1.0 - (in.dominance.empty() ? 0.0 : in.dominance[l]));
   return ge;
 }
 

@@ -72,16 +72,16 @@
 namespace gf::gestalt {
 
 struct EnergyOptions {
-  double singleton_cost = 0.5;         // d0: D(p, p's singleton)
-  double visibility_floor = 0.25;      // a_floor of the visibility weight, in [0, 1]
-  double proximity_dissimilarity = 0.5;  // lambda for proximity groups (similarity/regularity: 1)
+  double singleton_cost = 0.5;             // d0: D(p, p's singleton)
+  double visibility_floor = 0.25;          // a_floor of the visibility weight, in [0, 1]
+  double proximity_dissimilarity = 0.5;    // lambda for proximity groups (similarity/regularity: 1)
   double type_cost[3] = {0.1, 0.05, 0.0};  // c_type per element: proximity, similarity, regularity
-  double smoothness = 0.2;             // w
-  double smoothness_scale = 1.0;       // metres; the tool passes t_p
-  double group_cost = 1.0;             // h0
-  double singleton_label_cost = 0.1;   // h_single
-  double repetition_allowance = 1.0;   // r of the extent's repetition allowance (0: none)
-  double evidence_from = 0.9;          // similarity where repetition evidence starts; the tool passes t_s
+  double smoothness = 0.2;                 // w
+  double smoothness_scale = 1.0;           // metres; the tool passes t_p
+  double group_cost = 1.0;                 // h0
+  double singleton_label_cost = 0.1;       // h_single
+  double repetition_allowance = 1.0;       // r of the extent's repetition allowance (0: none)
+  double evidence_from = 0.9;              // similarity where repetition evidence starts; the tool passes t_s
   mesh::SimilarityWeights weights{};
 };
 

@@ -122,7 +122,8 @@ GroupsEntry parse_entry(const Checker& c, const Json& j, const std::string& at, 
   GroupsEntry g;
   g.id = static_cast<std::uint32_t>(c.integer(c.field(j, "id", at), at + ".id", 0, (1LL << 32) - 1));
   if (g.id != index) c.fail(at + ".id: " + std::to_string(g.id) + ", expected its index " + std::to_string(index));
-  g.candidate = static_cast<std::uint32_t>(c.integer(c.field(j, "candidate", at), at + ".candidate", 0, (1LL << 32) - 1));
+  g.candidate =
+      static_cast<std::uint32_t>(c.integer(c.field(j, "candidate", at), at + ".candidate", 0, (1LL << 32) - 1));
   g.type = parse_type(c, c.field(j, "type", at), at + ".type");
   g.elements = c.ids(c.field(j, "elements", at), at + ".elements", n);
   if (g.elements.size() < 2)

@@ -13,10 +13,14 @@ namespace gf::gestalt {
 
 GroupingOptions grouping_options_of(const GroupsFile& file) {
   const nlohmann::json& p = file.raw.at("parameters");
-  nlohmann::json config = {{"proximity", {{"k", p.value("k", 6)}, {"samples", p.value("proximity_samples", 256)}}},
-                           {"candidates", {{"t_p", p.value("t_p", 0.0)}, {"t_s", p.value("t_s", 0.9)}, {"t_l", p.value("t_l", 0.15)},
-                                           {"t_angle", p.value("t_angle", 0.15)}}},
-                           {"visibility", {{"views", p.value("views", 64)}, {"rays_per_element", p.value("rays", 256)}}}};
+  nlohmann::json config = {
+      {"proximity", {{"k", p.value("k", 6)}, {"samples", p.value("proximity_samples", 256)}}},
+      {"candidates",
+       {{"t_p", p.value("t_p", 0.0)},
+        {"t_s", p.value("t_s", 0.9)},
+        {"t_l", p.value("t_l", 0.15)},
+        {"t_angle", p.value("t_angle", 0.15)}}},
+      {"visibility", {{"views", p.value("views", 64)}, {"rays_per_element", p.value("rays", 256)}}}};
   if (p.contains("energy")) {
     nlohmann::json e = p.at("energy");
     for (const char* key : {"smoothness_scale", "total", "sweeps"}) e.erase(key);
@@ -33,7 +37,8 @@ GroupingOptions grouping_options_of(const GroupsFile& file) {
   return o;
 }
 
-Favoured favour_candidate(const GroupingEnergy& energy, const LabelingResult& start, std::uint32_t candidate, double weight) {
+Favoured favour_candidate(const GroupingEnergy& energy, const LabelingResult& start, std::uint32_t candidate,
+                          double weight) {
   if (candidate >= energy.candidates) throw InputError("", "there is no candidate " + std::to_string(candidate));
   GroupingEnergy e = energy;
   LabelingProblem& pb = e.problem;

@@ -89,7 +89,8 @@ PointGrid::PointGrid(const std::vector<Vec3>& points) : points_(points) {
 }
 
 void PointGrid::cell_of(const Vec3& q, long long c[3]) const {
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<long long>(std::clamp(std::floor((q[k] - origin_[k]) / cell_), -1e9, 1e9));
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<long long>(std::clamp(std::floor((q[k] - origin_[k]) / cell_), -1e9, 1e9));
 }
 
 int PointGrid::first_ring(const Vec3& q) const {
@@ -184,8 +185,8 @@ std::vector<ProximityEdge> proximity_graph(const mesh::Model& model, const std::
                                            const ProximityOptions& options, Rng& rng) {
   const std::size_t n = model.elements.size();
   if (descriptors.size() != n)
-    throw InputError("proximity_graph", std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) +
-                                            " elements");
+    throw InputError("proximity_graph",
+                     std::to_string(descriptors.size()) + " descriptors for " + std::to_string(n) + " elements");
   if (options.k < 1) throw InputError("proximity_graph", "k must be at least 1");
   if (options.samples < 0) throw InputError("proximity_graph", "samples must not be negative");
 
@@ -211,14 +212,15 @@ std::vector<ProximityEdge> proximity_graph(const mesh::Model& model, const std::
       centres.push_back({(lo[i][0] + hi[i][0]) / 2, (lo[i][1] + hi[i][1]) / 2, (lo[i][2] + hi[i][2]) / 2});
     }
   const PointGrid centre_grid(centres);
-  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(options.k), present.empty() ? 0 : present.size() - 1);
+  const std::size_t k =
+      std::min<std::size_t>(static_cast<std::size_t>(options.k), present.empty() ? 0 : present.size() - 1);
 
   using Item = std::pair<double, std::uint32_t>;  // (distance or bound, element id); ties by id
   std::vector<std::vector<Item>> knn(present.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, present.size(), 4), [&](const auto& range) {
     for (std::size_t pi = range.begin(); pi != range.end(); ++pi) {
       const std::uint32_t i = present[pi];
-      std::priority_queue<Item> best;                                    // k best so far, worst on top
+      std::priority_queue<Item> best;                                     // k best so far, worst on top
       std::priority_queue<Item, std::vector<Item>, std::greater<>> todo;  // candidates by lower bound
       auto kth = [&] { return best.size() < k ? Item{inf, 0} : best.top(); };
       const int last = centre_grid.last_ring(centres[pi]);

@@ -84,7 +84,8 @@ class PointGrid {
 
   // The k nearest points (input indices), nearest first, ties by index;
   // `skip` (an input index) is left out.
-  std::vector<std::size_t> k_nearest(const Vec3& q, std::size_t k, std::size_t skip = static_cast<std::size_t>(-1)) const;
+  std::vector<std::size_t> k_nearest(const Vec3& q, std::size_t k,
+                                     std::size_t skip = static_cast<std::size_t>(-1)) const;
 
   // Ring traversal for callers with their own bounds: visit(r, f) calls
   // f(input index) for every point in cells exactly r rings from q's cell;

@@ -58,8 +58,8 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
   if (!doc.is_object()) throw InputError(where, "the configuration must be a JSON object");
   for (const auto& [key, value] : doc.items())
     if (key != "proximity" && key != "candidates" && key != "similarity" && key != "energy" && key != "visibility")
-      throw InputError(where, "unknown section " + key +
-                                  " (known: proximity, candidates, similarity, energy, visibility)");
+      throw InputError(where,
+                       "unknown section " + key + " (known: proximity, candidates, similarity, energy, visibility)");
   auto num = [&](double& target, double lo, double hi) {
     return [&target, lo, hi, &where](const Json& v, const std::string& k) { target = number(v, where, k, lo, hi); };
   };
@@ -88,7 +88,8 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
            {"region_size_step", num(c.region_size_step, 0, 4)},
            {"region_angle", num(c.region_angle, 0, M_PI / 2)}});
   mesh::SimilarityWeights& w = c.weights;
-  section(doc, where, "similarity", {{"d2", num(w.d2, 0, 1e6)}, {"ratios", num(w.ratios, 0, 1e6)}, {"size", num(w.size, 0, 1e6)}});
+  section(doc, where, "similarity",
+          {{"d2", num(w.d2, 0, 1e6)}, {"ratios", num(w.ratios, 0, 1e6)}, {"size", num(w.size, 0, 1e6)}});
   if (!(w.d2 + w.ratios + w.size > 0)) throw InputError(where, "similarity weights must not all be 0");
   EnergyOptions& e = s.energy;
   e.weights = w;

@@ -114,7 +114,8 @@ Draft facade(Rng& shape, Noise& noise) {
   for (int k = 0; k < shops; ++k) {
     mesh::Element shop;
     const double ww = shop_w * noise.scale(), wh = shop_h * noise.scale(), depth = 0.1 * noise.scale();
-    add_box(shop, {margin + k * shop_s + noise.offset(shop_s), -depth, margin * 0.5 + noise.offset(0.2)}, {ww, depth, wh});
+    add_box(shop, {margin + k * shop_s + noise.offset(shop_s), -depth, margin * 0.5 + noise.offset(0.2)},
+            {ww, depth, wh});
     d.add(std::move(shop), 1);
   }
   mesh::Element door;

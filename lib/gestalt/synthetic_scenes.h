@@ -74,11 +74,10 @@ enum class SceneKind {
   curved,
   mixed_kinds
 };
-inline constexpr SceneKind kSceneKinds[] = {SceneKind::facade,    SceneKind::colonnade,  SceneKind::stairs,
-                                            SceneKind::house_row, SceneKind::front_back, SceneKind::shop_door,
-                                            SceneKind::balconies, SceneKind::twin_grids, SceneKind::two_sizes,
-                                            SceneKind::spiral,    SceneKind::portico,    SceneKind::curved,
-                                            SceneKind::mixed_kinds};
+inline constexpr SceneKind kSceneKinds[] = {
+    SceneKind::facade,    SceneKind::colonnade, SceneKind::stairs,     SceneKind::house_row, SceneKind::front_back,
+    SceneKind::shop_door, SceneKind::balconies, SceneKind::twin_grids, SceneKind::two_sizes, SceneKind::spiral,
+    SceneKind::portico,   SceneKind::curved,    SceneKind::mixed_kinds};
 
 struct SceneOptions {
   double jitter = 0.0;   // position noise, fraction of the spacing (also half of it as size noise)

@@ -204,7 +204,8 @@ class LightGrid {
         const int q = static_cast<int>(v / layer) - target;
         const float add = it->second * falloff[static_cast<std::size_t>(q)];
         for (int jj = std::max(0, j - q); jj <= std::min(ny_ - 1, j + q); ++jj)
-          for (int ii = std::max(0, i - q); ii <= std::min(nx_ - 1, i + q); ++ii) dynamic_[index(ii, jj, target)] += add;
+          for (int ii = std::max(0, i - q); ii <= std::min(nx_ - 1, i + q); ++ii)
+            dynamic_[index(ii, jj, target)] += add;
       }
     });
   }
@@ -590,7 +591,7 @@ std::vector<Skeleton> grow_lot(const std::vector<GrowthPlant>& plants, const std
     std::size_t plant, first, last;  // nodes [first, last) of one plant
   };
   std::vector<Chunk> chunks;
-  std::vector<std::uint32_t> flat;  // the contested markers of all threads
+  std::vector<std::uint32_t> flat;              // the contested markers of all threads
   std::vector<std::uint64_t> slot0(ps.size());  // per plant: number of its first bud slot
   PointGrid marker_grid;
 

@@ -197,9 +197,9 @@ TreeMeshes mesh_tree(const Skeleton& s, const MeshOptions& o) {
       const Vec3 a = any_perpendicular(normal);
       add_quad(out.leaves, c + offset, a, cross(normal, a), o.leaf_size);
     }
-    const auto key = std::make_tuple(std::lround(std::floor(c.x / o.cluster_size)),
-                                     std::lround(std::floor(c.y / o.cluster_size)),
-                                     std::lround(std::floor(c.z / o.cluster_size)));
+    const auto key =
+        std::make_tuple(std::lround(std::floor(c.x / o.cluster_size)), std::lround(std::floor(c.y / o.cluster_size)),
+                        std::lround(std::floor(c.z / o.cluster_size)));
     auto& cl = clusters[key];
     cl.first = cl.first + c;
     ++cl.second;
@@ -281,8 +281,10 @@ void extrude_footprint(Mesh& m, const geo::Polygon& footprint, double height, ge
         m.uv.push_back(static_cast<float>(p.z > 0 ? 1 : 0));
         m.uv.push_back(0.0f);
       }
-      if (sign > 0) m.indices.insert(m.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
-      else m.indices.insert(m.indices.end(), {first, first + 2, first + 1, first, first + 3, first + 2});
+      if (sign > 0)
+        m.indices.insert(m.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+      else
+        m.indices.insert(m.indices.end(), {first, first + 2, first + 1, first, first + 3, first + 2});
     }
   };
   walls(footprint.outer, false);

@@ -32,9 +32,9 @@
 namespace gf::growth {
 
 struct Mesh {
-  std::vector<float> positions;  // xyz
-  std::vector<float> normals;    // xyz, unit length
-  std::vector<float> uv;         // uv (empty for point meshes)
+  std::vector<float> positions;        // xyz
+  std::vector<float> normals;          // xyz, unit length
+  std::vector<float> uv;               // uv (empty for point meshes)
   std::vector<std::uint32_t> indices;  // triangles (empty for point meshes)
 
   std::size_t vertex_count() const { return positions.size() / 3; }
@@ -42,15 +42,15 @@ struct Mesh {
 };
 
 struct MeshOptions {
-  double bark_edge = 0.05;        // target ring edge length, metres
-  int min_sides = 3;              // ring sides of the thinnest twig
-  int max_sides = 12;             // ring sides of the trunk
-  int leaves_per_node = 3;        // quads per leaf node (full LoD)
-  double leaf_size = 0.35;        // quad side, metres
-  int reduced_max_sides = 5;      // reduced LoD ring sides at most
+  double bark_edge = 0.05;           // target ring edge length, metres
+  int min_sides = 3;                 // ring sides of the thinnest twig
+  int max_sides = 12;                // ring sides of the trunk
+  int leaves_per_node = 3;           // quads per leaf node (full LoD)
+  double leaf_size = 0.35;           // quad side, metres
+  int reduced_max_sides = 5;         // reduced LoD ring sides at most
   double reduced_min_radius = 0.02;  // reduced LoD keeps segments at least this thick, metres
-  double cluster_size = 1.0;      // leaf cluster grid, metres (reduced LoD and points)
-  std::uint64_t seed = 1;         // leaf orientation
+  double cluster_size = 1.0;         // leaf cluster grid, metres (reduced LoD and points)
+  std::uint64_t seed = 1;            // leaf orientation
 };
 
 struct TreeMeshes {

@@ -18,11 +18,14 @@ namespace {
 std::string feature_where(const std::string& path, std::size_t index, const Json& feature) {
   std::string w = path + ": feature " + std::to_string(index);
   const Json* id = nullptr;
-  if (feature.contains("id")) id = &feature["id"];
+  if (feature.contains("id"))
+    id = &feature["id"];
   else if (feature.contains("properties") && feature["properties"].is_object() && feature["properties"].contains("id"))
     id = &feature["properties"]["id"];
-  if (id && id->is_string()) w += " (id '" + id->get<std::string>() + "')";
-  else if (id && id->is_number()) w += " (id " + id->dump() + ")";
+  if (id && id->is_string())
+    w += " (id '" + id->get<std::string>() + "')";
+  else if (id && id->is_number())
+    w += " (id " + id->dump() + ")";
   return w;
 }
 
@@ -106,7 +109,8 @@ geo::Box coordinate_bounds(const GeoJsonDocument& doc) {
   geo::Box box;
   for_each_geometry(doc, [&](const Json& coords, int depth) {
     for_each_position(coords, depth, [&](const Json& p) {
-      if (p.size() >= 2 && p[0].is_number() && p[1].is_number()) box.extend(geo::Vec2{p[0].get<double>(), p[1].get<double>()});
+      if (p.size() >= 2 && p[0].is_number() && p[1].is_number())
+        box.extend(geo::Vec2{p[0].get<double>(), p[1].get<double>()});
     });
   });
   return box;
@@ -122,9 +126,8 @@ int coordinate_decimals(const GeoJsonDocument& doc) {
         const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), p[k].get<double>());
         const std::string s(buf.data(), r.ptr);
         const auto dot = s.find('.');
-        const int decimals = (dot == std::string::npos || s.find('e') != std::string::npos)
-                                 ? 0
-                                 : static_cast<int>(s.size() - dot - 1);
+        const int decimals =
+            (dot == std::string::npos || s.find('e') != std::string::npos) ? 0 : static_cast<int>(s.size() - dot - 1);
         ++histogram[decimals];
       }
     });
@@ -141,13 +144,20 @@ int coordinate_decimals(const GeoJsonDocument& doc) {
 
 const char* geometry_kind_name(GeometryKind kind) {
   switch (kind) {
-    case GeometryKind::none: return "none";
-    case GeometryKind::point: return "Point";
-    case GeometryKind::multipoint: return "MultiPoint";
-    case GeometryKind::linestring: return "LineString";
-    case GeometryKind::multilinestring: return "MultiLineString";
-    case GeometryKind::polygon: return "Polygon";
-    case GeometryKind::multipolygon: return "MultiPolygon";
+    case GeometryKind::none:
+      return "none";
+    case GeometryKind::point:
+      return "Point";
+    case GeometryKind::multipoint:
+      return "MultiPoint";
+    case GeometryKind::linestring:
+      return "LineString";
+    case GeometryKind::multilinestring:
+      return "MultiLineString";
+    case GeometryKind::polygon:
+      return "Polygon";
+    case GeometryKind::multipolygon:
+      return "MultiPolygon";
   }
   return "none";
 }
@@ -206,10 +216,14 @@ std::vector<Feature> read_features(const GeoJsonDocument& doc, const geo::Projec
     feature.index = i;
     feature.where = feature_where(doc.path, i, f);
     if (f.contains("properties") && f["properties"].is_object()) feature.properties = f["properties"];
-    const Json* id = f.contains("id") ? &f["id"] : (feature.properties.contains("id") ? &feature.properties["id"] : nullptr);
-    if (id && id->is_string()) feature.id = id->get<std::string>();
-    else if (id && id->is_number_integer()) feature.id = std::to_string(id->get<long long>());
-    else if (id && id->is_number()) feature.id = id->dump();
+    const Json* id =
+        f.contains("id") ? &f["id"] : (feature.properties.contains("id") ? &feature.properties["id"] : nullptr);
+    if (id && id->is_string())
+      feature.id = id->get<std::string>();
+    else if (id && id->is_number_integer())
+      feature.id = std::to_string(id->get<long long>());
+    else if (id && id->is_number())
+      feature.id = id->dump();
 
     if (!f.contains("geometry") || f["geometry"].is_null()) {
       out.push_back(std::move(feature));

@@ -59,9 +59,9 @@ struct Feature {
   std::string id;         // the feature's "id", else properties.id, else ""
   Json properties = Json::object();
   GeometryKind kind = GeometryKind::none;
-  geo::MultiPolygon polygons;                  // polygon, multipolygon
-  std::vector<geo::Vec2> points;               // point, multipoint
-  std::vector<std::vector<geo::Vec2>> lines;   // linestring, multilinestring
+  geo::MultiPolygon polygons;                 // polygon, multipolygon
+  std::vector<geo::Vec2> points;              // point, multipoint
+  std::vector<std::vector<geo::Vec2>> lines;  // linestring, multilinestring
 };
 
 // Converts every feature to local metres. Unsupported geometry types

@@ -36,11 +36,11 @@ enum class Mode { triangles, points };
 
 struct Primitive {
   Mode mode = Mode::triangles;
-  std::vector<float> positions;         // xyz
-  std::vector<float> normals;           // xyz unit, or empty
-  std::vector<float> uv;                // uv, or empty
-  std::vector<std::uint32_t> indices;   // triangles; empty for points
-  int material = -1;                    // index into Scene::materials, -1 = default
+  std::vector<float> positions;        // xyz
+  std::vector<float> normals;          // xyz unit, or empty
+  std::vector<float> uv;               // uv, or empty
+  std::vector<std::uint32_t> indices;  // triangles; empty for points
+  int material = -1;                   // index into Scene::materials, -1 = default
 };
 
 struct Mesh {
@@ -69,8 +69,8 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Mesh> meshes;
   std::vector<Node> nodes;
-  std::vector<int> roots;     // nodes of the one scene
-  std::string generator;      // asset.generator
+  std::vector<int> roots;       // nodes of the one scene
+  std::string generator;        // asset.generator
   nlohmann::json asset_extras;  // asset.extras when not null
 
   int add_material(Material m);

@@ -17,8 +17,8 @@
 namespace gf::io {
 
 struct RenderMesh {
-  std::vector<float> positions;         // x, y, z per vertex
-  std::vector<std::uint32_t> indices;   // three per triangle
+  std::vector<float> positions;        // x, y, z per vertex
+  std::vector<std::uint32_t> indices;  // three per triangle
   Rgb colour{128, 128, 128};
   // 0..31. Where surfaces of different layers meet a ray within
   // kLayerDepth x the scene's radius of each other, the higher layer is
@@ -30,10 +30,10 @@ struct RenderMesh {
 inline constexpr double kLayerDepth = 0.01;
 
 struct RenderOptions {
-  int width = 1200, height = 800;   // pixels
-  double azimuth_deg = 200.0;       // where the camera stands, clockwise from north (200 = south-south-west)
-  double elevation_deg = 35.0;      // above the horizon
-  double fov_deg = 40.0;            // vertical field of view
+  int width = 1200, height = 800;  // pixels
+  double azimuth_deg = 200.0;      // where the camera stands, clockwise from north (200 = south-south-west)
+  double elevation_deg = 35.0;     // above the horizon
+  double fov_deg = 40.0;           // vertical field of view
   double sun_azimuth_deg = 150.0, sun_elevation_deg = 50.0;
   Rgb ground{196, 206, 180};
   Rgb sky{214, 228, 242};

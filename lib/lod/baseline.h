@@ -34,8 +34,8 @@ enum class BaselineMethod { meshopt, openmesh };
 
 struct BaselineResult {
   mesh::Model model;
-  std::string method;        // "meshopt_simplify", "meshopt_simplifySloppy", "openmesh_decimater"
-  std::size_t triangles = 0; // reached
+  std::string method;         // "meshopt_simplify", "meshopt_simplifySloppy", "openmesh_decimater"
+  std::size_t triangles = 0;  // reached
 };
 
 BaselineResult decimate(const mesh::Model& model, std::size_t target_triangles, BaselineMethod method);

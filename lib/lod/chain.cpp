@@ -27,7 +27,8 @@ void set_costs(const mesh::Model& m, std::vector<abstraction::Group>& groups) {
   const double total = std::max(model_area(m), 1e-12);
   for (auto& g : groups) {
     double a = 0;
-    for (const std::uint32_t id : g.elements) a += abstraction::surface_area({m.elements.at(id).positions, m.elements.at(id).triangles});
+    for (const std::uint32_t id : g.elements)
+      a += abstraction::surface_area({m.elements.at(id).positions, m.elements.at(id).triangles});
     g.cost = g.dominance * a / total;
   }
 }
@@ -112,7 +113,6 @@ std::size_t triangle_count(const mesh::Model& model) {
   return t;
 }
 
-
 Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Group>& first_groups, bool first_grouped,
                   const ChainOptions& o, Progress& progress) {
   Chain chain;
@@ -128,7 +128,8 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     const mesh::Model& current = chain.levels.back().model;
     const std::size_t n = current.elements.size();
     if (o.target_elements > 0 && n <= o.target_elements) return chain.stop = "target_elements", chain;
-    if (o.target_triangles > 0 && triangle_count(current) <= o.target_triangles) return chain.stop = "target_triangles", chain;
+    if (o.target_triangles > 0 && triangle_count(current) <= o.target_triangles)
+      return chain.stop = "target_triangles", chain;
     if (k >= bound) return chain.stop = o.levels > 0 ? "levels" : "max_levels", chain;
     if (n < 2) return chain.stop = "no_progress", chain;
 

@@ -37,13 +37,13 @@
 namespace gf::lod {
 
 struct ChainOptions {
-  double step = 0.2;               // share of the elements each step removes, in (0, 0.9]
-  int levels = 0;                  // levels after level 0 (0 = until a target or a stall)
+  double step = 0.2;                                      // share of the elements each step removes, in (0, 0.9]
+  int levels = 0;                                         // levels after level 0 (0 = until a target or a stall)
   std::size_t target_elements = 0, target_triangles = 0;  // 0 = none
-  gestalt::GroupingOptions grouping;  // for every level's grouping
-  double strength = 0.5;           // abstract's strength (summary counts)
-  int summary_above = 3;           // regular groups of more members are summarized again (abstract: 20)
-  int max_levels = 32;             // a bound when no target is given
+  gestalt::GroupingOptions grouping;                      // for every level's grouping
+  double strength = 0.5;                                  // abstract's strength (summary counts)
+  int summary_above = 3;  // regular groups of more members are summarized again (abstract: 20)
+  int max_levels = 32;    // a bound when no target is given
   // Per level-0 element (empty = all): the region the chain may change.
   // Elements outside it stay as they are in every level: groups are cut to
   // their members inside (dropped with fewer than two), and an operation that

@@ -60,7 +60,9 @@ std::vector<Triangle> triangles_of(const mesh::Model& model, const char* where) 
 
 double area(const Triangle& t) { return 0.5 * norm(cross(sub(t.b, t.a), sub(t.c, t.a))); }
 
-double distance_squared(const Vec3& p, const Triangle& t) { return mesh::point_triangle_distance_squared(p, t.a, t.b, t.c); }
+double distance_squared(const Vec3& p, const Triangle& t) {
+  return mesh::point_triangle_distance_squared(p, t.a, t.b, t.c);
+}
 
 // Squared distance from p to the box [lo, hi].
 double box_distance_squared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
@@ -586,8 +588,8 @@ BufferStats compare_buffers(const std::vector<ViewBuffers>& a, const std::vector
     while (res * res > n) --res;
     while ((res + 1) * (res + 1) <= n) ++res;
     if (res * res != n)
-      throw InputError("compare buffers", "view " + std::to_string(v) + ": " + std::to_string(n) +
-                                              " pixels is not a square image");
+      throw InputError("compare buffers",
+                       "view " + std::to_string(v) + ": " + std::to_string(n) + " pixels is not a square image");
 
     std::size_t both = 0, far = 0, bent = 0;
     double angle_sum = 0;

@@ -55,13 +55,14 @@ struct Distances {
   double mean = 0;       // mean of both directions' mean sample distances, metres
 };
 
-Distances surface_distances(const mesh::Model& a, const mesh::Model& b, std::size_t samples = 50000, std::uint64_t seed = 1);
+Distances surface_distances(const mesh::Model& a, const mesh::Model& b, std::size_t samples = 50000,
+                            std::uint64_t seed = 1);
 
 struct ViewSet {
   Vec3 centre{0, 0, 0};
-  double radius = 1;              // metres
+  double radius = 1;  // metres
   int resolution = 256;
-  std::vector<Vec3> directions;   // unit, the way each view looks
+  std::vector<Vec3> directions;  // unit, the way each view looks
 };
 
 // Views framed on `frame`'s bounding sphere (box centre, half its diagonal).
@@ -75,7 +76,8 @@ struct SilhouetteStats {
   std::vector<double> per_view;
 };
 
-SilhouetteStats silhouette_iou(const std::vector<std::vector<std::uint8_t>>& a, const std::vector<std::vector<std::uint8_t>>& b);
+SilhouetteStats silhouette_iou(const std::vector<std::vector<std::uint8_t>>& a,
+                               const std::vector<std::vector<std::uint8_t>>& b);
 
 // --- Buffers: depth, normal and element per pixel ----------------------------
 //

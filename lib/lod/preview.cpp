@@ -19,7 +19,8 @@ namespace {
 
 std::vector<int> layers_of(const mesh::Model& m) {
   std::vector<mesh::Descriptor> d(m.elements.size());
-  for (std::size_t e = 0; e < d.size(); ++e) d[e].area = abstraction::surface_area({m.elements[e].positions, m.elements[e].triangles});
+  for (std::size_t e = 0; e < d.size(); ++e)
+    d[e].area = abstraction::surface_area({m.elements[e].positions, m.elements[e].triangles});
   return gestalt::element_layers(d);
 }
 
@@ -43,8 +44,8 @@ std::vector<io::RenderMesh> meshes_of(const mesh::Model& m) {
 
 }  // namespace
 
-std::string contact_sheet_png(const std::vector<const mesh::Model*>& levels, const std::vector<const mesh::Model*>& baseline,
-                              int tile_width) {
+std::string contact_sheet_png(const std::vector<const mesh::Model*>& levels,
+                              const std::vector<const mesh::Model*>& baseline, int tile_width) {
   if (levels.empty() || !levels.front()) throw InputError("preview", "no levels to draw");
   io::RenderOptions o;
   o.width = tile_width;
@@ -53,8 +54,10 @@ std::string contact_sheet_png(const std::vector<const mesh::Model*>& levels, con
   o.frame_lo = {INFINITY, INFINITY, INFINITY}, o.frame_hi = {-INFINITY, -INFINITY, -INFINITY};
   for (const auto& e : levels.front()->elements)
     for (const auto& p : e.positions)
-      for (int k = 0; k < 3; ++k) o.frame_lo[k] = std::min(o.frame_lo[k], p[k]), o.frame_hi[k] = std::max(o.frame_hi[k], p[k]);
-  o.frame_lo[2] = std::min(o.frame_lo[2], 0.0), o.frame_hi[2] = std::max(o.frame_hi[2], 0.0);  // as the renderer's own bounds
+      for (int k = 0; k < 3; ++k)
+        o.frame_lo[k] = std::min(o.frame_lo[k], p[k]), o.frame_hi[k] = std::max(o.frame_hi[k], p[k]);
+  o.frame_lo[2] = std::min(o.frame_lo[2], 0.0),
+  o.frame_hi[2] = std::max(o.frame_hi[2], 0.0);  // as the renderer's own bounds
   // The azimuth that shows the most of level 0's parts, each counted as its own group.
   std::vector<std::int32_t> own(levels.front()->elements.size());
   for (std::size_t e = 0; e < own.size(); ++e) own[e] = static_cast<std::int32_t>(e);

@@ -16,7 +16,7 @@ namespace gf::lod {
 
 // `baseline[k]` may be null (no baseline for that level). Tiles are
 // `tile_width` x 3/4 of it.
-std::string contact_sheet_png(const std::vector<const mesh::Model*>& levels, const std::vector<const mesh::Model*>& baseline,
-                              int tile_width = 480);
+std::string contact_sheet_png(const std::vector<const mesh::Model*>& levels,
+                              const std::vector<const mesh::Model*>& baseline, int tile_width = 480);
 
 }  // namespace gf::lod

@@ -34,13 +34,14 @@ std::vector<Vec3> surface_samples(const Element& e, std::size_t n, Rng& rng) {
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = rng.uniform() * total;
-    const std::size_t k = std::min<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(),
-                                                cumulative.size() - 1);
+    const std::size_t k = std::min<std::size_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(), cumulative.size() - 1);
     const Vec3 &a = e.positions[e.triangles[3 * k]], &b = e.positions[e.triangles[3 * k + 1]],
                &c = e.positions[e.triangles[3 * k + 2]];
     const double s = std::sqrt(rng.uniform()), u = rng.uniform();  // Osada et al. 2002, eq. (1)
     const double wa = 1 - s, wb = s * (1 - u), wc = s * u;
-    out.push_back({wa * a[0] + wb * b[0] + wc * c[0], wa * a[1] + wb * b[1] + wc * c[1], wa * a[2] + wb * b[2] + wc * c[2]});
+    out.push_back(
+        {wa * a[0] + wb * b[0] + wc * c[0], wa * a[1] + wb * b[1] + wc * c[1], wa * a[2] + wb * b[2] + wc * c[2]});
   }
   return out;
 }
@@ -51,10 +52,12 @@ Descriptor describe(const Element& e, Rng& rng, const DescriptorOptions& options
   d.d2.assign(static_cast<std::size_t>(std::max(options.d2_bins, 1)), 0.0);
   if (!e.positions.empty()) d.aabb_min = d.aabb_max = e.positions[0];
   for (const Vec3& p : e.positions)
-    for (int k = 0; k < 3; ++k) d.aabb_min[k] = std::min(d.aabb_min[k], p[k]), d.aabb_max[k] = std::max(d.aabb_max[k], p[k]);
+    for (int k = 0; k < 3; ++k)
+      d.aabb_min[k] = std::min(d.aabb_min[k], p[k]), d.aabb_max[k] = std::max(d.aabb_max[k], p[k]);
 
   // Moments relative to the box centre (precision for georeferenced data).
-  const Vec3 o{(d.aabb_min[0] + d.aabb_max[0]) / 2, (d.aabb_min[1] + d.aabb_max[1]) / 2, (d.aabb_min[2] + d.aabb_max[2]) / 2};
+  const Vec3 o{(d.aabb_min[0] + d.aabb_max[0]) / 2, (d.aabb_min[1] + d.aabb_max[1]) / 2,
+               (d.aabb_min[2] + d.aabb_max[2]) / 2};
   Vec3 first{0, 0, 0};
   std::array<std::array<double, 3>, 3> second{};
   double signed_volume = 0;
@@ -167,8 +170,10 @@ double descriptor_similarity(const Descriptor& a, const Descriptor& b, const Sim
     return (std::min(x, y) + offset) / (std::max(x, y) + offset);
   };
   const double ratios = std::clamp(
-      0.5 * (relative(a.extent_ratios[0], b.extent_ratios[0]) + relative(a.extent_ratios[1], b.extent_ratios[1])), 0.0, 1.0);
-  const double ea = std::max({a.extents[0], a.extents[1], a.extents[2]}), eb = std::max({b.extents[0], b.extents[1], b.extents[2]});
+      0.5 * (relative(a.extent_ratios[0], b.extent_ratios[0]) + relative(a.extent_ratios[1], b.extent_ratios[1])), 0.0,
+      1.0);
+  const double ea = std::max({a.extents[0], a.extents[1], a.extents[2]}),
+               eb = std::max({b.extents[0], b.extents[1], b.extents[2]});
   const double size = ea > 0 && eb > 0 ? std::min(ea, eb) / std::max(ea, eb) : (ea == eb ? 1.0 : 0.0);
   const double total = w.d2 + w.ratios + w.size;
   if (!(total > 0)) return 1.0;

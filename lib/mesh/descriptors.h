@@ -38,16 +38,16 @@ struct DescriptorOptions {
 };
 
 struct Descriptor {
-  Vec3 centroid{0, 0, 0};          // area-weighted surface centroid, metres
+  Vec3 centroid{0, 0, 0};  // area-weighted surface centroid, metres
   Vec3 aabb_min{0, 0, 0}, aabb_max{0, 0, 0};
-  std::array<Vec3, 3> axes{};      // principal axes, unit, right-handed, by decreasing spread
-  Vec3 sigma{0, 0, 0};             // surface standard deviation along each axis, metres
-  Vec3 extents{0, 0, 0};           // vertex extent (max - min) along each axis, metres
-  double area = 0;                 // m^2
-  bool closed = false;             // every welded edge in exactly two triangles
-  double volume = 0;               // m^3, divergence theorem; 0 unless closed and consistently oriented
+  std::array<Vec3, 3> axes{};                 // principal axes, unit, right-handed, by decreasing spread
+  Vec3 sigma{0, 0, 0};                        // surface standard deviation along each axis, metres
+  Vec3 extents{0, 0, 0};                      // vertex extent (max - min) along each axis, metres
+  double area = 0;                            // m^2
+  bool closed = false;                        // every welded edge in exactly two triangles
+  double volume = 0;                          // m^3, divergence theorem; 0 unless closed and consistently oriented
   std::array<double, 2> extent_ratios{0, 0};  // extents[1]/extents[0], extents[2]/extents[0]
-  std::vector<double> d2;          // D2 histogram, sums to 1 (all zero for an empty element)
+  std::vector<double> d2;                     // D2 histogram, sums to 1 (all zero for an empty element)
 };
 
 Descriptor describe(const Element& e, Rng& rng, const DescriptorOptions& options = {});

@@ -44,10 +44,10 @@ struct Element {
 
 struct Model {
   std::vector<Element> elements;
-  std::string source;                   // the path it was read from
-  Up up = Up::z;                        // up axis of the source (coordinates are z up)
-  std::size_t dropped_degenerate = 0;   // faces dropped: repeated vertex or zero area
-  std::size_t skipped_primitives = 0;   // glTF primitives that are not triangles
+  std::string source;                  // the path it was read from
+  Up up = Up::z;                       // up axis of the source (coordinates are z up)
+  std::size_t dropped_degenerate = 0;  // faces dropped: repeated vertex or zero area
+  std::size_t skipped_primitives = 0;  // glTF primitives that are not triangles
 };
 
 }  // namespace gf::mesh

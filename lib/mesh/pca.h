@@ -19,7 +19,7 @@ void symmetric_eigen3(Mat3 a, Vec3& w, Mat3& v);
 struct PointPca {
   Vec3 mean{0, 0, 0};
   std::array<Vec3, 3> axes{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};  // unit, right-handed, by decreasing spread
-  Vec3 sigma{0, 0, 0};  // standard deviation along each axis, metres
+  Vec3 sigma{0, 0, 0};                                                    // standard deviation along each axis, metres
 };
 
 // PCA of the points as given (each counts once). Empty input: the defaults.

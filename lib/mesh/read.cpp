@@ -111,8 +111,8 @@ Model parse_obj(std::string_view text, const std::string& where, Up up, const Re
         const long long n = static_cast<long long>(b.vertices.size());
         const long long abs = idx < 0 ? n + idx : idx - 1;
         if (idx == 0 || abs < 0 || abs >= n)
-          throw InputError(at(), "face index " + std::to_string(idx) + " out of range (" + std::to_string(n) +
-                                     " vertices so far)");
+          throw InputError(
+              at(), "face index " + std::to_string(idx) + " out of range (" + std::to_string(n) + " vertices so far)");
         poly.push_back(static_cast<std::uint32_t>(abs));
       }
       if (poly.size() < 3) {
@@ -215,7 +215,8 @@ std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& pts, double tol) {
   grid.reserve(pts.size());
   const double tol2 = tol * tol;
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
-    const Cell c{static_cast<long long>(std::floor(pts[i][0] / tol)), static_cast<long long>(std::floor(pts[i][1] / tol)),
+    const Cell c{static_cast<long long>(std::floor(pts[i][0] / tol)),
+                 static_cast<long long>(std::floor(pts[i][1] / tol)),
                  static_cast<long long>(std::floor(pts[i][2] / tol))};
     std::uint32_t found = i;
     for (long long dx = -1; dx <= 1 && found == i; ++dx)
@@ -244,7 +245,8 @@ std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 

@@ -47,7 +47,8 @@ std::string write_obj(const Model& model, const ObjWriteOptions& options) {
     // Relative indices: -1 is the element's last vertex.
     const long long n = static_cast<long long>(e.positions.size());
     for (std::size_t t = 0; t + 2 < e.triangles.size(); t += 3) {
-      std::snprintf(buf, sizeof buf, "f %lld %lld %lld\n", e.triangles[t] - n, e.triangles[t + 1] - n, e.triangles[t + 2] - n);
+      std::snprintf(buf, sizeof buf, "f %lld %lld %lld\n", e.triangles[t] - n, e.triangles[t + 1] - n,
+                    e.triangles[t + 2] - n);
       out += buf;
     }
   }
@@ -63,7 +64,8 @@ std::string write_mtl(const Model& model) {
   return out;
 }
 
-std::string write_glb(const Model& model, const std::string& generator, const std::vector<nlohmann::json>& node_extras) {
+std::string write_glb(const Model& model, const std::string& generator,
+                      const std::vector<nlohmann::json>& node_extras) {
   if (!node_extras.empty() && node_extras.size() != model.elements.size())
     throw InputError("write_glb", "node extras for " + std::to_string(node_extras.size()) + " of " +
                                       std::to_string(model.elements.size()) + " elements");

@@ -28,9 +28,9 @@
 namespace gf::mesh {
 
 struct ObjWriteOptions {
-  Up up = Up::z;        // axis convention of the written file
-  std::string mtllib;   // name of the .mtl file to reference, or empty for none
-  std::string header;   // comment lines written first (without '#'), or empty
+  Up up = Up::z;       // axis convention of the written file
+  std::string mtllib;  // name of the .mtl file to reference, or empty for none
+  std::string header;  // comment lines written first (without '#'), or empty
 };
 
 std::string write_obj(const Model& model, const ObjWriteOptions& options = {});

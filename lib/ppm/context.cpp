@@ -31,7 +31,8 @@ std::vector<Params> smooth_context(const std::vector<geo::Vec2>& centres, const 
     const double xi = params[l][Param::xi];
     if (xi <= 0.0) continue;
     const double s2 = 2.0 * (0.5 * xi) * (0.5 * xi);
-    const long ci = static_cast<long>(std::floor(centres[l].x / cell)), cj = static_cast<long>(std::floor(centres[l].y / cell));
+    const long ci = static_cast<long>(std::floor(centres[l].x / cell)),
+               cj = static_cast<long>(std::floor(centres[l].y / cell));
     std::vector<std::size_t> near;
     for (long j = cj - 1; j <= cj + 1; ++j)
       for (long i = ci - 1; i <= ci + 1; ++i) {

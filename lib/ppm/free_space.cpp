@@ -64,8 +64,10 @@ void bucket(std::size_t count, BoxOf box_of, Vec2 origin, double cell, int nx, i
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
           const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-          if (pass == 0) ++start[c + 1];
-          else list[fill[c]++] = static_cast<std::uint32_t>(k);
+          if (pass == 0)
+            ++start[c + 1];
+          else
+            list[fill[c]++] = static_cast<std::uint32_t>(k);
         }
     }
   }
@@ -80,7 +82,8 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
   box_ = geo::bounds(lot);
   if (active_.kind == ActiveArea::Kind::circles) {
     geo::Box cb;
-    for (const Circle& c : active_.circles) cb.extend(geo::Box{c.centre - Vec2{c.radius, c.radius}, c.centre + Vec2{c.radius, c.radius}});
+    for (const Circle& c : active_.circles)
+      cb.extend(geo::Box{c.centre - Vec2{c.radius, c.radius}, c.centre + Vec2{c.radius, c.radius}});
     box_ = geo::Box{{std::max(box_.min.x, cb.min.x), std::max(box_.min.y, cb.min.y)},
                     {std::min(box_.max.x, cb.max.x), std::min(box_.max.y, cb.max.y)}};
     if (box_.empty()) box_ = geo::Box{geo::bounds(lot).min, geo::bounds(lot).min};
@@ -179,13 +182,14 @@ FreeSpace::FreeSpace(const geo::MultiPolygon& lot, const std::vector<const Build
     for (int i = 0; i < nx_; ++i) {
       const std::size_t c = index(i, j);
       const bool has_edges = edge_start_[c + 1] > edge_start_[c];
-      const bool has_buildings =
-          building_start_[c + 1] > building_start_[c] || keep_start_[c + 1] > keep_start_[c];
+      const bool has_buildings = building_start_[c + 1] > building_start_[c] || keep_start_[c + 1] > keep_start_[c];
       if (!has_edges) {
         // No lot edge within the band of this cell: for the band strategy no
         // point here can be close enough to the edge.
-        if (!centre_in_lot_[c] || active_.kind == ActiveArea::Kind::band) state_[c] = blocked;
-        else if (!has_buildings && active_.kind == ActiveArea::Kind::whole) state_[c] = clear;
+        if (!centre_in_lot_[c] || active_.kind == ActiveArea::Kind::band)
+          state_[c] = blocked;
+        else if (!has_buildings && active_.kind == ActiveArea::Kind::whole)
+          state_[c] = clear;
       }
     }
 }
@@ -218,7 +222,8 @@ bool FreeSpace::near_building(std::size_t cell, Vec2 p) const {
 
 bool FreeSpace::in_active(std::size_t cell, Vec2 p) const {
   switch (active_.kind) {
-    case ActiveArea::Kind::whole: return true;
+    case ActiveArea::Kind::whole:
+      return true;
     case ActiveArea::Kind::band: {
       const double b = envelope_.lot_edge + active_.band_width;
       for (std::uint32_t k = edge_start_[cell]; k < edge_start_[cell + 1]; ++k) {
@@ -241,9 +246,12 @@ bool FreeSpace::is_free(Vec2 p) const {
   const int j = std::clamp(static_cast<int>((p.y - origin_.y) / cell_), 0, ny_ - 1);
   const std::size_t c = index(i, j);
   switch (state_[c]) {
-    case blocked: return false;
-    case clear: return true;
-    default: break;
+    case blocked:
+      return false;
+    case clear:
+      return true;
+    default:
+      break;
   }
   if (!in_active(c, p)) return false;
   if (!in_lot(c, p)) return false;

@@ -27,8 +27,8 @@ struct Circle {
 struct ActiveArea {
   enum class Kind { whole, band, circles };
   Kind kind = Kind::whole;
-  double band_width = 0.0;       // Kind::band: distance from the lot edge, metres
-  std::vector<Circle> circles;   // Kind::circles
+  double band_width = 0.0;      // Kind::band: distance from the lot edge, metres
+  std::vector<Circle> circles;  // Kind::circles
 };
 
 class FreeSpace {
@@ -68,13 +68,13 @@ class FreeSpace {
   geo::Vec2 origin_;
   double cell_ = 1.0;
   int nx_ = 1, ny_ = 1;
-  std::vector<Segment> edges_;                 // lot edges
-  std::vector<std::uint8_t> state_;            // per cell
-  std::vector<std::uint8_t> centre_in_lot_;    // per cell
+  std::vector<Segment> edges_;                                 // lot edges
+  std::vector<std::uint8_t> state_;                            // per cell
+  std::vector<std::uint8_t> centre_in_lot_;                    // per cell
   std::vector<std::uint32_t> edge_start_, edge_list_;          // CSR: lot edges near a cell
   std::vector<std::uint32_t> building_start_, building_list_;  // CSR: buildings near a cell
   std::vector<KeepOff> keep_off_;
-  std::vector<std::uint32_t> keep_start_, keep_list_;          // CSR: keep-off lines near a cell
+  std::vector<std::uint32_t> keep_start_, keep_list_;  // CSR: keep-off lines near a cell
 };
 
 }  // namespace gf::ppm

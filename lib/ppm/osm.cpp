@@ -147,7 +147,8 @@ void site_from_osm(Site& site, const OsmLayers& layers, double road_clearance, c
     std::map<std::string, int> votes;
     for (int j = 0; j < 9; ++j)
       for (int i = 0; i < 9; ++i) {
-        const geo::Vec2 p{lot.box.min.x + (i + 0.5) / 9.0 * lot.box.width(), lot.box.min.y + (j + 0.5) / 9.0 * lot.box.height()};
+        const geo::Vec2 p{lot.box.min.x + (i + 0.5) / 9.0 * lot.box.width(),
+                          lot.box.min.y + (j + 0.5) / 9.0 * lot.box.height()};
         if (!geo::contains(lot.shape, p)) continue;
         const Area* best = nullptr;
         for (const Area& a : areas)

@@ -33,8 +33,8 @@ const ParamInfo& param_info(Param p);
 std::optional<Param> param_from_name(std::string_view name);
 inline const std::array<Param, param_count>& all_params() {
   static const std::array<Param, param_count> all = {
-      Param::mu,  Param::sigma, Param::tau,   Param::beta,  Param::kappa, Param::pi,  Param::omega, Param::psi,
-      Param::eta, Param::delta, Param::xi,    Param::alpha, Param::rho,   Param::theta, Param::gamma, Param::lambda};
+      Param::mu,  Param::sigma, Param::tau, Param::beta,  Param::kappa, Param::pi,    Param::omega, Param::psi,
+      Param::eta, Param::delta, Param::xi,  Param::alpha, Param::rho,   Param::theta, Param::gamma, Param::lambda};
   return all;
 }
 
@@ -72,10 +72,10 @@ struct Layer {
 
 // Clearances of the building envelope (thesis 5.4.3, Fig. 5.9), metres.
 struct Envelope {
-  double walls = 2.0;    // no plant closer than this to any wall
-  double doors = 6.0;    // nor to a door
-  double windows = 3.0;  // nor to a window
-  double lot_edge = 0.0; // nor to the lot's own edge (e.g. half a road where lots are street blocks)
+  double walls = 2.0;     // no plant closer than this to any wall
+  double doors = 6.0;     // nor to a door
+  double windows = 3.0;   // nor to a window
+  double lot_edge = 0.0;  // nor to the lot's own edge (e.g. half a road where lots are street blocks)
 };
 
 }  // namespace gf::ppm

@@ -80,8 +80,10 @@ std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, co
       wide.push_back(b);
       continue;
     }
-    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
-      for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i)
+    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell));
+         ++j)
+      for (long i = static_cast<long>(std::floor(box.min.x / cell));
+           i <= static_cast<long>(std::floor(box.max.x / cell)); ++i)
         grid[key(i, j)].push_back(b);
   }
   for (std::size_t l = 0; l < site.lots.size(); ++l) {
@@ -95,8 +97,10 @@ std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, co
     }
     for (std::uint32_t b : wide)
       if (site.buildings[b].box.overlaps(box)) out.push_back(b);
-    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell)); ++j)
-      for (long i = static_cast<long>(std::floor(box.min.x / cell)); i <= static_cast<long>(std::floor(box.max.x / cell)); ++i) {
+    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell));
+         ++j)
+      for (long i = static_cast<long>(std::floor(box.min.x / cell));
+           i <= static_cast<long>(std::floor(box.max.x / cell)); ++i) {
         const auto it = grid.find(key(i, j));
         if (it == grid.end()) continue;
         for (std::uint32_t b : it->second)
@@ -164,8 +168,8 @@ std::vector<Plant> place_lot(const Lot& lot, const LotPlan& plan, const std::vec
   for (std::size_t k = 0; k < plan.layers.size(); ++k) {
     const Params p = layer_params(plan, k);
     Rng rng(derive_seed(lot_seed, k));
-    const LayerInput input{lot, buildings, plan.envelope, p, plan.layers[k].strategy, static_cast<int>(k),
-                           needs_axis ? &axis : nullptr};
+    const LayerInput input{
+        lot, buildings, plan.envelope, p, plan.layers[k].strategy, static_cast<int>(k), needs_axis ? &axis : nullptr};
     place_layer(input, index, rng);
   }
   // Structure is drawn from streams of its own, so positions do not move

@@ -29,7 +29,7 @@ struct LotPlan {
   std::vector<Layer> layers;  // layer patches are applied on top of `params`
   Params params;              // after context smoothing
   Envelope envelope;
-  std::vector<int> species;   // allowed catalogue indices (empty = all)
+  std::vector<int> species;  // allowed catalogue indices (empty = all)
 };
 
 struct Plant {
@@ -48,7 +48,7 @@ inline constexpr double kDefaultMaxPlants = 1.0e6;
 
 struct PlacementOptions {
   std::uint64_t seed = 1;
-  bool context = true;  // apply eq. 5.4 (lots with xi > 0)
+  bool context = true;                    // apply eq. 5.4 (lots with xi > 0)
   double max_plants = kDefaultMaxPlants;  // estimate_plants over all lots; more is an InputError
   bool spacing_across_lots = true;        // resolve_across_lots after placement
 };

@@ -17,8 +17,12 @@ PlantIndex::PlantIndex(const geo::Box& box, double cell) {
   head_.assign(static_cast<std::size_t>(nx_) * ny_, -1);
 }
 
-int PlantIndex::cell_x(double x) const { return std::clamp(static_cast<int>(std::floor((x - origin_.x) * inv_cell_)), 0, nx_ - 1); }
-int PlantIndex::cell_y(double y) const { return std::clamp(static_cast<int>(std::floor((y - origin_.y) * inv_cell_)), 0, ny_ - 1); }
+int PlantIndex::cell_x(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x) * inv_cell_)), 0, nx_ - 1);
+}
+int PlantIndex::cell_y(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y) * inv_cell_)), 0, ny_ - 1);
+}
 
 bool PlantIndex::conflicts(geo::Vec2 p, double r) const {
   const double reach = r + max_radius_;

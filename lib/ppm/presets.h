@@ -23,8 +23,7 @@
 
 namespace gf::ppm {
 
-inline constexpr std::array<const char*, 5> zone_names = {"residential", "commercial", "industrial", "street",
-                                                          "other"};
+inline constexpr std::array<const char*, 5> zone_names = {"residential", "commercial", "industrial", "street", "other"};
 bool is_zone(const std::string& name);
 
 struct ZoneSettings {

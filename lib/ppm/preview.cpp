@@ -94,8 +94,8 @@ std::string render_preview(const Site& site, const std::vector<LotPlan>& plans,
   // Footer: title, scale bar, legend.
   const int y0 = canvas.height() - footer;
   char line[256];
-  std::snprintf(line, sizeof line, "%s%s%zu plants in %zu lots", options.title.c_str(), options.title.empty() ? "" : ": ",
-                total, site.lots.size());
+  std::snprintf(line, sizeof line, "%s%s%zu plants in %zu lots", options.title.c_str(),
+                options.title.empty() ? "" : ": ", total, site.lots.size());
   canvas.text(24, y0 + 22, line, {20, 20, 20}, 16);
   const double bar_m = nice_length(world.width() / 5.0);
   const int bar_px = static_cast<int>(std::lround(bar_m * canvas.pixels_per_metre()));

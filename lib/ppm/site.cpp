@@ -1,8 +1,8 @@
 #include "ppm/site.h"
 
-#include <cstdio>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <unordered_map>
 
@@ -84,12 +84,16 @@ Lot make_lot(const io::Feature& f, const SiteOptions& options, const geo::Projec
   lot.where = f.where;
   if (!options.id_property.empty()) {
     const Json& v = f.properties.contains(options.id_property) ? f.properties[options.id_property] : Json();
-    if (v.is_string()) lot.id = v.get<std::string>();
-    else if (v.is_number()) lot.id = v.dump();
-    else lot.id.clear();
+    if (v.is_string())
+      lot.id = v.get<std::string>();
+    else if (v.is_number())
+      lot.id = v.dump();
+    else
+      lot.id.clear();
     if (lot.id.empty()) throw InputError(f.where, "lot has no property \"" + options.id_property + "\" for its id");
   }
-  if (lot.id.empty()) throw InputError(f.where, "a lot needs an \"id\" (feature id or properties.id; or --id-property)");
+  if (lot.id.empty())
+    throw InputError(f.where, "a lot needs an \"id\" (feature id or properties.id; or --id-property)");
   if (f.kind != io::GeometryKind::polygon && f.kind != io::GeometryKind::multipolygon)
     throw InputError(f.where, std::string("unsupported geometry for a lot: ") + io::geometry_kind_name(f.kind) +
                                   " (Polygon or MultiPolygon)");
@@ -100,12 +104,12 @@ Lot make_lot(const io::Feature& f, const SiteOptions& options, const geo::Projec
   } else if (!options.default_zone.empty()) {
     lot.zone = options.default_zone;
   } else {
-    throw InputError(f.where, "lot has no \"zone\" (residential, commercial, industrial, street, other; or "
-                              "give --default-zone)");
+    throw InputError(f.where,
+                     "lot has no \"zone\" (residential, commercial, industrial, street, other; or "
+                     "give --default-zone)");
   }
   if (!is_zone(lot.zone))
-    throw InputError(f.where,
-                     "unknown zone '" + lot.zone + "' (residential, commercial, industrial, street, other)");
+    throw InputError(f.where, "unknown zone '" + lot.zone + "' (residential, commercial, industrial, street, other)");
   if (props.contains("strategy") && !props["strategy"].is_null()) lot.layers = parse_layers(props["strategy"], f.where);
   if (props.contains("ppm") && !props["ppm"].is_null()) lot.patch = parse_param_patch(props["ppm"], f.where);
   if (props.contains("edge_clearance") && !props["edge_clearance"].is_null()) {
@@ -142,7 +146,8 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
       kind = f.properties["kind"].get<std::string>();
     }
     try {
-      if (kind == "building") site.buildings.push_back(make_building(f, projection));
+      if (kind == "building")
+        site.buildings.push_back(make_building(f, projection));
       else if (kind == "road") {
         if (f.kind != io::GeometryKind::linestring && f.kind != io::GeometryKind::multilinestring)
           throw InputError(f.where, "a road needs a LineString or MultiLineString centre line");
@@ -159,9 +164,10 @@ void add_features(Site& site, const std::vector<io::Feature>& features, const io
           check_extent(box, f.where);
           site.roads.push_back({line, clearance, f.where});
         }
-      }
-      else if (kind == "lot") site.lots.push_back(make_lot(f, options, projection));
-      else throw InputError(f.where, "unknown kind '" + kind + "' (lot, building or road)");
+      } else if (kind == "lot")
+        site.lots.push_back(make_lot(f, options, projection));
+      else
+        throw InputError(f.where, "unknown kind '" + kind + "' (lot, building or road)");
     } catch (const InputError& e) {
       if (!options.skip_invalid) throw;
       warn(e.where(), std::string(e.what()) + "; skipped");

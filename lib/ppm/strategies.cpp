@@ -35,7 +35,8 @@ std::optional<Vec2> random_free_point(const FreeSpace& space, Rng& rng, int trie
 double cell_hint(const Params& params) { return std::max(0.5, params[Param::mu]); }
 
 void place_random(const LayerInput& in, PlantIndex& index, Rng& rng, ActiveArea area) {
-  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, std::move(area), cell_hint(in.params), in.lot.keep_off);
+  const FreeSpace space(in.lot.shape, in.buildings, in.envelope, std::move(area), cell_hint(in.params),
+                        in.lot.keep_off);
   poisson_disk_variable_radii(space, index, RadiusDistribution::of(in.params[Param::mu], in.params[Param::sigma]),
                               in.layer, rng);
 }
@@ -148,7 +149,9 @@ std::vector<geo::MedialBranch> lot_medial_axis(const Lot& lot) {
 std::size_t place_layer(const LayerInput& in, PlantIndex& index, Rng& rng) {
   const std::size_t before = index.plants().size();
   switch (in.strategy) {
-    case Strategy::random: place_random(in, index, rng, ActiveArea{}); break;
+    case Strategy::random:
+      place_random(in, index, rng, ActiveArea{});
+      break;
     case Strategy::boundary: {
       if (in.params[Param::beta] <= 0.0) break;
       ActiveArea band;
@@ -157,10 +160,18 @@ std::size_t place_layer(const LayerInput& in, PlantIndex& index, Rng& rng) {
       place_random(in, index, rng, std::move(band));
       break;
     }
-    case Strategy::cluster: place_cluster(in, index, rng); break;
-    case Strategy::equidistant: place_equidistant(in, index, rng); break;
-    case Strategy::single: place_single(in, index, rng); break;
-    case Strategy::regular: place_regular(in, index, rng); break;
+    case Strategy::cluster:
+      place_cluster(in, index, rng);
+      break;
+    case Strategy::equidistant:
+      place_equidistant(in, index, rng);
+      break;
+    case Strategy::single:
+      place_single(in, index, rng);
+      break;
+    case Strategy::regular:
+      place_regular(in, index, rng);
+      break;
   }
   // tau: every new sample stays active with probability tau (thesis 5.4.3).
   const double tau = in.params[Param::tau];

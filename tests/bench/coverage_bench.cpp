@@ -54,8 +54,8 @@ int main() {
       fraction = result.vegetation_fraction;
     }
     const double mp = size * static_cast<double>(size) / 1e6;
-    std::printf("coverage map  %d x %d, %d bands: %.3f s (best of 3), %.1f megapixels/s, vegetation %.1f %%\n", size, size,
-                channels, best, mp / best, 100.0 * fraction);
+    std::printf("coverage map  %d x %d, %d bands: %.3f s (best of 3), %.1f megapixels/s, vegetation %.1f %%\n", size,
+                size, channels, best, mp / best, 100.0 * fraction);
   }
 
   const geo::MultiPolygon square = {geo::Polygon{{{0, 0}, {1000, 0}, {1000, 1000}, {0, 1000}}, {}}};

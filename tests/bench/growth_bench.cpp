@@ -3,9 +3,9 @@
 // 50 jointly grown plants (12 species) between two buildings.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <utility>
 #include <vector>
-#include <cstdio>
 
 #include "core/paths.h"
 #include "growth/grow.h"
@@ -47,9 +47,10 @@ int main() {
     const GrowthPlant p{"mature", "tilia_cordata", {0, 0}, 80.0, 1.0, 81};
     Skeleton big;
     const auto [s, median] = best_and_median(5, [&] { big = grow_plant(p, g, {}); });
-    std::printf("mature tree   Tilia cordata, 80 years, open ground: %zu internodes kept, %zu made, %.3f s (median of 5 "
-                "runs %.3f s), %.0f internodes/s, height %.1f m\n",
-                big.size() - 1, big.internodes_created, s, median, big.internodes_created / s, shape_stats(big).height);
+    std::printf(
+        "mature tree   Tilia cordata, 80 years, open ground: %zu internodes kept, %zu made, %.3f s (median of 5 "
+        "runs %.3f s), %.0f internodes/s, height %.1f m\n",
+        big.size() - 1, big.internodes_created, s, median, big.internodes_created / s, shape_stats(big).height);
   }
   {
     // The same tree at a finer grain (internodes of 0.25 m instead of 0.4 m,
@@ -60,17 +61,22 @@ int main() {
     const GrowthPlant p{"fine", "tilia_cordata", {0, 0}, 80.0, 1.0, 81};
     Skeleton big;
     const auto [s, median] = best_and_median(5, [&] { big = grow_plant(p, g, {}); });
-    std::printf("fine tree     Tilia cordata, 80 years, 0.25 m internodes: %zu internodes kept, %zu made, %.3f s "
-                "(median %.3f s), %.0f internodes/s, height %.1f m\n",
-                big.size() - 1, big.internodes_created, s, median, big.internodes_created / s, shape_stats(big).height);
+    std::printf(
+        "fine tree     Tilia cordata, 80 years, 0.25 m internodes: %zu internodes kept, %zu made, %.3f s "
+        "(median %.3f s), %.0f internodes/s, height %.1f m\n",
+        big.size() - 1, big.internodes_created, s, median, big.internodes_created / s, shape_stats(big).height);
   }
   {
     std::vector<GrowthPlant> plants;
     std::vector<GrowthParams> params;
     for (int i = 0; i < 50; ++i) {
       const auto& sp = cat.species[static_cast<std::size_t>(i) % cat.species.size()];
-      plants.push_back({"p" + std::to_string(i), sp.id, {(i % 10) * 7.0, (i / 10) * 7.0},
-                        sp.tree ? 30.0 + i % 20 : 10.0, i % 3 ? 1.0 : 0.8, static_cast<std::uint64_t>(100 + i)});
+      plants.push_back({"p" + std::to_string(i),
+                        sp.id,
+                        {(i % 10) * 7.0, (i / 10) * 7.0},
+                        sp.tree ? 30.0 + i % 20 : 10.0,
+                        i % 3 ? 1.0 : 0.8,
+                        static_cast<std::uint64_t>(100 + i)});
       params.push_back(growth_params_for(sp));
     }
     const std::vector<GrowthObstacle> buildings{{rect(-12, -12, -4, 30), 15.0}, {rect(20, 37, 45, 45), 24.0}};
@@ -78,9 +84,10 @@ int main() {
     const auto [s, median] = best_and_median(5, [&] { lot = grow_lot(plants, buildings, params, {}); });
     std::size_t made = 0;
     for (const Skeleton& k : lot) made += k.internodes_created;
-    std::printf("lot           50 plants, 2 buildings, grown jointly: %zu internodes, %.3f s (median of 5 runs %.3f s), "
-                "%.0f internodes/s, %.3f s per plant\n",
-                made, s, median, made / s, s / 50.0);
+    std::printf(
+        "lot           50 plants, 2 buildings, grown jointly: %zu internodes, %.3f s (median of 5 runs %.3f s), "
+        "%.0f internodes/s, %.3f s per plant\n",
+        made, s, median, made / s, s / 50.0);
   }
   return 0;
 }

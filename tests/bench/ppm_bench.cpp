@@ -7,14 +7,14 @@
 //   2. A synthetic city of 10,000 lots with a building each, zone presets,
 //      on 2 threads: plants per second.
 // An argument "park" or "city" runs one of them.
+#include <tbb/global_control.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <tbb/global_control.h>
 
-#include "core/paths.h"
 #include "core/output.h"
+#include "core/paths.h"
 #include "core/rng.h"
 #include "ppm/free_space.h"
 #include "ppm/place.h"
@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
     Rng probe(7);
     std::size_t free_points = 0, fits = 0;
     while (free_points < 200000) {
-      const geo::Vec2 p{lot.box.min.x + lot.box.width() * probe.uniform(), lot.box.min.y + lot.box.height() * probe.uniform()};
+      const geo::Vec2 p{lot.box.min.x + lot.box.width() * probe.uniform(),
+                        lot.box.min.y + lot.box.height() * probe.uniform()};
       if (!space.is_free(p)) continue;
       ++free_points;
       if (!index.conflicts(p, 3.4)) ++fits;

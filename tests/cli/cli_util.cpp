@@ -62,8 +62,10 @@ namespace {
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -115,7 +117,8 @@ void obj_box(std::ostringstream& out, int& base, const std::string& name, double
   out << "g " << name << "\n";
   for (int k = 0; k < 8; ++k)
     out << "v " << x + sx * (k & 1) << " " << y + sy * (k >> 1 & 1) << " " << z + sz * (k >> 2 & 1) << "\n";
-  for (const auto& q : quads) out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
+  for (const auto& q : quads)
+    out << "f " << base + q[0] << " " << base + q[1] << " " << base + q[2] << " " << base + q[3] << "\n";
   base += 8;
 }
 
@@ -214,8 +217,10 @@ gf::geo::Ring ring_of(const Json& coords) {
 gf::geo::Polygon polygon_of(const Json& rings) {
   gf::geo::Polygon p;
   for (std::size_t k = 0; k < rings.size(); ++k) {
-    if (k == 0) p.outer = ring_of(rings[k]);
-    else p.holes.push_back(ring_of(rings[k]));
+    if (k == 0)
+      p.outer = ring_of(rings[k]);
+    else
+      p.holes.push_back(ring_of(rings[k]));
   }
   return p;
 }
@@ -231,7 +236,8 @@ std::vector<Vec2> positions(const Json& v) {
 
 gf::geo::MultiPolygon geometry_polygons(const Json& g) {
   gf::geo::MultiPolygon m;
-  if (g.at("type") == "Polygon") m.push_back(polygon_of(g.at("coordinates")));
+  if (g.at("type") == "Polygon")
+    m.push_back(polygon_of(g.at("coordinates")));
   else if (g.at("type") == "MultiPolygon")
     for (const Json& p : g.at("coordinates")) m.push_back(polygon_of(p));
   return m;
@@ -259,8 +265,10 @@ Input load_input(const std::string& path) {
       in.buildings.push_back(std::move(b));
     } else {
       InLot l;
-      if (f.contains("id")) l.id = f["id"].is_string() ? f["id"].get<std::string>() : f["id"].dump();
-      else if (props.contains("id")) l.id = props["id"].is_string() ? props["id"].get<std::string>() : props["id"].dump();
+      if (f.contains("id"))
+        l.id = f["id"].is_string() ? f["id"].get<std::string>() : f["id"].dump();
+      else if (props.contains("id"))
+        l.id = props["id"].is_string() ? props["id"].get<std::string>() : props["id"].dump();
       l.zone = props.value("zone", std::string());
       l.shape = geometry_polygons(f.at("geometry"));
       l.properties = props;
@@ -323,8 +331,7 @@ std::string check_building_envelopes(const std::vector<Plant>& plants, const Inp
       for (Vec2 w : b.windows)
         if (gf::geo::distance(p.p, w) < c.windows - kTol)
           return "plant " + p.id + " at " + fmt(p.p) + " is " + std::to_string(gf::geo::distance(p.p, w)) +
-                 " m from window " + fmt(w) + " of building " + b.id + " (clearance " + std::to_string(c.windows) +
-                 ")";
+                 " m from window " + fmt(w) + " of building " + b.id + " (clearance " + std::to_string(c.windows) + ")";
     }
   }
   return "";

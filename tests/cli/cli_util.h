@@ -19,10 +19,10 @@ using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
 // Paths baked in by tests/CMakeLists.txt.
-std::string ppm_place_binary();                  // GF_BIN_DIR/ppm-place
-std::string fixture(const std::string& name);    // GF_TEST_DATA/ppm/NAME
-std::string shared_data(const std::string& rel); // $GF_SHARED_DATA/REL at run time, else the build's
-std::string config_dir();                        // GF_CONFIG_DIR
+std::string ppm_place_binary();                   // GF_BIN_DIR/ppm-place
+std::string fixture(const std::string& name);     // GF_TEST_DATA/ppm/NAME
+std::string shared_data(const std::string& rel);  // $GF_SHARED_DATA/REL at run time, else the build's
+std::string config_dir();                         // GF_CONFIG_DIR
 
 struct RunResult {
   int code = -1;    // exit status (-1 when the process did not exit normally)

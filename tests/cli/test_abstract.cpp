@@ -72,11 +72,14 @@ TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
   ASSERT_TRUE(groups["groups"][grid].contains("cells"));
 
   // The unmodified model as the writer gives it (strength 0), and the grid's columns summarized to 3.
-  const auto r0 = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("same.obj"), "--strength", "0"}, tmp);
+  const auto r0 =
+      cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("same.obj"), "--strength", "0"}, tmp);
   ASSERT_EQ(r0.code, 0) << r0.err;
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report",
-                                            tmp.file("r.json"), "--preview", tmp.file("p.png"), "--op",
-                                            std::to_string(grid) + ":summary:k=3,dir=columns"}, tmp);
+  const auto r =
+      cli::run_tool("abstract",
+                    {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report", tmp.file("r.json"),
+                     "--preview", tmp.file("p.png"), "--op", std::to_string(grid) + ":summary:k=3,dir=columns"},
+                    tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(tmp.file("p.png")));
   const auto before = obj_blocks(cli::read_text(tmp.file("same.obj")));
@@ -85,7 +88,8 @@ TEST(Abstract, FacadeGridIsSummarizedAndUntouchedBlocksStayByteIdentical) {
   EXPECT_EQ(after.size(), 1u + 12u);  // the wall and 4 rows x 3
   ASSERT_TRUE(after.count("wall"));
   EXPECT_EQ(after.at("wall"), before.at("wall"));
-  for (int i = 0; i < 12; ++i) EXPECT_TRUE(after.count("group-" + std::to_string(grid) + ".summary." + std::to_string(i))) << i;
+  for (int i = 0; i < 12; ++i)
+    EXPECT_TRUE(after.count("group-" + std::to_string(grid) + ".summary." + std::to_string(i))) << i;
   const Json rep = cli::read_json(tmp.file("r.json"));
   ASSERT_EQ(rep["operations"].size(), 1u);
   const Json& op = rep["operations"][0];
@@ -110,9 +114,11 @@ TEST(Abstract, AutomaticRunIsByteStableOnOneOrTwoThreadsAndWritesGlbWithExtras) 
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
   for (const char* name : {"a", "b"}) {
-    const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file(std::string(name) + ".glb"),
-                                              "--report", tmp.file(std::string(name) + ".json"), "--threads",
-                                              std::string(name) == "a" ? "1" : "2"}, tmp);
+    const auto r =
+        cli::run_tool("abstract",
+                      {"-i", g.model, "-g", g.groups, "-o", tmp.file(std::string(name) + ".glb"), "--report",
+                       tmp.file(std::string(name) + ".json"), "--threads", std::string(name) == "a" ? "1" : "2"},
+                      tmp);
     ASSERT_EQ(r.code, 0) << r.err;
   }
   EXPECT_EQ(cli::read_text(tmp.file("a.glb")), cli::read_text(tmp.file("b.glb")));
@@ -242,7 +248,8 @@ void check_real_model(const RealCase& c) {
   const auto in = gf::mesh::read_model(c.model, mode, up.empty() ? gf::mesh::Up::z : gf::mesh::parse_up(up[0]));
   const auto out = gf::mesh::read_model(tmp.file("out.obj"), gf::mesh::ElementMode::automatic,
                                         up.empty() ? gf::mesh::Up::z : gf::mesh::parse_up(up[0]));
-  const gf::abstraction::OpeningIndex before(in, gf::abstraction::sky_side(in)), now(out, gf::abstraction::sky_side(out));
+  const gf::abstraction::OpeningIndex before(in, gf::abstraction::sky_side(in)),
+      now(out, gf::abstraction::sky_side(out));
   int sat_in_holes = 0;
   for (const auto& e : in.elements) {
     if (!touched.count(e.name) || after.count(e.name)) continue;  // kept, or a host
@@ -292,7 +299,8 @@ TEST(AbstractReal, SharedModels) {
       {"4018128", shared_model("meshes/ingolstadt-lod3/4018128.obj"), {}},
       {"duplex", shared_model("meshes/ifc-duplex/duplex.obj"), {"--up", "y"}},
       {"steel frame", shared_model("meshes/ifc-steel-frame/example.obj"), {"--up", "y"}},
-      {"thousand islands north span", shared_model("meshes/bridge-thousand-islands/1000i-north-span.obj"),
+      {"thousand islands north span",
+       shared_model("meshes/bridge-thousand-islands/1000i-north-span.obj"),
        {"--up", "y", "--elements", "components"}},
       {"rotterdam", shared_model("meshes/cityjson-cjio/rotterdam_subset.obj"), {}},
   };
@@ -317,8 +325,10 @@ TEST(AbstractReal, IngolstadtGridSummarizedToKColumnsPerRow) {
       break;
     }
   ASSERT_GE(grid, 0) << "no window grid";
-  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("out.glb"), "--report",
-                                            tmp.file("r.json"), "--op", std::to_string(grid) + ":summary:k=3,dir=columns"}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", model, "-g", g.groups, "-o", tmp.file("out.glb"), "--report", tmp.file("r.json"),
+                                "--op", std::to_string(grid) + ":summary:k=3,dir=columns"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json rep = cli::read_json(tmp.file("r.json"));
   ASSERT_EQ(rep["operations"].size(), 1u);
@@ -354,8 +364,10 @@ TEST(Abstract, TransferSummarizesEveryLikeGrid) {
     if (gr["type"] == "regularity" && gr["elements"].size() == 20u && name.rfind("window_0_", 0) == 0) first = gr["id"];
   }
   ASSERT_GE(first, 0) << cli::read_text(g.groups);
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report",
-                                            tmp.file("r.json"), "--op", std::to_string(first) + ":summary:k=3", "--transfer"}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", g.model, "-g", g.groups, "-o", tmp.file("out.obj"), "--report",
+                                tmp.file("r.json"), "--op", std::to_string(first) + ":summary:k=3", "--transfer"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json rep = cli::read_json(tmp.file("r.json"));
   ASSERT_EQ(rep["operations"].size(), 3u) << rep.dump(1);
@@ -369,7 +381,8 @@ TEST(Abstract, TransferSummarizesEveryLikeGrid) {
   EXPECT_EQ(facades, (std::set<std::string>{"0", "1", "2"}));  // not the wide-window facade 3
   EXPECT_EQ(rep["operations"][1]["transferred_from"], first);
   // --transfer needs an operation to transfer.
-  EXPECT_EQ(cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("x.obj"), "--transfer"}, tmp).code, 2);
+  EXPECT_EQ(cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("x.obj"), "--transfer"}, tmp).code,
+            2);
 }
 
 namespace {
@@ -377,8 +390,10 @@ namespace {
 void check_watertight(const std::string& model, std::vector<std::string> group_args) {
   cli::TempDir tmp;
   const Grouped g = group(tmp, model, group_args);
-  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("print.glb"), "--report",
-                                            tmp.file("r.json"), "--print-scale", "200", "--min-feature", "0.8", "--watertight"}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", model, "-g", g.groups, "-o", tmp.file("print.glb"), "--report",
+                                tmp.file("r.json"), "--print-scale", "200", "--min-feature", "0.8", "--watertight"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json w = cli::read_json(tmp.file("r.json"))["print"]["watertight"];
   EXPECT_TRUE(w["passed"].get<bool>()) << w.dump();
@@ -407,7 +422,8 @@ TEST(AbstractPrint, MinimumFeatureNeedsAPrintScale) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--min-feature", "0.8"}, tmp);
+  const auto r =
+      cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--min-feature", "0.8"}, tmp);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
 }
@@ -420,7 +436,8 @@ TEST(AbstractCategory, ShopsKeepTheirWindowAreaRatioOn4018115) {
   const Grouped g = group(tmp, model);
   double ratio[2] = {0, 0}, before = 0;
   for (int i = 0; i < 2; ++i) {
-    std::vector<std::string> args{"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--labels", labels, "--report", tmp.file("r.json")};
+    std::vector<std::string> args{"-i",       model,  "-g",       g.groups,          "-o", tmp.file("o.glb"),
+                                  "--labels", labels, "--report", tmp.file("r.json")};
     if (i == 1) args.insert(args.end(), {"--category", "BWS"});
     const auto r = cli::run_tool("abstract", args, tmp);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -437,7 +454,8 @@ TEST(AbstractCategory, NeedsWindowLabels) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   const Grouped g = group(tmp, tmp.file("facade.obj"));
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--category", "BWS"}, tmp);
+  const auto r =
+      cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--category", "BWS"}, tmp);
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("labels"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("o.obj")));
@@ -447,7 +465,8 @@ TEST(AbstractCategory, NeedsWindowLabels) {
 
 namespace {
 
-const Json kFacadeCamera = {{"position", {6.0, -30.0, 5.5}}, {"target", {6.0, 0.0, 5.5}}, {"fov", 40}, {"size", {800, 600}}};
+const Json kFacadeCamera = {
+    {"position", {6.0, -30.0, 5.5}}, {"target", {6.0, 0.0, 5.5}}, {"fov", 40}, {"size", {800, 600}}};
 
 std::array<double, 2> pixel_of(double x, double y, double z) {
   const gf::io::Camera cam = gf::io::parse_camera(kFacadeCamera, "camera");
@@ -483,8 +502,10 @@ TEST(AbstractStrokes, ALoopAroundTheWindowsEmbracesTheirGrid) {
     loop.push_back(pixel_of(5.9 + 5.4 * std::cos(a), -0.05, 5.05 + 4.6 * std::sin(a)));
   }
   cli::write_text(tmp.file("s.json"), Json{{"camera", kFacadeCamera}, {"strokes", {stroke(loop, 0)}}}.dump());
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report",
-                                            tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report", tmp.file("r.json"),
+                                "--strokes", tmp.file("s.json")},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json rep = cli::read_json(tmp.file("r.json"));
   EXPECT_EQ(rep["sketch"]["group"], "group-" + std::to_string(grid)) << rep["sketch"].dump(1);
@@ -507,8 +528,10 @@ TEST(AbstractStrokes, ThreeLinesOverTheGridGiveThreeColumns) {
     strokes.push_back(stroke({pixel_of(x, -0.05, 9.0), pixel_of(x, -0.05, 5.0), pixel_of(x, -0.05, 1.1)}, 2.0 * k));
   }
   cli::write_text(tmp.file("s.json"), Json{{"camera", kFacadeCamera}, {"strokes", strokes}}.dump());
-  const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report",
-                                            tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--report", tmp.file("r.json"),
+                                "--strokes", tmp.file("s.json")},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json rep = cli::read_json(tmp.file("r.json"));
   EXPECT_EQ(rep["sketch"]["sets"].size(), 3u);
@@ -528,12 +551,15 @@ TEST(AbstractStrokes, BadStrokesExitWithoutWriting) {
       {"no camera", Json{{"strokes", {line}}}},
       {"one point", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({pixel_of(2, -0.05, 2)}, 0)}}}},
       {"off the image", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{10, 10}, {900, 10}}, 0)}}}},
-      {"times going back", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{10, 10}, {20, 10}}, 5), stroke({{10, 30}, {20, 30}}, 1)}}}},
-      {"meeting no group", Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{5, 5}, {60, 5}, {60, 40}, {5, 40}, {5, 6}}, 0)}}}},
+      {"times going back", Json{{"camera", kFacadeCamera},
+                                {"strokes", {stroke({{10, 10}, {20, 10}}, 5), stroke({{10, 30}, {20, 30}}, 1)}}}},
+      {"meeting no group",
+       Json{{"camera", kFacadeCamera}, {"strokes", {stroke({{5, 5}, {60, 5}, {60, 40}, {5, 40}, {5, 6}}, 0)}}}},
   };
   for (const auto& [what, doc] : cases) {
     cli::write_text(tmp.file("s.json"), doc.dump());
-    const auto r = cli::run_tool("abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--strokes", tmp.file("s.json")}, tmp);
+    const auto r = cli::run_tool(
+        "abstract", {"-i", g.model, "-g", g.groups, "-o", tmp.file("o.obj"), "--strokes", tmp.file("s.json")}, tmp);
     EXPECT_EQ(r.code, 1) << what << ": " << r.err;
     EXPECT_NE(r.err.find("s.json"), std::string::npos) << what << ": " << r.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.obj"))) << what;
@@ -556,7 +582,9 @@ TEST(AbstractStrokes, ALoopAroundEachIngolstadtGridSelectsIt) {
     const auto n = gf::abstraction::outward_normal(members, front);
     const auto& c = members.pca.mean;
     const Json camera = {{"position", {c[0] + 40 * n[0], c[1] + 40 * n[1], c[2] + 40 * n[2] + 2}},
-                         {"target", {c[0], c[1], c[2]}}, {"fov", 40}, {"size", {800, 600}}};
+                         {"target", {c[0], c[1], c[2]}},
+                         {"fov", 40},
+                         {"size", {800, 600}}};
     const gf::io::Camera cam = gf::io::parse_camera(camera, "camera");
     double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (const auto& p : members.soup.positions) {
@@ -571,8 +599,10 @@ TEST(AbstractStrokes, ALoopAroundEachIngolstadtGridSelectsIt) {
                       std::clamp((y0 + y1) / 2 + 0.6 * (y1 - y0) * std::sin(a), 0.0, 600.0)});
     }
     cli::write_text(tmp.file("s.json"), Json{{"camera", camera}, {"strokes", {stroke(loop, 0)}}}.dump());
-    const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report",
-                                              tmp.file("r.json"), "--strokes", tmp.file("s.json")}, tmp);
+    const auto r = cli::run_tool("abstract",
+                                 {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report", tmp.file("r.json"),
+                                  "--strokes", tmp.file("s.json")},
+                                 tmp);
     ASSERT_EQ(r.code, 0) << r.err;
     const Json sk = cli::read_json(tmp.file("r.json"))["sketch"];
     EXPECT_EQ(sk["group"], "group-" + std::to_string(gr["id"].get<int>())) << sk.dump(1);
@@ -585,12 +615,16 @@ TEST(AbstractStrokes, AlternativesAreWrittenBesideTheOutput) {
   cli::TempDir tmp;
   const Grouped g = group(tmp, model);
   // A loop over the whole front: several groups meet it.
-  const Json camera = {{"position", {14.0, -30.0, 12.0}}, {"target", {16.0, 18.0, 8.0}}, {"fov", 50}, {"size", {800, 600}}};
+  const Json camera = {
+      {"position", {14.0, -30.0, 12.0}}, {"target", {16.0, 18.0, 8.0}}, {"fov", 50}, {"size", {800, 600}}};
   std::vector<std::array<double, 2>> loop;
-  for (int i = 0; i <= 40; ++i) loop.push_back({400 + 330 * std::cos(2 * M_PI * i / 40), 300 + 230 * std::sin(2 * M_PI * i / 40)});
+  for (int i = 0; i <= 40; ++i)
+    loop.push_back({400 + 330 * std::cos(2 * M_PI * i / 40), 300 + 230 * std::sin(2 * M_PI * i / 40)});
   cli::write_text(tmp.file("s.json"), Json{{"camera", camera}, {"strokes", {stroke(loop, 0)}}}.dump());
-  const auto r = cli::run_tool("abstract", {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report", tmp.file("r.json"),
-                                            "--strokes", tmp.file("s.json"), "--alternatives", "2"}, tmp);
+  const auto r = cli::run_tool("abstract",
+                               {"-i", model, "-g", g.groups, "-o", tmp.file("o.glb"), "--report", tmp.file("r.json"),
+                                "--strokes", tmp.file("s.json"), "--alternatives", "2"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json sk = cli::read_json(tmp.file("r.json"))["sketch"];
   ASSERT_GE(sk["ranking"].size(), 2u) << sk.dump(1);

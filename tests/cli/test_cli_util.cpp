@@ -47,8 +47,8 @@ TEST(CliUtilSelfTest, EnvelopeCatchesBuildingWallDoorAndWindow) {
   const cli::Input in = square_site();
   EXPECT_EQ(cli::check_building_envelopes({plant("far", 15, 15)}, in), "");
   EXPECT_NE(cli::check_building_envelopes({plant("inside", 3, 3)}, in), "");
-  EXPECT_NE(cli::check_building_envelopes({plant("wall", 2, 6.5)}, in), "");   // 1.5 m from the top wall
-  EXPECT_NE(cli::check_building_envelopes({plant("door", -3.5, 3.5)}, in), "");  // 5.5 m from the door and the wall
+  EXPECT_NE(cli::check_building_envelopes({plant("wall", 2, 6.5)}, in), "");      // 1.5 m from the top wall
+  EXPECT_NE(cli::check_building_envelopes({plant("door", -3.5, 3.5)}, in), "");   // 5.5 m from the door and the wall
   EXPECT_NE(cli::check_building_envelopes({plant("window", 7.5, 3.5)}, in), "");  // 2.5 m from the window
   EXPECT_EQ(cli::check_building_envelopes({plant("window-ok", 8.01, 3.5)}, in), "");
 }

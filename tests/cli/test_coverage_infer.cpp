@@ -60,7 +60,7 @@ TEST(CoverageInferMap, TruthReportsIouOnZurich) {
   const Json j = Json::parse(r.out);
   EXPECT_GT(j.at("iou").get<double>(), 0.3);
   EXPECT_NEAR(j.at("truth_fraction").get<double>(), 0.241, 0.002);  // SOURCES.md: 5061 / 21000 px
-  EXPECT_TRUE(fs::exists(t.file("cov.pgw")));                         // a georeferenced PNG gets its world file
+  EXPECT_TRUE(fs::exists(t.file("cov.pgw")));                       // a georeferenced PNG gets its world file
 }
 
 TEST(CoverageInferMap, BadInputsExitOneAndWriteNothing) {
@@ -223,8 +223,8 @@ TEST(CoverageInferStats, LatticeIsRegularAndPpmPlantsFitTheirWindow) {
 
   // Same seed, same bytes.
   const auto again = cli::run_tool("coverage-infer",
-                                   {"stats", "-i", t.file("lattice.geojson"), "--lots", t.file("lot.geojson"), "--units",
-                                    "metres", "--uniform", "-o", t.file("s2.json")},
+                                   {"stats", "-i", t.file("lattice.geojson"), "--lots", t.file("lot.geojson"),
+                                    "--units", "metres", "--uniform", "-o", t.file("s2.json")},
                                    t);
   ASSERT_EQ(again.code, 0);
   Json a = cli::read_json(t.file("s.json")), b = cli::read_json(t.file("s2.json"));
@@ -244,7 +244,8 @@ TEST(CoverageInferStats, BadInputs) {
   EXPECT_EQ(few.code, 1);
   EXPECT_NE(few.err.find("fewer than 2 points"), std::string::npos) << few.err;
   EXPECT_FALSE(fs::exists(t.file("s.json")));
-  const auto no_lots = cli::run_tool("coverage-infer", {"stats", "-i", t.file("one.geojson"), "-o", t.file("s.json")}, t);
+  const auto no_lots =
+      cli::run_tool("coverage-infer", {"stats", "-i", t.file("one.geojson"), "-o", t.file("s.json")}, t);
   EXPECT_EQ(no_lots.code, 2);
 }
 
@@ -252,16 +253,16 @@ TEST(CoverageInferStats, RealTreesAreClusteredComparedWithUniform) {
   const std::string dir = cli::shared_data("geo/osm-berlin-neukoelln");
   if (!fs::exists(dir + "/trees.geojson")) GTEST_SKIP() << "shared data not found: " << dir;
   cli::TempDir t;
-  const auto lots = cli::run_ppm_place({"--osm-highways", dir + "/highways.geojson", "--osm-areas", dir + "/areas.geojson",
-                                        "--osm-buildings", dir + "/buildings.geojson", "-o", t.file("plants.geojson"),
-                                        "--lots-output", t.file("lots.geojson")},
-                                       t);
+  const auto lots = cli::run_ppm_place(
+      {"--osm-highways", dir + "/highways.geojson", "--osm-areas", dir + "/areas.geojson", "--osm-buildings",
+       dir + "/buildings.geojson", "-o", t.file("plants.geojson"), "--lots-output", t.file("lots.geojson")},
+      t);
   ASSERT_EQ(lots.code, 0) << lots.err;
-  const auto r = cli::run_tool("coverage-infer",
-                               {"stats", "-i", dir + "/trees.geojson", "--lots", t.file("lots.geojson"), "--compare",
-                                t.file("plants.geojson"), "--compare-label", "ppm", "--uniform", "--by-zone", "-o",
-                                t.file("s.json")},
-                               t);
+  const auto r = cli::run_tool(
+      "coverage-infer",
+      {"stats", "-i", dir + "/trees.geojson", "--lots", t.file("lots.geojson"), "--compare", t.file("plants.geojson"),
+       "--compare-label", "ppm", "--uniform", "--by-zone", "-o", t.file("s.json")},
+      t);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json s = cli::read_json(t.file("s.json"));
   EXPECT_GT(s["all"]["input"]["n"].get<int>(), 100);
@@ -296,7 +297,7 @@ TEST(CoverageInferFit, InventoryToLotsThatPlantTheSameCount) {
   std::vector<gf::geo::Vec2> trees;
   for (int j = 0; j < 6; ++j)
     for (int i = 0; i < 8; ++i) trees.push_back({6.0 + 11.0 * i, 6.0 + 11.0 * j});  // lot-0: 90 x 70
-  for (int i = 0; i < 10; ++i) trees.push_back({105.0 + 9.0 * i, 102.0});            // lot-1: a row near its edge
+  for (int i = 0; i < 10; ++i) trees.push_back({105.0 + 9.0 * i, 102.0});           // lot-1: a row near its edge
   cli::write_text(t.file("trees.geojson"), points_fc(trees).dump());
   cli::write_text(t.file("lots.geojson"), lot_fc({{0, 0, 90, 70}, {100, 60, 200, 104}, {0, 80, 60, 140}}).dump());
   const auto r = cli::run_tool("coverage-infer",
@@ -314,8 +315,8 @@ TEST(CoverageInferFit, InventoryToLotsThatPlantTheSameCount) {
   EXPECT_EQ(fitted["features"][2]["properties"]["inferred"]["points"], 0);
   EXPECT_EQ(fitted["features"][2]["properties"]["ppm"]["tau"], 0.0);
 
-  const auto placed = cli::run_ppm_place(
-      {"-i", t.file("fitted.geojson"), "--units", "metres", "-o", t.file("plants.geojson")}, t);
+  const auto placed =
+      cli::run_ppm_place({"-i", t.file("fitted.geojson"), "--units", "metres", "-o", t.file("plants.geojson")}, t);
   ASSERT_EQ(placed.code, 0) << placed.err;
   const auto by_lot = cli::by_lot(cli::load_plants(t.file("plants.geojson")));
   EXPECT_EQ(by_lot.count("lot-2"), 0u);
@@ -339,18 +340,17 @@ TEST(CoverageInferTrain, SmallTrainingIsReproducibleAndUsable) {
   EXPECT_EQ(report["train_pairs"], 80);
   EXPECT_GT(report["accuracy"].get<double>(), 1.0 / 6.0);  // better than chance even when tiny
 
-  const auto same_seed = cli::run_tool("coverage-infer", {"train", "--pairs", "80", "--test-seed", "1", "--model-out",
-                                                          t.file("m3.yml.gz")},
-                                       t);
+  const auto same_seed = cli::run_tool(
+      "coverage-infer", {"train", "--pairs", "80", "--test-seed", "1", "--model-out", t.file("m3.yml.gz")}, t);
   EXPECT_EQ(same_seed.code, 2);  // the held-out seed must differ
   EXPECT_FALSE(fs::exists(t.file("m3.yml.gz")));
 
   cli::write_text(t.file("broken.yml.gz"), "not a model");
   cli::write_text(t.file("trees.geojson"), points_fc({{5, 5}, {15, 5}, {25, 5}}).dump());
   cli::write_text(t.file("lots.geojson"), lot_fc({{0, 0, 40, 20}}).dump());
-  const auto bad = cli::run_tool("coverage-infer", {"fit", "-i", t.file("trees.geojson"), "--lots", t.file("lots.geojson"),
-                                                    "--units", "metres", "--model", t.file("broken.yml.gz"), "-o",
-                                                    t.file("f.geojson")},
+  const auto bad = cli::run_tool("coverage-infer",
+                                 {"fit", "-i", t.file("trees.geojson"), "--lots", t.file("lots.geojson"), "--units",
+                                  "metres", "--model", t.file("broken.yml.gz"), "-o", t.file("f.geojson")},
                                  t);
   EXPECT_EQ(bad.code, 1);
   EXPECT_FALSE(fs::exists(t.file("f.geojson")));
@@ -360,8 +360,8 @@ TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
   const std::string tif = shared_image("urban-tree-detection-naip/images/chico_2018_12.tif");
   if (!fs::exists(tif)) GTEST_SKIP() << "shared imagery not found: " << tif;
   cli::TempDir t;
-  const auto map = cli::run_tool("coverage-infer",
-                                 {"-i", tif, "-o", t.file("cov.tif"), "--regions", t.file("regions.geojson")}, t);
+  const auto map =
+      cli::run_tool("coverage-infer", {"-i", tif, "-o", t.file("cov.tif"), "--regions", t.file("regions.geojson")}, t);
   ASSERT_EQ(map.code, 0) << map.err;
   // One lot over the middle of the tile, in its UTM metres.
   double minx = 1e300, miny = 1e300, maxx = -1e300, maxy = -1e300;
@@ -377,9 +377,9 @@ TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
       }
   const double cx = 0.5 * (minx + maxx), cy = 0.5 * (miny + maxy);
   cli::write_text(t.file("lots.geojson"), lot_fc({{cx - 50, cy - 50, cx + 50, cy + 50}}).dump());
-  const auto r = cli::run_tool("coverage-infer", {"reconstruct", "-i", t.file("cov.tif"), "--lots", t.file("lots.geojson"),
-                                                  "--units", "metres", "-o", t.file("veg.geojson"), "--preview",
-                                                  t.file("rec.png"), "--image", tif},
+  const auto r = cli::run_tool("coverage-infer",
+                               {"reconstruct", "-i", t.file("cov.tif"), "--lots", t.file("lots.geojson"), "--units",
+                                "metres", "-o", t.file("veg.geojson"), "--preview", t.file("rec.png"), "--image", tif},
                                t);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(is_png(t.file("rec.png")));
@@ -393,7 +393,8 @@ TEST(CoverageInferReconstruct, CoveredRegionsOfANaipTileBecomeLots) {
       EXPECT_LE(c[0].get<double>(), cx + 50 + 1e-6);
     }
   }
-  const auto placed = cli::run_ppm_place({"-i", t.file("veg.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
+  const auto placed =
+      cli::run_ppm_place({"-i", t.file("veg.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
   ASSERT_EQ(placed.code, 0) << placed.err;
   EXPECT_GT(cli::load_plants(t.file("p.geojson")).size(), 0u);
 }
@@ -413,10 +414,9 @@ TEST(CoverageInferReconstruct, MapsInWebMercatorAndLonLatMeetLonLatLots) {
     double (*y)(double lat);
     double pixel;
   };
-  const Case cases[] = {
-      {"EPSG:3857", [](double lon) { return 6378137.0 * lon * kDeg; },
-       [](double lat) { return 6378137.0 * std::log(std::tan(M_PI / 4 + lat * kDeg / 2)); }, 0.5},
-      {"EPSG:4326", [](double lon) { return lon; }, [](double lat) { return lat; }, 0.000005}};
+  const Case cases[] = {{"EPSG:3857", [](double lon) { return 6378137.0 * lon * kDeg; },
+                         [](double lat) { return 6378137.0 * std::log(std::tan(M_PI / 4 + lat * kDeg / 2)); }, 0.5},
+                        {"EPSG:4326", [](double lon) { return lon; }, [](double lat) { return lat; }, 0.000005}};
   for (const Case& c : cases) {
     // A map over lon0 +- 0.001, lat0 +- 0.001 in the case's CRS.
     gf::coverage::GeoReference g;
@@ -438,7 +438,8 @@ TEST(CoverageInferReconstruct, MapsInWebMercatorAndLonLatMeetLonLatLots) {
     const std::string map = t.file(std::string("map-") + (c.crs + 5) + ".tif");
     cli::write_text(map, gf::coverage::encode_coverage(mask, w, h, g, map));
     const std::string out = t.file(std::string("veg-") + (c.crs + 5) + ".geojson");
-    const auto r = cli::run_tool("coverage-infer", {"reconstruct", "-i", map, "--lots", t.file("lots.geojson"), "-o", out}, t);
+    const auto r =
+        cli::run_tool("coverage-infer", {"reconstruct", "-i", map, "--lots", t.file("lots.geojson"), "-o", out}, t);
     ASSERT_EQ(r.code, 0) << c.crs << ": " << r.err;
     double box[4] = {1e300, 1e300, -1e300, -1e300};
     const Json v = cli::read_json(out);

@@ -14,8 +14,9 @@ TEST(CoverageInferModel, CorruptModelIsExitOneWithoutOutput) {
   TempDir dir;
   for (const char* name : {"bad.onnx", "bad.yml.gz", "bad.yml"}) {
     cli::write_text(dir.file(name), "not a model at all");
-    const cli::RunResult r = cli::run_tool(
-        "coverage-infer", {"-i", zurich("img/1091-322_05.tif"), "-o", dir.file("cov.png"), "--model", dir.file(name)}, dir);
+    const cli::RunResult r =
+        cli::run_tool("coverage-infer",
+                      {"-i", zurich("img/1091-322_05.tif"), "-o", dir.file("cov.png"), "--model", dir.file(name)}, dir);
     EXPECT_EQ(r.code, 1) << r.command << "\n" << r.err;
     EXPECT_NE(r.err.find("does not load"), std::string::npos) << r.err;
     EXPECT_FALSE(cli::fs::exists(dir.file("cov.png"))) << name;

@@ -141,12 +141,12 @@ TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
     const char* rule_off;
   };
   const Case cases[] = {
-      {gs::SceneKind::front_back, R"({"candidates": {"t_facing": 3.14159}})"},       // co-facing
+      {gs::SceneKind::front_back, R"({"candidates": {"t_facing": 3.14159}})"},  // co-facing
       // Rows a door parts: the like-size round, the missing cells and the
       // common region each mend them, so all three go.
       {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0, "region_host": 0}})"},
-      {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},      // small stacks
-      {gs::SceneKind::mixed_kinds, R"({"candidates": {"region_host": 0}})"},         // common region
+      {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},  // small stacks
+      {gs::SceneKind::mixed_kinds, R"({"candidates": {"region_host": 0}})"},     // common region
   };
   for (const Case& c : cases) {
     double with = 0, without = 0;

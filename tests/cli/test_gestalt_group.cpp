@@ -25,7 +25,7 @@ std::string street_obj(int count) {
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 5; ++c)
         cli::obj_box(out, base, "window_" + std::to_string(f) + "_" + std::to_string(r) + "_" + std::to_string(c),
-                x0 + 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
+                     x0 + 1.0 + 2.2 * c, -0.05, 1.0 + 2.3 * r, 1.0, 0.1, 1.2);
   }
   return out.str();
 }
@@ -47,7 +47,8 @@ void check_schema(const Json& out) {
       // The lattice fields are optional in the schema: present exactly for regularity groups.
       for (const char* lattice : {"step_u", "step_v", "cells"})
         EXPECT_EQ(g.contains(lattice), g["type"] == "regularity") << key << " " << lattice << " " << g.dump();
-      for (const auto& [field, _] : g.items()) EXPECT_TRUE(schema["$defs"]["group"]["properties"].contains(field)) << field;
+      for (const auto& [field, _] : g.items())
+        EXPECT_TRUE(schema["$defs"]["group"]["properties"].contains(field)) << field;
     }
   check_required(out["parameters"], props["parameters"]["required"], "parameters");
   check_required(out["parameters"]["energy"], props["parameters"]["properties"]["energy"]["required"], "energy");
@@ -60,8 +61,10 @@ void check_schema(const Json& out) {
 TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
-  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--preview",
-                                                 tmp.file("g.png"), "--views", "16", "--rays", "64"}, tmp);
+  const auto r = cli::run_tool("gestalt-group",
+                               {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--preview", tmp.file("g.png"),
+                                "--views", "16", "--rays", "64"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(tmp.file("g.png")));
   const Json out = cli::read_json(tmp.file("g.json"));
@@ -99,8 +102,8 @@ TEST(GestaltGroup, WindowGridIsOneRegularityGroupWithoutTheWall) {
   // The library's reader takes the file back and finds it made from this model.
   const auto file = gf::gestalt::read_groups(tmp.file("g.json"));
   EXPECT_EQ(file.groups.size(), out["groups"].size());
-  EXPECT_NO_THROW(gf::gestalt::check_groups_match_model(file, gf::mesh::read_model(tmp.file("facade.obj")),
-                                                        tmp.file("g.json")));
+  EXPECT_NO_THROW(
+      gf::gestalt::check_groups_match_model(file, gf::mesh::read_model(tmp.file("facade.obj")), tmp.file("g.json")));
 }
 
 // --report and --explain: why the window grid won. Its terms add up, every
@@ -189,14 +192,14 @@ TEST(GestaltGroup, YUpObjWithoutUpIsReadYUp) {
   EXPECT_EQ(grids, 1) << cli::read_text(tmp.file("auto.json"));
   // abstract reads the model back with the recorded axis; a groups file
   // that says "auto" is refused.
-  const auto ab = cli::run_tool("abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("auto.json"), "-o",
-                                             tmp.file("ab.obj")}, tmp);
+  const auto ab = cli::run_tool(
+      "abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("auto.json"), "-o", tmp.file("ab.obj")}, tmp);
   EXPECT_EQ(ab.code, 0) << ab.err;
   Json bad = out;
   bad["parameters"]["up"] = "auto";
   cli::write_text(tmp.file("bad.json"), bad.dump());
-  const auto refused = cli::run_tool("abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("bad.json"), "-o",
-                                                  tmp.file("bad.obj")}, tmp);
+  const auto refused = cli::run_tool(
+      "abstract", {"-i", tmp.file("facade-y.obj"), "-g", tmp.file("bad.json"), "-o", tmp.file("bad.obj")}, tmp);
   EXPECT_EQ(refused.code, 1) << refused.err;
   EXPECT_NE(refused.err.find("parameters.up"), std::string::npos) << refused.err;
   // Given, the axis is taken as it is, and recorded so.
@@ -205,8 +208,9 @@ TEST(GestaltGroup, YUpObjWithoutUpIsReadYUp) {
   EXPECT_EQ(cli::read_json(tmp.file("z.json"))["parameters"]["up"], "z");
   // The z-up facade keeps the old default.
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
-  const auto f = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("f.json"), "--views", "8",
-                                                 "--rays", "16", "-v"}, tmp);
+  const auto f = cli::run_tool(
+      "gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("f.json"), "--views", "8", "--rays", "16", "-v"},
+      tmp);
   ASSERT_EQ(f.code, 0) << f.err;
   EXPECT_NE(f.err.find("gestalt-group: up z (auto"), std::string::npos) << f.err;
   EXPECT_EQ(cli::read_json(tmp.file("f.json"))["parameters"]["up"], "z");
@@ -217,10 +221,11 @@ TEST(GestaltGroup, DuplexWithoutUpIsReadYUp) {
   const std::string model = cli::shared_data("meshes/ifc-duplex/duplex.obj");
   if (!std::filesystem::exists(model)) GTEST_SKIP() << "no shared data at " << model;
   cli::TempDir tmp;
-  const auto a = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("a.json"), "--views", "8", "--rays", "16"}, tmp);
+  const auto a =
+      cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("a.json"), "--views", "8", "--rays", "16"}, tmp);
   ASSERT_EQ(a.code, 0) << a.err;
-  const auto y = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file("y.json"), "--views", "8", "--rays", "16",
-                                                 "--up", "y"}, tmp);
+  const auto y = cli::run_tool(
+      "gestalt-group", {"-i", model, "-o", tmp.file("y.json"), "--views", "8", "--rays", "16", "--up", "y"}, tmp);
   ASSERT_EQ(y.code, 0) << y.err;
   EXPECT_EQ(cli::read_json(tmp.file("a.json"))["parameters"]["up"], "y");
   EXPECT_EQ(cli::without_generator_line(cli::read_text(tmp.file("a.json"))),
@@ -233,8 +238,10 @@ TEST(GestaltGroup, GltfIsAlwaysYUp) {
   if (!std::filesystem::exists(model)) GTEST_SKIP() << "no shared data at " << model;
   cli::TempDir tmp;
   for (const char* up : {"auto", "y", "z"}) {
-    const auto r = cli::run_tool("gestalt-group", {"-i", model, "-o", tmp.file(std::string(up) + ".json"), "--views", "8",
-                                                   "--rays", "16", "--up", up, "-v"}, tmp);
+    const auto r = cli::run_tool(
+        "gestalt-group",
+        {"-i", model, "-o", tmp.file(std::string(up) + ".json"), "--views", "8", "--rays", "16", "--up", up, "-v"},
+        tmp);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err.find("(auto"), std::string::npos) << r.err;  // nothing guessed
     EXPECT_EQ(cli::read_json(tmp.file(std::string(up) + ".json"))["parameters"]["up"], "y") << up;
@@ -249,8 +256,8 @@ TEST(GestaltGroup, GltfIsAlwaysYUp) {
 TEST(GestaltGroup, StreetOfFacadesGivesOneGridPerFacade) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("street.obj"), street_obj(20));
-  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("street.obj"), "-o", tmp.file("g.json"), "--views",
-                                                 "16", "--rays", "64"}, tmp);
+  const auto r = cli::run_tool(
+      "gestalt-group", {"-i", tmp.file("street.obj"), "-o", tmp.file("g.json"), "--views", "16", "--rays", "64"}, tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json out = cli::read_json(tmp.file("g.json"));
   ASSERT_EQ(out["elements"].size(), 20u * 21u);
@@ -362,10 +369,13 @@ TEST(GestaltGroup, SteelFrameColumnsGroupBySectionAndUnlikePartsStayApart) {
     std::map<std::string, int> count;
     for (auto id : g["elements"].get<std::vector<std::size_t>>()) {
       classes.insert(part.at(id).ifc_class);
-      if (part.at(id).ifc_class == "IfcColumn") column_sections.insert(part.at(id).section), ++count[part.at(id).section];
+      if (part.at(id).ifc_class == "IfcColumn")
+        column_sections.insert(part.at(id).section), ++count[part.at(id).section];
     }
-    for (const auto& [a, b] : {std::pair{"IfcColumn", "IfcWallStandardCase"}, {"IfcColumn", "IfcSlab"},
-                               {"IfcWallStandardCase", "IfcSlab"}, {"IfcBeam", "IfcWallStandardCase"}})
+    for (const auto& [a, b] : {std::pair{"IfcColumn", "IfcWallStandardCase"},
+                               {"IfcColumn", "IfcSlab"},
+                               {"IfcWallStandardCase", "IfcSlab"},
+                               {"IfcBeam", "IfcWallStandardCase"}})
       EXPECT_FALSE(classes.count(a) && classes.count(b)) << a << " and " << b << " merged by " << g.dump();
     EXPECT_LE(column_sections.size(), 1u) << "columns of different sections in " << g.dump();
     for (const auto& [section, k] : count) best_group_of[section] = std::max(best_group_of[section], k);
@@ -387,8 +397,10 @@ TEST(GestaltGroup, ConfigAndCameraFiles) {
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
   cli::write_text(tmp.file("config.json"),
                   R"({"proximity": {"k": 8}, "energy": {"group_cost": 0.7}, "visibility": {"rays_per_element": 32}})");
-  const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--config",
-                                                 tmp.file("config.json"), "--k", "5", "--views", "8"}, tmp);
+  const auto r = cli::run_tool("gestalt-group",
+                               {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--config",
+                                tmp.file("config.json"), "--k", "5", "--views", "8"},
+                               tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json p = cli::read_json(tmp.file("g.json"))["parameters"];
   EXPECT_EQ(p["k"], 5);  // the flag wins
@@ -397,11 +409,12 @@ TEST(GestaltGroup, ConfigAndCameraFiles) {
   EXPECT_DOUBLE_EQ(p["energy"]["group_cost"].get<double>(), 0.7);
   EXPECT_FALSE(p.contains("camera"));
 
-  for (const char* bad : {R"({"energy": {"group_cots": 1}})", R"({"proximity": {"k": 0}})", R"({"extra": {}})", "[1]",
-                          "{not json"}) {
+  for (const char* bad :
+       {R"({"energy": {"group_cots": 1}})", R"({"proximity": {"k": 0}})", R"({"extra": {}})", "[1]", "{not json"}) {
     cli::write_text(tmp.file("bad.json"), bad);
-    const auto b = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("bad-out.json"),
-                                                   "--config", tmp.file("bad.json")}, tmp);
+    const auto b = cli::run_tool(
+        "gestalt-group",
+        {"-i", tmp.file("facade.obj"), "-o", tmp.file("bad-out.json"), "--config", tmp.file("bad.json")}, tmp);
     EXPECT_EQ(b.code, 1) << bad << "\n" << b.err;
     EXPECT_NE(b.err.find("bad.json"), std::string::npos) << b.err;
     EXPECT_FALSE(std::filesystem::exists(tmp.file("bad-out.json"))) << bad;
@@ -410,8 +423,10 @@ TEST(GestaltGroup, ConfigAndCameraFiles) {
   // The windows stand on the wall's front (y < 0): a camera at y = -30 sees them.
   auto grid_dominance = [&](const std::string& camera) {
     cli::write_text(tmp.file("camera.json"), camera);
-    const auto c = cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("c.json"), "--camera",
-                                                   tmp.file("camera.json"), "--rays", "32"}, tmp);
+    const auto c = cli::run_tool(
+        "gestalt-group",
+        {"-i", tmp.file("facade.obj"), "-o", tmp.file("c.json"), "--camera", tmp.file("camera.json"), "--rays", "32"},
+        tmp);
     EXPECT_EQ(c.code, 0) << c.err;
     const Json out = cli::read_json(tmp.file("c.json"));
     EXPECT_TRUE(out["parameters"].contains("camera"));
@@ -434,7 +449,8 @@ TEST(GestaltGroup, BadInputsExitOneWithoutOutput) {
   cli::obj_box(one, base, "only", 0, 0, 0, 1, 1, 1);
   cli::write_text(tmp.file("single.obj"), one.str());
   cli::write_text(tmp.file("empty.obj"), "# nothing\n");
-  cli::write_text(tmp.file("nan.obj"), "g a\nv 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\ng b\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n");
+  cli::write_text(tmp.file("nan.obj"),
+                  "g a\nv 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\ng b\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n");
   for (const std::string name : {"missing.obj", "empty.obj", "single.obj", "nan.obj"}) {
     const std::string out = tmp.file(name + ".json");
     const auto r = cli::run_tool("gestalt-group", {"-i", tmp.file(name), "-o", out}, tmp);
@@ -448,7 +464,8 @@ TEST(GestaltGroup, HelpExitsZero) {
   cli::TempDir tmp;
   const auto r = cli::run_tool("gestalt-group", {"--help"}, tmp);
   EXPECT_EQ(r.code, 0);
-  for (const char* flag : {"--preview", "--elements", "--up", "--views", "--k", "--t-p", "--t-s", "--seed", "--no-visibility"})
+  for (const char* flag :
+       {"--preview", "--elements", "--up", "--views", "--k", "--t-p", "--t-s", "--seed", "--no-visibility"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
   EXPECT_NE(r.out.find("--up TEXT:{auto,y,z}=auto"), std::string::npos) << r.out;
 }

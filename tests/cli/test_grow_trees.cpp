@@ -38,10 +38,10 @@ Json plant(const std::string& id, const std::string& lot_id, const std::string& 
 }
 
 Json site() {
-  Json building = {{"type", "Feature"},
-                   {"properties", {{"kind", "building"}, {"id", "h1"}, {"height", 8}}},
-                   {"geometry",
-                    {{"type", "Polygon"}, {"coordinates", {{{10, 12}, {20, 12}, {20, 18}, {10, 18}, {10, 12}}}}}}};
+  Json building = {
+      {"type", "Feature"},
+      {"properties", {{"kind", "building"}, {"id", "h1"}, {"height", 8}}},
+      {"geometry", {{"type", "Polygon"}, {"coordinates", {{{10, 12}, {20, 12}, {20, 18}, {10, 18}, {10, 12}}}}}}};
   Json no_height = building;
   no_height["properties"] = {{"kind", "building"}, {"id", "h2"}};
   no_height["geometry"]["coordinates"] = {{{44, 14}, {48, 14}, {48, 18}, {44, 18}, {44, 14}}};
@@ -69,7 +69,9 @@ struct Case {
   }
 };
 
-std::string describe(const RunResult& r) { return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err; }
+std::string describe(const RunResult& r) {
+  return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err;
+}
 
 std::uint32_t u32(const std::string& s, std::size_t at) {
   std::uint32_t v = 0;
@@ -123,8 +125,10 @@ TEST(GrowTrees, WritesOneNodePerPlantInTheLotsFrame) {
 
 TEST(GrowTrees, ByteIdenticalAcrossRunsAndThreads) {
   Case c(good_plants());
-  const RunResult a = c.grow(c.t.file("a.glb"), {"--lod", "all", "--threads", "1", "--skeleton-json", c.t.file("a.json")});
-  const RunResult b = c.grow(c.t.file("b.glb"), {"--lod", "all", "--threads", "2", "--skeleton-json", c.t.file("b.json")});
+  const RunResult a =
+      c.grow(c.t.file("a.glb"), {"--lod", "all", "--threads", "1", "--skeleton-json", c.t.file("a.json")});
+  const RunResult b =
+      c.grow(c.t.file("b.glb"), {"--lod", "all", "--threads", "2", "--skeleton-json", c.t.file("b.json")});
   const RunResult a2 = c.grow(c.t.file("c.glb"), {"--lod", "all", "--threads", "1"});
   ASSERT_EQ(a.code, 0) << describe(a);
   ASSERT_EQ(b.code, 0) << describe(b);
@@ -174,10 +178,9 @@ TEST(GrowTrees, BadPlantsFailOrAreSkipped) {
     EXPECT_EQ(r.code, 1) << what << "\n" << describe(r);
     EXPECT_NE(r.err.find("grow-trees: error:"), std::string::npos) << what;
     EXPECT_EQ(c.t.entries(), (std::vector<std::string>{"lots.geojson", "plants.geojson"})) << what;
-    const RunResult s = cli::run_tool("grow-trees",
-                                      {"--units", "metres", "-i", c.plants, "--lots", c.lots, "-o",
-                                       c.t.file("scene.glb"), "--skip-invalid"},
-                                      c.t);
+    const RunResult s = cli::run_tool(
+        "grow-trees",
+        {"--units", "metres", "-i", c.plants, "--lots", c.lots, "-o", c.t.file("scene.glb"), "--skip-invalid"}, c.t);
     ASSERT_EQ(s.code, 0) << what << "\n" << describe(s);
     EXPECT_NE(s.err.find("skipped"), std::string::npos) << what;
     EXPECT_EQ(plant_node_names(glb_json(cli::read_text(c.t.file("scene.glb")))).size(), 3u) << what;
@@ -186,8 +189,10 @@ TEST(GrowTrees, BadPlantsFailOrAreSkipped) {
 
 TEST(GrowTrees, PassesTheKhronosValidator) {
   std::string node_path;
-  if (const char* d = std::getenv("GF_GLTF_VALIDATOR_DIR")) node_path = std::string("NODE_PATH='") + d + "' ";
-  else if (const char* d2 = std::getenv("NODE_PATH")) node_path = std::string("NODE_PATH='") + d2 + "' ";
+  if (const char* d = std::getenv("GF_GLTF_VALIDATOR_DIR"))
+    node_path = std::string("NODE_PATH='") + d + "' ";
+  else if (const char* d2 = std::getenv("NODE_PATH"))
+    node_path = std::string("NODE_PATH='") + d2 + "' ";
   if (std::system("command -v node >/dev/null 2>&1") != 0) GTEST_SKIP() << "Node.js (node) not installed";
   if (std::system((node_path + "node -e \"require('gltf-validator')\" >/dev/null 2>&1").c_str()) != 0)
     GTEST_SKIP() << "gltf-validator not installed (npm install --prefix DIR gltf-validator; "
@@ -196,13 +201,14 @@ TEST(GrowTrees, PassesTheKhronosValidator) {
   const RunResult r = c.grow(c.t.file("s.glb"), {"--lod", "all"});
   ASSERT_EQ(r.code, 0) << describe(r);
   const std::string script = c.t.path().string() + ".validate.js";
-  cli::write_text(script,
-                  "const v = require('gltf-validator'); const fs = require('fs'); let bad = 0;\n"
-                  "(async () => { for (const f of process.argv.slice(2)) {\n"
-                  "  const r = await v.validateBytes(new Uint8Array(fs.readFileSync(f)));\n"
-                  "  for (const m of r.issues.messages) if (m.severity === 0) console.log(f, m.code, m.pointer, m.message);\n"
-                  "  if (r.issues.numErrors > 0) bad = 1; }\n"
-                  "  process.exit(bad); })().catch(e => { console.log(String(e)); process.exit(2); });\n");
+  cli::write_text(
+      script,
+      "const v = require('gltf-validator'); const fs = require('fs'); let bad = 0;\n"
+      "(async () => { for (const f of process.argv.slice(2)) {\n"
+      "  const r = await v.validateBytes(new Uint8Array(fs.readFileSync(f)));\n"
+      "  for (const m of r.issues.messages) if (m.severity === 0) console.log(f, m.code, m.pointer, m.message);\n"
+      "  if (r.issues.numErrors > 0) bad = 1; }\n"
+      "  process.exit(bad); })().catch(e => { console.log(String(e)); process.exit(2); });\n");
   std::string cmd = node_path + "node '" + script + "'";
   for (const std::string s : {"s", "s-reduced", "s-billboard", "s-points"}) cmd += " '" + c.t.file(s + ".glb") + "'";
   cmd += " > '" + script + ".out' 2>&1";

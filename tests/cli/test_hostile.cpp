@@ -231,9 +231,9 @@ TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
   const std::string berlin = data + "berlin-neukoelln/", model = data + "ingolstadt-4018257/4018257.obj";
   auto out = [&](const std::string& name) { return quote(scratch.file(name)); };
   const std::vector<std::string> commands = {
-      "ppm-place --osm-highways " + quote(berlin + "highways.geojson") + " --osm-areas " + quote(berlin + "areas.geojson") +
-          " --osm-buildings " + quote(berlin + "buildings.geojson") + " -o " + out("plants.geojson") + " --lots-output " +
-          out("lots.geojson") + " --preview " + out("plants.png"),
+      "ppm-place --osm-highways " + quote(berlin + "highways.geojson") + " --osm-areas " +
+          quote(berlin + "areas.geojson") + " --osm-buildings " + quote(berlin + "buildings.geojson") + " -o " +
+          out("plants.geojson") + " --lots-output " + out("lots.geojson") + " --preview " + out("plants.png"),
       "coverage-infer stats -i " + quote(berlin + "trees.geojson") + " --lots " + out("lots.geojson") + " --compare " +
           out("plants.geojson") + " --uniform --by-zone -o " + out("stats.json") + " --plot " + out("stats.png"),
       "coverage-infer fit -i " + quote(berlin + "trees.geojson") + " --lots " + out("lots.geojson") + " -o " +

@@ -59,14 +59,16 @@ void check_chain(const std::string& name, const std::string& model, std::vector<
                  bool looks = true, double first_hausdorff_pct = 2.0) {
   SCOPED_TRACE(name);
   cli::TempDir tmp;
-  std::vector<std::string> args{"-i", model, "-o", tmp.file("set"), "--levels", "4", "--views", "16", "--samples", "20000"};
+  std::vector<std::string> args{"-i", model,     "-o", tmp.file("set"), "--levels",
+                                "4",  "--views", "16", "--samples",     "20000"};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = cli::run_tool("lod-chain", args, tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json m = cli::read_json(tmp.file("set.lod.json"));
   const Json& levels = m["levels"];
   ASSERT_GE(levels.size(), 2u);
-  for (std::size_t k = 0; k < levels.size(); ++k) EXPECT_TRUE(fs::exists(tmp.file(levels[k]["file"].get<std::string>()))) << k;
+  for (std::size_t k = 0; k < levels.size(); ++k)
+    EXPECT_TRUE(fs::exists(tmp.file(levels[k]["file"].get<std::string>()))) << k;
   for (std::size_t k = 1; k < levels.size(); ++k) {
     EXPECT_LE(levels[k]["triangles"].get<int>(), levels[k - 1]["triangles"].get<int>()) << "level " << k;
     EXPECT_LT(levels[k]["elements"].get<int>(), levels[k - 1]["elements"].get<int>()) << "level " << k;
@@ -104,8 +106,9 @@ TEST(LodChain, BundledIngolstadtGivesFourLevelsThatKeepTheirLook) { check_chain(
 // to level 0. Silhouettes barely tell the two apart; these do.
 TEST(LodChain, BundledIngolstadtBeatsDecimationOnNormalsAndDistance) {
   cli::TempDir tmp;
-  const auto r = cli::run_tool("lod-chain", {"-i", kBundled, "-o", tmp.file("set"), "--levels", "4", "--views", "16",
-                                             "--samples", "20000"}, tmp);
+  const auto r = cli::run_tool(
+      "lod-chain", {"-i", kBundled, "-o", tmp.file("set"), "--levels", "4", "--views", "16", "--samples", "20000"},
+      tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   const Json levels = cli::read_json(tmp.file("set.lod.json"))["levels"];
   ASSERT_GE(levels.size(), 3u);
@@ -366,16 +369,20 @@ TEST(LodChain, CameraViewKeepsItsSilhouetteOnTheRotterdamBlock) {
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {
   cli::TempDir tmp;
   for (const char* t : {"1", "2"}) {
-    const auto r = cli::run_tool("lod-chain", {"-i", kBundled, "-o", tmp.file(std::string("s") + t), "--levels", "2", "--views",
-                                               "8", "--samples", "5000", "--threads", t, "--format", "obj"}, tmp);
+    const auto r = cli::run_tool("lod-chain",
+                                 {"-i", kBundled, "-o", tmp.file(std::string("s") + t), "--levels", "2", "--views", "8",
+                                  "--samples", "5000", "--threads", t, "--format", "obj"},
+                                 tmp);
     ASSERT_EQ(r.code, 0) << r.err;
   }
   for (const char* level : {"-lod0.obj", "-lod1.obj", "-lod2.obj"})
-    EXPECT_EQ(cli::read_text(tmp.file(std::string("s1") + level)), cli::read_text(tmp.file(std::string("s2") + level))) << level;
+    EXPECT_EQ(cli::read_text(tmp.file(std::string("s1") + level)), cli::read_text(tmp.file(std::string("s2") + level)))
+        << level;
   std::string a = cli::without_generator_line(cli::read_text(tmp.file("s1.lod.json")));
   std::string b = cli::without_generator_line(cli::read_text(tmp.file("s2.lod.json")));
   for (std::string* s : {&a, &b})  // the level files are named after their prefix
-    for (std::size_t at; (at = s->find("\"s1-lod")) != std::string::npos || (at = s->find("\"s2-lod")) != std::string::npos;)
+    for (std::size_t at;
+         (at = s->find("\"s1-lod")) != std::string::npos || (at = s->find("\"s2-lod")) != std::string::npos;)
       s->replace(at, 3, "\"sX");
   EXPECT_EQ(a, b);
 }
@@ -422,14 +429,16 @@ TEST(LodChain, CameraKeepsWhatItSeesAndAbstractsTheHiddenSide) {
   const Json manifest = cli::read_json(tmp.file("front.lod.json"));
   EXPECT_EQ(manifest["parameters"]["camera"], Json::array({0.0, 1.0, 0.0}));
   // Groups found from a camera carry it into every level, and the manifest says so.
-  ASSERT_EQ(cli::run_tool("gestalt-group", {"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("g.json"), "--camera",
-                                            tmp.file("from-back.json"), "--views", "8", "--rays", "32"},
+  ASSERT_EQ(cli::run_tool("gestalt-group",
+                          {"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("g.json"), "--camera",
+                           tmp.file("from-back.json"), "--views", "8", "--rays", "32"},
                           tmp)
                 .code,
             0);
-  const auto r = cli::run_tool("lod-chain", {"-i", tmp.file("walls.obj"), "-g", tmp.file("g.json"), "-o", tmp.file("g"),
-                                             "--levels", "1", "--no-metrics"},
-                               tmp);
+  const auto r = cli::run_tool(
+      "lod-chain",
+      {"-i", tmp.file("walls.obj"), "-g", tmp.file("g.json"), "-o", tmp.file("g"), "--levels", "1", "--no-metrics"},
+      tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(cli::read_json(tmp.file("g.lod.json"))["parameters"]["camera"], Json::array({0.0, -1.0, 0.0}));
 }
@@ -684,8 +693,10 @@ TEST(LodChain, DirectionsChooseTheLatticeAxisPerLevel) {
 TEST(LodChain, YUpObjWithoutUpIsReadYUp) {
   cli::TempDir tmp;
   cli::write_text(tmp.file("facade-y.obj"), cli::facade_obj_y_up());
-  const auto r = cli::run_tool("lod-chain", {"-i", tmp.file("facade-y.obj"), "-o", tmp.file("s"), "--levels", "1",
-                                             "--no-metrics", "--format", "obj", "-v"}, tmp);
+  const auto r = cli::run_tool(
+      "lod-chain",
+      {"-i", tmp.file("facade-y.obj"), "-o", tmp.file("s"), "--levels", "1", "--no-metrics", "--format", "obj", "-v"},
+      tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("lod-chain: up y (auto"), std::string::npos) << r.err;
   // Level 0 is the input: 10 m along the file's y, 0.35 m along its z.
@@ -722,7 +733,10 @@ TEST(LodChain, BadInputWritesNothing) {
   EXPECT_EQ(r.code, 1) << r.err;
   // Groups of another model.
   cli::write_text(tmp.file("facade.obj"), cli::facade_obj());
-  ASSERT_EQ(cli::run_tool("gestalt-group", {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--views", "8", "--rays", "16"}, tmp).code, 0);
+  ASSERT_EQ(cli::run_tool("gestalt-group",
+                          {"-i", tmp.file("facade.obj"), "-o", tmp.file("g.json"), "--views", "8", "--rays", "16"}, tmp)
+                .code,
+            0);
   EXPECT_EQ(run({"-i", kBundled, "-g", tmp.file("g.json"), "-o", tmp.file("x")}).code, 1);
   for (const auto& e : tmp.entries()) EXPECT_EQ(e.rfind("x", 0), std::string::npos) << e;
 }

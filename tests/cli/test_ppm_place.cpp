@@ -35,7 +35,9 @@ RunResult place(const TempDir& t, const std::string& input, const std::string& o
   return cli::run_ppm_place(args, t);
 }
 
-std::string describe(const RunResult& r) { return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err; }
+std::string describe(const RunResult& r) {
+  return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err;
+}
 
 // Writes `doc` as NAME in the temp folder and returns its path.
 std::string write_input(const TempDir& t, const std::string& name, const Json& doc) {
@@ -152,7 +154,8 @@ TEST(PpmPlaceOutput, VerboseReportsThePlantCount) {
 
 TEST(PpmPlaceOutput, JsonProgressEndsWithAllLotsDone) {
   TempDir t;
-  const RunResult r = place(t, cli::fixture("lots_all_zones.geojson"), t.file("plants.geojson"), {"--progress", "json"});
+  const RunResult r =
+      place(t, cli::fixture("lots_all_zones.geojson"), t.file("plants.geojson"), {"--progress", "json"});
   ASSERT_EQ(r.code, 0) << describe(r);
   Json last;
   std::size_t start = 0;
@@ -171,8 +174,8 @@ TEST(PpmPlaceOutput, JsonProgressEndsWithAllLotsDone) {
 TEST(PpmPlaceOutput, LotsOutputHoldsLotsWithZonesLayersParametersAndBuildings) {
   TempDir t;
   const std::string lots = t.file("lots.geojson");
-  const RunResult r = place(t, cli::fixture("lots_all_zones.geojson"), t.file("plants.geojson"),
-                            {"--lots-output", lots});
+  const RunResult r =
+      place(t, cli::fixture("lots_all_zones.geojson"), t.file("plants.geojson"), {"--lots-output", lots});
   ASSERT_EQ(r.code, 0) << describe(r);
   const Json doc = cli::read_json(lots);
   const Json zones = cli::read_json(cli::config_dir() + "/zones.json");
@@ -190,8 +193,8 @@ TEST(PpmPlaceOutput, LotsOutputHoldsLotsWithZonesLayersParametersAndBuildings) {
     ASSERT_EQ(p.at("strategy").size(), layers.size()) << zone;
     for (std::size_t k = 0; k < layers.size(); ++k)
       EXPECT_EQ(p["strategy"][k].at("strategy"), layers[k].at("strategy")) << zone << " layer " << k;
-    for (const char* name : {"mu", "sigma", "tau", "beta", "kappa", "pi", "omega", "psi", "eta", "delta", "xi",
-                             "alpha", "rho", "theta", "gamma", "lambda"})
+    for (const char* name : {"mu", "sigma", "tau", "beta", "kappa", "pi", "omega", "psi", "eta", "delta", "xi", "alpha",
+                             "rho", "theta", "gamma", "lambda"})
       EXPECT_TRUE(p.at("ppm").contains(name)) << zone << " lacks " << name;
     const double mu = zones["zones"][zone]["ppm"].value("mu", zones["defaults"]["ppm"]["mu"].get<double>());
     EXPECT_NEAR(p["ppm"]["mu"].get<double>(), mu, 1e-4) << zone;
@@ -230,10 +233,11 @@ INSTANTIATE_TEST_SUITE_P(
                       FixtureCase{"lots_all_zones.geojson", "1"}, FixtureCase{"lots_all_zones.geojson", "7"},
                       FixtureCase{"lot_with_hole.geojson", "1"}, FixtureCase{"lot_with_hole.geojson", "7"},
                       FixtureCase{"buildings_doors_windows.geojson", "1"},
-                      FixtureCase{"buildings_doors_windows.geojson", "7"}, FixtureCase{"building_two_lots.geojson", "1"},
-                      FixtureCase{"building_two_lots.geojson", "7"}, FixtureCase{"layered.geojson", "1"},
-                      FixtureCase{"layered.geojson", "7"}, FixtureCase{"context_pair.geojson", "1"},
-                      FixtureCase{"multipolygon_lot.geojson", "1"}, FixtureCase{"multipolygon_lot.geojson", "7"}),
+                      FixtureCase{"buildings_doors_windows.geojson", "7"},
+                      FixtureCase{"building_two_lots.geojson", "1"}, FixtureCase{"building_two_lots.geojson", "7"},
+                      FixtureCase{"layered.geojson", "1"}, FixtureCase{"layered.geojson", "7"},
+                      FixtureCase{"context_pair.geojson", "1"}, FixtureCase{"multipolygon_lot.geojson", "1"},
+                      FixtureCase{"multipolygon_lot.geojson", "7"}),
     [](const ::testing::TestParamInfo<FixtureCase>& info) {
       std::string name = info.param.file.substr(0, info.param.file.find('.')) + "_seed" + info.param.seed;
       for (char& c : name)
@@ -295,9 +299,12 @@ TEST(PpmPlaceGeometryDetail, EveryPartOfAMultiPolygonLotIsPlanted) {
   ASSERT_EQ(r.code, 0) << describe(r);
   int part[4] = {0, 0, 0, 0};
   for (const Plant& p : cli::load_plants(out)) {
-    if (p.lot_id == "twin-parts") ++part[p.p.x < 35 ? 0 : 1];
-    else if (p.lot_id == "twin-strips") ++part[p.p.y < 10 ? 2 : 3];
-    else ADD_FAILURE() << "unexpected lot " << p.lot_id << " (the feature's top-level id names the lot)";
+    if (p.lot_id == "twin-parts")
+      ++part[p.p.x < 35 ? 0 : 1];
+    else if (p.lot_id == "twin-strips")
+      ++part[p.p.y < 10 ? 2 : 3];
+    else
+      ADD_FAILURE() << "unexpected lot " << p.lot_id << " (the feature's top-level id names the lot)";
   }
   for (int k = 0; k < 4; ++k) EXPECT_GT(part[k], 3) << "part " << k;
 }
@@ -309,8 +316,8 @@ TEST(PpmPlaceGeometryDetail, FixturesReachIntoTheEnvelopesWhenClearancesAreZero)
   TempDir t;
   const std::string in = cli::fixture("buildings_doors_windows.geojson");
   const std::string out = t.file("plants.geojson");
-  const RunResult r = place(t, in, out, {"--set", "envelope.walls=0", "--set", "envelope.doors=0", "--set",
-                                         "envelope.windows=0"});
+  const RunResult r =
+      place(t, in, out, {"--set", "envelope.walls=0", "--set", "envelope.doors=0", "--set", "envelope.windows=0"});
   ASSERT_EQ(r.code, 0) << describe(r);
   const cli::Input input = cli::load_input(in);
   const std::vector<Plant> plants = cli::load_plants(out);
@@ -349,12 +356,13 @@ TEST(PpmPlaceGeometryDetail, StreetZoneUsesItsNarrowerWallClearance) {
   features.push_back(cli::lot_feature("res", "residential", rect(0, 0, 40, 30), "random", ppm));
   features.push_back(cli::lot_feature("str", "street", rect(200, 0, 240, 30), "random", ppm));
   for (double x : {0.0, 200.0})
-    features.push_back({{"type", "Feature"},
-                        {"properties", {{"kind", "building"}, {"id", std::string("b").append(std::to_string(static_cast<int>(x)))}}},
-                        {"geometry",
-                         {{"type", "Polygon"},
-                          {"coordinates", Json::array({Json::array({{x + 10, 10}, {x + 30, 10}, {x + 30, 20},
-                                                                    {x + 10, 20}, {x + 10, 10}})})}}}});
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties", {{"kind", "building"}, {"id", std::string("b").append(std::to_string(static_cast<int>(x)))}}},
+         {"geometry",
+          {{"type", "Polygon"},
+           {"coordinates",
+            Json::array({Json::array({{x + 10, 10}, {x + 30, 10}, {x + 30, 20}, {x + 10, 20}, {x + 10, 10}})})}}}});
   const Json doc = cli::feature_collection(features);
   const std::string in = write_input(t, "zones.geojson", doc);
   const std::vector<Plant> plants = place_doc(t, "zones", doc);
@@ -387,8 +395,10 @@ Json hard_site(const std::string& strategy, const Json& ppm) {
     };
     const Ring outer = sh({{0, 0}, {80, 0}, {80, 60}, {55, 60}, {55, 25}, {25, 25}, {25, 60}, {0, 60}});
     const Ring hole = sh(rect(60, 5, 70, 15));
-    Json props = {{"id", strategy + "-" + std::to_string(k)}, {"zone", k % 2 ? "street" : "residential"},
-                  {"strategy", strategy}, {"ppm", ppm}};
+    Json props = {{"id", strategy + "-" + std::to_string(k)},
+                  {"zone", k % 2 ? "street" : "residential"},
+                  {"strategy", strategy},
+                  {"ppm", ppm}};
     features.push_back({{"type", "Feature"},
                         {"properties", props},
                         {"geometry", {{"type", "Polygon"}, {"coordinates", {ring_json(outer), ring_json(hole)}}}}});
@@ -412,7 +422,7 @@ class PpmPlaceEveryStrategy : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PpmPlaceEveryStrategy, RespectsLotHoleBuildingsEnvelopesAndSpacing) {
   TempDir t;
-  const Json ppm = {{"mu", 1.5}, {"sigma", 0.3}, {"tau", 1},     {"beta", 4},   {"kappa", 10},
+  const Json ppm = {{"mu", 1.5}, {"sigma", 0.3}, {"tau", 1},   {"beta", 4}, {"kappa", 10},
                     {"pi", 3},   {"omega", 6},   {"psi", 0.3}, {"eta", 25}, {"delta", 4}};
   const Json doc = hard_site(GetParam(), ppm);
   const std::string in = write_input(t, "site.geojson", doc);
@@ -756,7 +766,8 @@ TEST(PpmPlaceContext, SmoothingBringsNeighbourRadiiCloser) {
   TempDir t;
   const std::string in = cli::fixture("context_pair.geojson");
   const RunResult on = place(t, in, t.file("on.geojson"), {"--lots-output", t.file("on.lots.geojson")});
-  const RunResult off = place(t, in, t.file("off.geojson"), {"--no-context", "--lots-output", t.file("off.lots.geojson")});
+  const RunResult off =
+      place(t, in, t.file("off.geojson"), {"--no-context", "--lots-output", t.file("off.lots.geojson")});
   ASSERT_EQ(on.code, 0) << describe(on);
   ASSERT_EQ(off.code, 0) << describe(off);
   // xi = 0 in the lots themselves: no smoothing either.
@@ -819,7 +830,8 @@ Json grid_site() {
     Ring r = rect(x, y, x + 55 + (k % 3) * 5, y + 45 - (k % 4) * 5);
     const Json ppm = {{"mu", 1.2 + 0.1 * (k % 7)}, {"sigma", 0.2}, {"xi", 120}, {"tau", 0.9}};
     Json strategy = k % 5 == 0 ? Json::array({"equidistant", "boundary", "random"}) : Json(strategies[k % 6]);
-    features.push_back(cli::lot_feature(std::string("g").append(std::to_string(k)), k % 2 ? "residential" : "other", r, strategy, ppm));
+    features.push_back(cli::lot_feature(std::string("g").append(std::to_string(k)), k % 2 ? "residential" : "other", r,
+                                        strategy, ppm));
   }
   return cli::feature_collection(features);
 }
@@ -854,8 +866,7 @@ TEST(PpmPlaceDeterminism, ThreadCountDoesNotChangeOutput) {
 std::map<std::string, std::vector<std::string>> features_by_lot(const std::string& path) {
   std::map<std::string, std::vector<std::string>> m;
   const Json doc = cli::read_json(path);
-  for (const Json& f : doc.at("features"))
-    m[f["properties"]["lot_id"].get<std::string>()].push_back(f.dump());
+  for (const Json& f : doc.at("features")) m[f["properties"]["lot_id"].get<std::string>()].push_back(f.dump());
   return m;
 }
 
@@ -927,29 +938,28 @@ TEST_P(PpmPlaceBadInput, ExitsOneNamesFileAndProblemAndWritesNothing) {
   EXPECT_TRUE(t.entries().empty()) << "left in the output folder: " << testing::PrintToString(t.entries());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, PpmPlaceBadInput,
-    ::testing::Values(BadCase{"bad_json.geojson", {"invalid JSON"}},
-                      BadCase{"bad_point_lot.geojson", {"Point", "'pt'"}},
-                      BadCase{"bad_linestring_lot.geojson", {"LineString", "'line'"}},
-                      BadCase{"bad_bowtie.geojson", {"self-intersection", "'bowtie'"}},
-                      BadCase{"bad_zero_area.geojson", {"zero area", "'flat'"}},
-                      BadCase{"bad_unknown_zone.geojson", {"unknown zone", "park"}},
-                      BadCase{"bad_unknown_strategy.geojson", {"unknown strategy", "spiral"}},
-                      BadCase{"bad_param_range.geojson", {"mu", "50", "range"}},
-                      BadCase{"bad_unknown_param.geojson", {"unknown parameter", "nu"}},
-                      BadCase{"bad_missing_id.geojson", {"id", "feature 0"}},
-                      BadCase{"bad_duplicate_id.geojson", {"duplicate", "twin"}},
-                      BadCase{"bad_building_doors.geojson", {"doors", "'house'"}},
-                      BadCase{"no_zone.geojson", {"zone", "--default-zone"}},
-                      BadCase{"mixed_one_bad.geojson", {"bad-bowtie"}},
-                      BadCase{"does_not_exist.geojson", {"no such file"}}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      std::string name = info.param.file.substr(0, info.param.file.find('.'));
-      for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Files, PpmPlaceBadInput,
+                         ::testing::Values(BadCase{"bad_json.geojson", {"invalid JSON"}},
+                                           BadCase{"bad_point_lot.geojson", {"Point", "'pt'"}},
+                                           BadCase{"bad_linestring_lot.geojson", {"LineString", "'line'"}},
+                                           BadCase{"bad_bowtie.geojson", {"self-intersection", "'bowtie'"}},
+                                           BadCase{"bad_zero_area.geojson", {"zero area", "'flat'"}},
+                                           BadCase{"bad_unknown_zone.geojson", {"unknown zone", "park"}},
+                                           BadCase{"bad_unknown_strategy.geojson", {"unknown strategy", "spiral"}},
+                                           BadCase{"bad_param_range.geojson", {"mu", "50", "range"}},
+                                           BadCase{"bad_unknown_param.geojson", {"unknown parameter", "nu"}},
+                                           BadCase{"bad_missing_id.geojson", {"id", "feature 0"}},
+                                           BadCase{"bad_duplicate_id.geojson", {"duplicate", "twin"}},
+                                           BadCase{"bad_building_doors.geojson", {"doors", "'house'"}},
+                                           BadCase{"no_zone.geojson", {"zone", "--default-zone"}},
+                                           BadCase{"mixed_one_bad.geojson", {"bad-bowtie"}},
+                                           BadCase{"does_not_exist.geojson", {"no such file"}}),
+                         [](const ::testing::TestParamInfo<BadCase>& info) {
+                           std::string name = info.param.file.substr(0, info.param.file.find('.'));
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 TEST(PpmPlaceBadInputDetail, SkipInvalidWarnsAndPlantsTheGoodLots) {
   TempDir t;
@@ -970,7 +980,8 @@ TEST(PpmPlaceBadInputDetail, SkipInvalidWarnsAndPlantsTheGoodLots) {
 
 TEST(PpmPlaceBadInputDetail, SkipInvalidQuietPrintsNoWarning) {
   TempDir t;
-  const RunResult r = place(t, cli::fixture("mixed_one_bad.geojson"), t.file("plants.geojson"), {"--skip-invalid", "-q"});
+  const RunResult r =
+      place(t, cli::fixture("mixed_one_bad.geojson"), t.file("plants.geojson"), {"--skip-invalid", "-q"});
   ASSERT_EQ(r.code, 0) << describe(r);
   EXPECT_EQ(r.err, "");
 }
@@ -995,7 +1006,8 @@ TEST(PpmPlaceBadInputDetail, DefaultZoneFillsAMissingZone) {
 TEST(PpmPlaceBadInputDetail, LonLatDataOutOfRangeSuggestsMetres) {
   // A planar fixture read as lon/lat (the default) is out of range.
   TempDir t;
-  const RunResult r = cli::run_ppm_place({"-i", cli::fixture("lots_all_strategies.geojson"), "-o", t.file("o.geojson")}, t);
+  const RunResult r =
+      cli::run_ppm_place({"-i", cli::fixture("lots_all_strategies.geojson"), "-o", t.file("o.geojson")}, t);
   EXPECT_EQ(r.code, 1) << describe(r);
   EXPECT_NE(r.err.find("--units metres"), std::string::npos) << r.err;
   EXPECT_TRUE(t.entries().empty());
@@ -1208,12 +1220,14 @@ void check_real_output(const std::string& plants_path, const std::string& lots_p
     const Json& p = f.at("properties");
     if (p.value("kind", "") == "road") {
       R r{{}, p.at("clearance").get<double>()};
-      for (const Json& c : f.at("geometry").at("coordinates")) r.line.push_back(frame(Vec2{c[0].get<double>(), c[1].get<double>()}));
+      for (const Json& c : f.at("geometry").at("coordinates"))
+        r.line.push_back(frame(Vec2{c[0].get<double>(), c[1].get<double>()}));
       roads.push_back(std::move(r));
       continue;
     }
     const gf::geo::MultiPolygon m = frame(cli::geometry_polygons(f.at("geometry")));
-    if (p.value("kind", "") == "building") buildings.push_back({m, gf::geo::bounds(m)});
+    if (p.value("kind", "") == "building")
+      buildings.push_back({m, gf::geo::bounds(m)});
     else {
       lots[p.at("id")] = m;
       zone[p.at("id")] = p.at("zone");
@@ -1259,10 +1273,10 @@ TEST(PpmPlaceRealData, OsmNeukoellnPlantsInsideBlocksAndOutsideBuildings) {
   const std::string dir = cli::shared_data("geo/osm-berlin-neukoelln");
   if (!fs::exists(dir + "/highways.geojson")) GTEST_SKIP() << "shared data not found: " << dir;
   TempDir t;
-  const RunResult r = cli::run_ppm_place({"--osm-highways", dir + "/highways.geojson", "--osm-areas",
-                                          dir + "/areas.geojson", "--osm-buildings", dir + "/buildings.geojson", "-o",
-                                          t.file("plants.geojson"), "--lots-output", t.file("lots.geojson")},
-                                         t);
+  const RunResult r = cli::run_ppm_place(
+      {"--osm-highways", dir + "/highways.geojson", "--osm-areas", dir + "/areas.geojson", "--osm-buildings",
+       dir + "/buildings.geojson", "-o", t.file("plants.geojson"), "--lots-output", t.file("lots.geojson")},
+      t);
   ASSERT_EQ(r.code, 0) << describe(r);
   const Json lots = cli::read_json(t.file("lots.geojson"));
   int n_lots = 0, n_buildings = 0;
@@ -1309,22 +1323,23 @@ TEST(PpmPlaceRealData, CambridgeParcelsWithDefaultZone) {
 // every lot it reaches, and a bad road is a clear error.
 TEST(PpmPlaceRoads, RoadFeatureKeepsPlantsAway) {
   cli::TempDir t;
-  const Json rect = Json::array({Json::array({Json::array({0, 0}), Json::array({80, 0}), Json::array({80, 40}),
-                                              Json::array({0, 40}), Json::array({0, 0})})});
+  const Json rect = Json::array({Json::array(
+      {Json::array({0, 0}), Json::array({80, 0}), Json::array({80, 40}), Json::array({0, 40}), Json::array({0, 0})})});
   const Json rect2 = Json::array({Json::array({Json::array({0, 40}), Json::array({80, 40}), Json::array({80, 80}),
                                                Json::array({0, 80}), Json::array({0, 40})})});
   const Json road_line = Json::array({Json::array({-5, 30}), Json::array({85, 50})});
-  Json fc = {{"type", "FeatureCollection"},
-             {"features",
-              Json::array({{{"type", "Feature"},
-                            {"properties", {{"id", "a"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
-                            {"geometry", {{"type", "Polygon"}, {"coordinates", rect}}}},
-                           {{"type", "Feature"},
-                            {"properties", {{"id", "b"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
-                            {"geometry", {{"type", "Polygon"}, {"coordinates", rect2}}}},
-                           {{"type", "Feature"},
-                            {"properties", {{"kind", "road"}, {"clearance", 4.0}}},
-                            {"geometry", {{"type", "LineString"}, {"coordinates", road_line}}}}})}};
+  Json fc = {
+      {"type", "FeatureCollection"},
+      {"features",
+       Json::array({{{"type", "Feature"},
+                     {"properties", {{"id", "a"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
+                     {"geometry", {{"type", "Polygon"}, {"coordinates", rect}}}},
+                    {{"type", "Feature"},
+                     {"properties", {{"id", "b"}, {"zone", "other"}, {"strategy", "random"}, {"ppm", {{"mu", 1.5}}}}},
+                     {"geometry", {{"type", "Polygon"}, {"coordinates", rect2}}}},
+                    {{"type", "Feature"},
+                     {"properties", {{"kind", "road"}, {"clearance", 4.0}}},
+                     {"geometry", {{"type", "LineString"}, {"coordinates", road_line}}}}})}};
   cli::write_text(t.file("lots.geojson"), fc.dump());
   const auto r = cli::run_ppm_place({"-i", t.file("lots.geojson"), "--units", "metres", "-o", t.file("p.geojson")}, t);
   ASSERT_EQ(r.code, 0) << r.err;

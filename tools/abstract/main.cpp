@@ -5,15 +5,15 @@
 // it, and writes the new model (GLB or OBJ), a JSON report of every
 // operation and optionally a before/after picture.
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <nlohmann/json.hpp>
 
 #include "abstraction/abstract.h"
 #include "abstraction/categories.h"
@@ -92,7 +92,8 @@ ab::OperationRequest parse_op(const std::string& text) {
     b = e + 1;
   }
   if (!ab::parse_operator(parts[0], q.op))
-    throw gf::UsageError(where, "unknown operator '" + parts[0] + "' (embrace, box, aabb, obb, hull, wrap, summary, relief)");
+    throw gf::UsageError(where,
+                         "unknown operator '" + parts[0] + "' (embrace, box, aabb, obb, hull, wrap, summary, relief)");
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const auto eq = parts[i].find('=');
     const std::string key = parts[i].substr(0, eq), value = eq == std::string::npos ? "" : parts[i].substr(eq + 1);
@@ -102,10 +103,14 @@ ab::OperationRequest parse_op(const std::string& text) {
         q.k = std::stoi(value, &used);
         if (used != value.size() || q.k < 1) throw std::invalid_argument("k");
       } else if (key == "dir" && q.op == ab::Operator::summary) {
-        if (value == "rows") q.direction = ab::SummaryDirection::rows;
-        else if (value == "columns") q.direction = ab::SummaryDirection::columns;
-        else if (value == "auto") q.direction = ab::SummaryDirection::automatic;
-        else throw std::invalid_argument("dir");
+        if (value == "rows")
+          q.direction = ab::SummaryDirection::rows;
+        else if (value == "columns")
+          q.direction = ab::SummaryDirection::columns;
+        else if (value == "auto")
+          q.direction = ab::SummaryDirection::automatic;
+        else
+          throw std::invalid_argument("dir");
       } else if (key == "depth" && q.op == ab::Operator::relief) {
         std::size_t used = 0;
         q.depth = std::stod(value, &used);
@@ -122,7 +127,6 @@ ab::OperationRequest parse_op(const std::string& text) {
   }
   return q;
 }
-
 
 // Indented, sorted keys, with the generator object (which holds the command
 // line) alone on one line, so golden comparisons can drop it.
@@ -169,7 +173,8 @@ void transfer_requests(const gf::mesh::Model& model, const gf::gestalt::GroupsFi
   to.t_l = file.parameters.t_l > 0 ? file.parameters.t_l : to.t_l;
   to.t_angle = file.parameters.t_angle > 0 ? file.parameters.t_angle : to.t_angle;
   std::vector<std::uint32_t> exclude;
-  for (const auto& q : requests) exclude.insert(exclude.end(), list[q.group].elements.begin(), list[q.group].elements.end());
+  for (const auto& q : requests)
+    exclude.insert(exclude.end(), list[q.group].elements.begin(), list[q.group].elements.end());
   const std::size_t asked = requests.size();
   for (std::size_t r = 0; r < asked; ++r) {
     const ab::Group g = list[requests[r].group];
@@ -215,7 +220,9 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
     if (!e.where().empty()) throw;
     throw gf::InputError(f.strokes, e.what());
   }
-  Json doc = {{"reason", intent.reason}, {"group", choices[intent.group].display_name()}, {"operator", ab::operator_name(intent.request.op)}};
+  Json doc = {{"reason", intent.reason},
+              {"group", choices[intent.group].display_name()},
+              {"operator", ab::operator_name(intent.request.op)}};
   Json sets = Json::array(), ranking = Json::array();
   for (const auto& s : intent.sets) sets.push_back({{"strokes", s.strokes}, {"kind", ab::stroke_kind_name(s.kind)}});
   for (std::size_t i = 0; i < intent.ranking.size() && i <= std::max<std::size_t>(5, f.alternatives); ++i) {
@@ -230,7 +237,9 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   // The runners-up that are final groups get a model of their own (Fig. 3.9's gallery).
   Json alternatives = Json::array();
   for (const auto& alt : intent.alternatives) {
-    Json a = {{"group", choices[alt.group].display_name()}, {"operator", ab::operator_name(alt.request.op)}, {"reason", alt.reason}};
+    Json a = {{"group", choices[alt.group].display_name()},
+              {"operator", ab::operator_name(alt.request.op)},
+              {"reason", alt.reason}};
     if (candidate_of[alt.group] < 0) {
       a["model"] = alternative_path(f.output, gallery.size() + 1);
       gallery.push_back(alt.request);
@@ -244,7 +253,8 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   if (candidate_of[intent.group] < 0) {
     for (const auto& r : requests)
       if (r.group == intent.group)
-        throw gf::UsageError("--op", "the strokes and --op name the same group (" + choices[intent.group].display_name() + ")");
+        throw gf::UsageError("--op",
+                             "the strokes and --op name the same group (" + choices[intent.group].display_name() + ")");
     requests.push_back(q);
     return doc;
   }
@@ -253,18 +263,23 @@ Json sketch_request(const gf::mesh::Model& model, const gf::gestalt::GroupsFile&
   gallery.clear();
   for (auto& a : doc["alternatives"]) a["model"] = nullptr;
   if (!requests.empty())
-    throw gf::UsageError("--op", "the strokes pick a candidate that is not a final group, which changes the final groups: "
-                                 "give --op in a second run");
+    throw gf::UsageError("--op",
+                         "the strokes pick a candidate that is not a final group, which changes the final groups: "
+                         "give --op in a second run");
   const auto c = static_cast<std::uint32_t>(candidate_of[intent.group]);
-  const gf::gestalt::Grouping grouping = gf::gestalt::group_model(model, gf::gestalt::grouping_options_of(file), progress);
-  if (grouping.candidates.size() != file.candidates.size() || grouping.candidates[c].elements != file.candidates[c].elements)
-    throw gf::InputError(f.groups, "the grouping cannot be rebuilt as the file was made (other descriptor weights?): "
-                                   "group the model again with gestalt-group");
+  const gf::gestalt::Grouping grouping =
+      gf::gestalt::group_model(model, gf::gestalt::grouping_options_of(file), progress);
+  if (grouping.candidates.size() != file.candidates.size() ||
+      grouping.candidates[c].elements != file.candidates[c].elements)
+    throw gf::InputError(f.groups,
+                         "the grouping cannot be rebuilt as the file was made (other descriptor weights?): "
+                         "group the model again with gestalt-group");
   const gf::gestalt::Favoured won = gf::gestalt::favour_candidate(grouping.energy, grouping.labeling, c);
   doc["recut"] = {{"candidate", c}, {"members", won.members}, {"members_won", won.members_won}, {"won", won.won}};
   if (!won.won)
-    throw gf::InputError(f.strokes, "the sketched candidate-" + std::to_string(c) + " still loses the cut: " +
-                                        std::to_string(won.members_won) + " of its " + std::to_string(won.members) + " members take it");
+    throw gf::InputError(f.strokes, "the sketched candidate-" + std::to_string(c) +
+                                        " still loses the cut: " + std::to_string(won.members_won) + " of its " +
+                                        std::to_string(won.members) + " members take it");
   list = ab::groups_of(grouping, &won.groups);
   for (std::size_t i = 0; i < won.groups.size(); ++i)
     if (won.groups[i].candidate == c) q.group = static_cast<std::uint32_t>(i);
@@ -309,7 +324,9 @@ int main(int argc, char** argv) {
         app.add_option("--strength", f.strength,
                        "How far the automatic abstraction goes, 0 (nothing) to 1: summaries keep "
                        "k = max(2, round(n (1 - strength (1 - dominance / 2)))) exemplars")
-            ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(m);
+            ->check(CLI::Range(0.0, 1.0))
+            ->capture_default_str()
+            ->group(m);
         app.add_option("--op", f.ops,
                        "GROUP:OP[:k=N,dir=rows|columns,depth=D], repeatable: abstract only these final groups. OP is "
                        "embrace (automatic shape), box (upright), aabb, obb, hull, wrap, summary (regularity groups) "
@@ -326,33 +343,44 @@ int main(int argc, char** argv) {
                "their shape asks for (thesis 3.5.2-3.5.3); a candidate that lost the cut is made to win it (eq. 3.9)")
             ->check(gf::InputPath)
             ->group(m);
-        app.add_option("--alternatives", f.alternatives,
-                       "With --strokes: also abstract those of the N runners-up that are final groups (Fig. 3.9's gallery) "
-                       "as the strokes would ask, each alone, written as OUT.alt<k>.<ext> (no --category, printing or "
-                       "transfer); the report ranks at least 5")
-            ->check(CLI::Range(0, 1000))->capture_default_str()->group(m);
-        app.add_option("--category", f.category,
-                       "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
-                       "OFB, MFB, RT, BWS, OFF or IF. Needs window labels (--labels or glTF extras.label)")
+        app.add_option(
+               "--alternatives", f.alternatives,
+               "With --strokes: also abstract those of the N runners-up that are final groups (Fig. 3.9's gallery) "
+               "as the strokes would ask, each alone, written as OUT.alt<k>.<ext> (no --category, printing or "
+               "transfer); the report ranks at least 5")
+            ->check(CLI::Range(0, 1000))
+            ->capture_default_str()
+            ->group(m);
+        app.add_option(
+               "--category", f.category,
+               "Keep what makes the building's category (thesis ch. 4; rules in configs/building-categories.json): "
+               "OFB, MFB, RT, BWS, OFF or IF. Needs window labels (--labels or glTF extras.label)")
             ->check(CLI::IsMember({"OFB", "MFB", "RT", "BWS", "OFF", "IF"}))
             ->group(m);
         const std::string pr = "3D printing";
-        app.add_option("--print-scale", f.print_scale,
-                       "Print at 1:N: parts thinner than the minimum feature (p5 of inward ray lengths) that an operation "
-                       "made or that are in no group are thickened (sheets extruded, thin solids stretched up to 3 x, "
-                       "the rest wrapped; not with --watertight, which wraps the whole); the report lists them and every "
-                       "part still too thin")
-            ->check(CLI::Range(1e-6, 1e9))->group(pr);
-        f.min_feature_opt = app.add_option("--min-feature", f.min_feature_mm,
-                                           "Smallest feature the printer makes, millimetres on the print (0.8 with --print-scale)")
-                                ->check(CLI::Range(1e-6, 1e6))->group(pr);
-        app.add_flag("--watertight", f.watertight,
-                     "Write the result as one closed solid: CGAL's alpha wrap at alpha = the minimum feature (else 1/200 "
-                     "of the diagonal), offset alpha/2; written only if closed, 2-manifold, outward, free of "
-                     "self-intersections, with volume and at least 0.9 x the minimum feature thick")
+        app.add_option(
+               "--print-scale", f.print_scale,
+               "Print at 1:N: parts thinner than the minimum feature (p5 of inward ray lengths) that an operation "
+               "made or that are in no group are thickened (sheets extruded, thin solids stretched up to 3 x, "
+               "the rest wrapped; not with --watertight, which wraps the whole); the report lists them and every "
+               "part still too thin")
+            ->check(CLI::Range(1e-6, 1e9))
+            ->group(pr);
+        f.min_feature_opt =
+            app.add_option("--min-feature", f.min_feature_mm,
+                           "Smallest feature the printer makes, millimetres on the print (0.8 with --print-scale)")
+                ->check(CLI::Range(1e-6, 1e6))
+                ->group(pr);
+        app.add_flag(
+               "--watertight", f.watertight,
+               "Write the result as one closed solid: CGAL's alpha wrap at alpha = the minimum feature (else 1/200 "
+               "of the diagonal), offset alpha/2; written only if closed, 2-manifold, outward, free of "
+               "self-intersections, with volume and at least 0.9 x the minimum feature thick")
             ->group(pr);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
-            ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
+            ->check(CLI::Range(0, 1024))
+            ->capture_default_str()
+            ->group("Common");
       },
       [&](gf::CommonOptions& common) {
         std::unique_ptr<tbb::global_control> threads;
@@ -372,13 +400,16 @@ int main(int argc, char** argv) {
             if (requests[i].group == requests[j].group)
               throw gf::UsageError("--op", "group " + std::to_string(requests[i].group) + " is named twice");
 
-        if (f.transfer && requests.empty()) throw gf::UsageError("--transfer", "give the operation to transfer with --op");
-        if (f.alternatives > 0 && f.strokes.empty()) throw gf::UsageError("--alternatives", "the runners-up are the sketch's: give --strokes");
+        if (f.transfer && requests.empty())
+          throw gf::UsageError("--transfer", "give the operation to transfer with --op");
+        if (f.alternatives > 0 && f.strokes.empty())
+          throw gf::UsageError("--alternatives", "the runners-up are the sketch's: give --strokes");
         {  // Two outputs on one path would overwrite each other.
           std::vector<std::string> paths{f.output};
           if (!f.report.empty()) paths.push_back(f.report);
           if (!f.preview.empty()) paths.push_back(f.preview);
-          for (int k = 1; k <= f.alternatives; ++k) paths.push_back(alternative_path(f.output, static_cast<std::size_t>(k)));
+          for (int k = 1; k <= f.alternatives; ++k)
+            paths.push_back(alternative_path(f.output, static_cast<std::size_t>(k)));
           std::sort(paths.begin(), paths.end());
           const auto dup = std::adjacent_find(paths.begin(), paths.end());
           if (dup != paths.end()) throw gf::UsageError(*dup, "is named for two outputs");
@@ -386,10 +417,11 @@ int main(int argc, char** argv) {
         if (f.min_feature_opt->count() && !(f.print_scale > 0))
           throw gf::UsageError("--min-feature", "give the print scale with --print-scale N (1:N)");
         const double min_feature =
-            f.print_scale > 0 ? ab::model_length(f.min_feature_opt->count() ? f.min_feature_mm : 0.8, f.print_scale) : 0.0;
+            f.print_scale > 0 ? ab::model_length(f.min_feature_opt->count() ? f.min_feature_mm : 0.8, f.print_scale)
+                              : 0.0;
         const gf::gestalt::GroupsFile groups = gf::gestalt::read_groups(f.groups);
-        const auto mode =
-            gf::mesh::parse_element_mode(groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
+        const auto mode = gf::mesh::parse_element_mode(
+            groups.parameters.elements == "auto" ? "automatic" : groups.parameters.elements);
         gf::mesh::Model model =
             gf::mesh::read_model(f.input, f.read, mode, gf::mesh::parse_up_choice(groups.parameters.up));
         gf::gestalt::check_groups_match_model(groups, model, f.groups);
@@ -416,8 +448,9 @@ int main(int argc, char** argv) {
         const bool labelled = std::any_of(model.elements.begin(), model.elements.end(),
                                           [&](const auto& e) { return ab::part_class(rules, e.label) == "window"; });
         if (!f.category.empty() && !labelled)
-          throw gf::InputError(f.input, "--category " + f.category +
-                                            " needs window labels: give --labels CSV (columns group, label) or glTF extras.label");
+          throw gf::InputError(
+              f.input, "--category " + f.category +
+                           " needs window labels: give --labels CSV (columns group, label) or glTF extras.label");
         ab::AbstractOptions options;
         options.strength = f.strength;
         options.hidden = ab::hidden_of(groups);
@@ -433,7 +466,8 @@ int main(int argc, char** argv) {
             // Requests follow their group into its constrained parts.
             for (const auto& q : requests)
               for (std::uint32_t i = 0; i < allowed.size(); ++i)
-                if (allowed[i].id == list[q.group].id && allowed[i].transferred_from == list[q.group].transferred_from &&
+                if (allowed[i].id == list[q.group].id &&
+                    allowed[i].transferred_from == list[q.group].transferred_from &&
                     allowed[i].display_name().rfind(list[q.group].display_name(), 0) == 0) {
                   ab::OperationRequest part = q;
                   part.group = i;
@@ -482,7 +516,8 @@ int main(int argc, char** argv) {
             print["thickened"] = thickened;
             Json thin = Json::array();
             for (const auto& e : result.model.elements)
-              if (ab::part_thickness(e) < (1 - 1e-6) * min_feature) thin.push_back(e.name);  // extruded: exactly the minimum
+              if (ab::part_thickness(e) < (1 - 1e-6) * min_feature)
+                thin.push_back(e.name);  // extruded: exactly the minimum
             print["scale"] = f.print_scale;
             print["min_feature_mm"] = f.min_feature_opt->count() ? f.min_feature_mm : 0.8;
             print["min_feature_m"] = gf::io::round_to(min_feature, 6);
@@ -527,8 +562,9 @@ int main(int argc, char** argv) {
           alt.hidden = options.hidden;
           alt.requests = {gallery[k]};
           const ab::AbstractResult r = ab::abstract_model(model, list, alt);
-          outputs.add(alternative_path(f.output, k + 1), ext == "glb" ? gf::mesh::write_glb(r.model, generator, r.extras)
-                                                                     : gf::mesh::write_obj(r.model, {model.up, "", ""}));
+          outputs.add(alternative_path(f.output, k + 1), ext == "glb"
+                                                             ? gf::mesh::write_glb(r.model, generator, r.extras)
+                                                             : gf::mesh::write_obj(r.model, {model.up, "", ""}));
         }
         if (ext == "glb")
           outputs.add(f.output, gf::mesh::write_glb(result.model, generator, result.extras));
@@ -539,45 +575,64 @@ int main(int argc, char** argv) {
           for (const auto& op : result.operations) {
             Json hosts = names_of(model, op.hosts);
             Json entry = {{"group", op.group},
-                           {"group_name", op.group_name},
-                           {"group_type", op.group_type},
-                           {"operator", op.op},
-                           {"parameters", op.parameters},
-                           {"reason", op.reason},
-                           {"sources", names_of(model, op.sources)},
-                           {"results", op.results},
-                           {"hosts", hosts},
-                           {"holes_filled", op.holes_filled},
-                           {"triangles_before", op.triangles_before},
-                           {"triangles_after", op.triangles_after},
-                           {"warnings", op.warnings}};
+                          {"group_name", op.group_name},
+                          {"group_type", op.group_type},
+                          {"operator", op.op},
+                          {"parameters", op.parameters},
+                          {"reason", op.reason},
+                          {"sources", names_of(model, op.sources)},
+                          {"results", op.results},
+                          {"hosts", hosts},
+                          {"holes_filled", op.holes_filled},
+                          {"triangles_before", op.triangles_before},
+                          {"triangles_after", op.triangles_after},
+                          {"warnings", op.warnings}};
             if (op.transferred_from >= 0) entry["transferred_from"] = op.transferred_from;
             ops.push_back(std::move(entry));
           }
           Json op_flags = Json::array();
           for (const auto& s : f.ops) op_flags.push_back(s);
           const Json report = {
-              {"input", {{"model", f.input}, {"groups", f.groups}, {"elements", model.elements.size()}, {"triangles", triangles(model)}}},
+              {"input",
+               {{"model", f.input},
+                {"groups", f.groups},
+                {"elements", model.elements.size()},
+                {"triangles", triangles(model)}}},
               {"output", {{"elements", result.model.elements.size()}, {"triangles", triangles(result.model)}}},
               {"operations", ops},
               {"print", print},
               {"sketch", sketch_doc},
-              {"category", f.category.empty() ? Json(nullptr) : Json{{"code", f.category}, {"name", rules.categories.at(f.category).name}, {"notes", category_notes}}},
+              {"category", f.category.empty() ? Json(nullptr)
+                                              : Json{{"code", f.category},
+                                                     {"name", rules.categories.at(f.category).name},
+                                                     {"notes", category_notes}}},
               {"features", features_doc},
-              {"parameters", {{"strength", f.strength}, {"op", op_flags}, {"labels", f.labels}, {"transfer", f.transfer},
-                              {"strokes", f.strokes},
-                              {"print_scale", f.print_scale}, {"watertight", f.watertight}}},
-              {"generator", {{"tool", "abstract"}, {"version", gf::version_string()}, {"args", common.command_line}, {"seed", common.seed}}}};
+              {"parameters",
+               {{"strength", f.strength},
+                {"op", op_flags},
+                {"labels", f.labels},
+                {"transfer", f.transfer},
+                {"strokes", f.strokes},
+                {"print_scale", f.print_scale},
+                {"watertight", f.watertight}}},
+              {"generator",
+               {{"tool", "abstract"},
+                {"version", gf::version_string()},
+                {"args", common.command_line},
+                {"seed", common.seed}}}};
           outputs.add(f.report, dump_report(report));
         }
         if (!f.preview.empty()) outputs.add(f.preview, ab::abstraction_preview_png(model, group_of, result));
         outputs.commit();
         const auto t_end = clock::now();
-        auto ms = [](auto a, auto b) { return std::to_string(std::chrono::duration<double, std::milli>(b - a).count()) + " ms"; };
-        common.info(std::to_string(result.operations.size()) + " operations: " + std::to_string(model.elements.size()) + " -> " +
-                    std::to_string(result.model.elements.size()) + " elements, " + std::to_string(triangles(model)) + " -> " +
-                    std::to_string(triangles(result.model)) + " triangles");
-        common.info("read " + ms(t0, t_read) + ", abstract " + ms(t_read, t_abstract) + ", write " + ms(t_abstract, t_end));
+        auto ms = [](auto a, auto b) {
+          return std::to_string(std::chrono::duration<double, std::milli>(b - a).count()) + " ms";
+        };
+        common.info(std::to_string(result.operations.size()) + " operations: " + std::to_string(model.elements.size()) +
+                    " -> " + std::to_string(result.model.elements.size()) + " elements, " +
+                    std::to_string(triangles(model)) + " -> " + std::to_string(triangles(result.model)) + " triangles");
+        common.info("read " + ms(t0, t_read) + ", abstract " + ms(t_read, t_abstract) + ", write " +
+                    ms(t_abstract, t_end));
       },
       /*presets=*/false);
 }

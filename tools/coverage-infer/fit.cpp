@@ -35,8 +35,8 @@ namespace coverage_infer {
 namespace {
 
 namespace cov = gf::coverage;
-using gf::io::Json;
 using gf::geo::Vec2;
+using gf::io::Json;
 
 constexpr double kPixel = 0.5;  // lot raster pixel, metres (the model was trained on it)
 
@@ -231,8 +231,11 @@ Inputs read_inputs(const FitFlags& f, gf::CommonOptions& common, const std::stri
 void add_lots_output(gf::OutputSet& out, const FitFlags& f, const Inputs& in, std::vector<Json> features,
                      gf::CommonOptions& common) {
   for (const Json& p : in.passthrough) features.push_back(p);
-  const Json generator = {{"tool", "coverage-infer"}, {"version", gf::version_string()}, {"args", common.command_line},
-                          {"seed", common.seed}, {"frame", in.projection.describe()}};
+  const Json generator = {{"tool", "coverage-infer"},
+                          {"version", gf::version_string()},
+                          {"args", common.command_line},
+                          {"seed", common.seed},
+                          {"frame", in.projection.describe()}};
   gf::io::add_vector_output(out, f.output, features, generator, in.projection,
                             gf::io::output_vector_format(f.output, f.gis.format),
                             [&](const std::string& w, const std::string& what) { common.warn(w, what); });
@@ -265,9 +268,13 @@ void run_train(const TrainFlags& f, gf::CommonOptions& common) {
   options.pixel = kPixel;
   gf::Progress progress(common.progress_mode());
   const cov::TrainReport r = cov::train_param_model(options, progress);
-  Json report = {{"train_pairs", r.train_pairs}, {"test_pairs", r.test_pairs}, {"accuracy", r.accuracy},
-                 {"accuracy_at_least_two_plants", r.accuracy_multi}, {"pairs_at_least_two_plants", r.multi_pairs},
-                 {"generate_seconds", r.generate_seconds}, {"train_seconds", r.train_seconds},
+  Json report = {{"train_pairs", r.train_pairs},
+                 {"test_pairs", r.test_pairs},
+                 {"accuracy", r.accuracy},
+                 {"accuracy_at_least_two_plants", r.accuracy_multi},
+                 {"pairs_at_least_two_plants", r.multi_pairs},
+                 {"generate_seconds", r.generate_seconds},
+                 {"train_seconds", r.train_seconds},
                  {"model_bytes", r.model_bytes}};
   for (std::size_t k = 0; k < cov::model_params.size(); ++k) {
     const char* name = gf::ppm::param_info(cov::model_params[k]).name;
@@ -501,18 +508,20 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
     ppm["xi"] = 0.0;
     int k = 0;
     for (const cov::Region& region : regions.regions) {
-      Json props = {{"id", lot.id + "/veg-" + std::to_string(k++)},
-                    {"zone", lot.zone},
-                    {"lot_id", lot.id},
-                    {"strategy", "random"},
-                    {"ppm", ppm},
-                    {"inferred",
-                     {{"strategy", gf::ppm::strategy_name(inferred.prediction.strategy)},
-                      {"probability", probabilities_json(inferred.prediction)},
-                      {"covered_fraction", gf::io::round_to(inferred.features.size() > 3 ? inferred.features[3] : 0.0, 4)}}}};
-      features.push_back({{"type", "Feature"},
-                          {"geometry", gf::io::polygon_geometry(gf::geo::MultiPolygon{region.polygon}, in.projection, in.decimals)},
-                          {"properties", std::move(props)}});
+      Json props = {
+          {"id", lot.id + "/veg-" + std::to_string(k++)},
+          {"zone", lot.zone},
+          {"lot_id", lot.id},
+          {"strategy", "random"},
+          {"ppm", ppm},
+          {"inferred",
+           {{"strategy", gf::ppm::strategy_name(inferred.prediction.strategy)},
+            {"probability", probabilities_json(inferred.prediction)},
+            {"covered_fraction", gf::io::round_to(inferred.features.size() > 3 ? inferred.features[3] : 0.0, 4)}}}};
+      features.push_back(
+          {{"type", "Feature"},
+           {"geometry", gf::io::polygon_geometry(gf::geo::MultiPolygon{region.polygon}, in.projection, in.decimals)},
+           {"properties", std::move(props)}});
     }
     regions_total += regions.regions.size();
     cov::PreviewLot drawn;
@@ -547,8 +556,8 @@ void run_reconstruct(const FitFlags& f, gf::CommonOptions& common) {
         const std::size_t k = static_cast<std::size_t>(y) * map.width + x;
         mask[k] = map.at(x, y, 0) >= 0.5f ? 255 : 0;
         for (int c = 0; c < 3; ++c)
-          rgb[3 * k + c] = static_cast<std::uint8_t>(
-              std::lround(255.0f * std::clamp(back.width ? back.at(x, y, c) : 0.35f + 0.3f * map.at(x, y, 0), 0.0f, 1.0f)));
+          rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(
+              255.0f * std::clamp(back.width ? back.at(x, y, c) : 0.35f + 0.3f * map.at(x, y, 0), 0.0f, 1.0f)));
       }
     out.add(f.preview, cov::render_coverage_preview(rgb, mask, map.width, map.height, style));
   }

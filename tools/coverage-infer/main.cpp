@@ -155,28 +155,40 @@ int main(int argc, char** argv) {
                        "Refuse rasters (and training lists) of more pixels than this, checked before decoding")
             ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
             ->group(io);
-        app.add_option("--bands", f.bands, "Band layout: auto (3 = rgb, 4 = rgbn), rgb, rgbn (4th = NIR), rgba (4th = alpha)")
-            ->check(CLI::IsMember({"auto", "rgb", "rgbn", "rgba"}))->group(io);
+        app.add_option("--bands", f.bands,
+                       "Band layout: auto (3 = rgb, 4 = rgbn), rgb, rgbn (4th = NIR), rgba (4th = alpha)")
+            ->check(CLI::IsMember({"auto", "rgb", "rgbn", "rgba"}))
+            ->group(io);
         const std::string geo = "Georeference";
-        app.add_option("--extent", f.extent, "minx,miny,maxx,maxy of the image in world units (replaces the file's)")->group(geo);
+        app.add_option("--extent", f.extent, "minx,miny,maxx,maxy of the image in world units (replaces the file's)")
+            ->group(geo);
         app.add_option("--crs", f.crs, "CRS of the georeference, e.g. EPSG:26911 or WKT (replaces the file's)")
             ->group(geo);
         app.add_flag("--pixel-units", f.pixel_units,
-                     "Allow --regions without a georeference: coordinates in pixels (x right, y up)")->group(geo);
+                     "Allow --regions without a georeference: coordinates in pixels (x right, y up)")
+            ->group(geo);
         const std::string m = "Method";
         app.add_option("--index", f.index, "Vegetation index: auto (ndvi with NIR, else exg), exg, vari, gli, ndvi")
-            ->check(CLI::IsMember({"auto", "exg", "vari", "gli", "ndvi"}))->group(m);
-        app.add_option("--threshold", f.threshold,
-                       "auto (Otsu clamped to the index's plausible range, with a brightness gate on RGB), otsu (plain), "
-                       "or a fixed index value")->group(m);
+            ->check(CLI::IsMember({"auto", "exg", "vari", "gli", "ndvi"}))
+            ->group(m);
+        app.add_option(
+               "--threshold", f.threshold,
+               "auto (Otsu clamped to the index's plausible range, with a brightness gate on RGB), otsu (plain), "
+               "or a fixed index value")
+            ->group(m);
         app.add_option("--open", f.open_radius, "Opening radius, pixels: removes specks (0 = off)")
-            ->check(CLI::Range(0, 100))->group(m);
+            ->check(CLI::Range(0, 100))
+            ->group(m);
         app.add_option("--close", f.close_radius, "Closing radius, pixels: fills pin holes (0 = off)")
-            ->check(CLI::Range(0, 100))->group(m);
+            ->check(CLI::Range(0, 100))
+            ->group(m);
         app.add_option("--min-area", f.min_area, "Remove regions and holes smaller than this many pixels (0 = off)")
-            ->check(CLI::Range(0, 100000000))->group(m);
-        app.add_option("--simplify", f.simplify, "Region outline simplification tolerance, pixels (0 = exact pixel edges)")
-            ->check(CLI::Range(0.0, 100.0))->group(m);
+            ->check(CLI::Range(0, 100000000))
+            ->group(m);
+        app.add_option("--simplify", f.simplify,
+                       "Region outline simplification tolerance, pixels (0 = exact pixel edges)")
+            ->check(CLI::Range(0.0, 100.0))
+            ->group(m);
         const std::string lm = "Learned model (instead of the index; --open/--close/--min-area still apply)";
         app.add_option(
                "--model", f.model,
@@ -187,7 +199,8 @@ int main(int argc, char** argv) {
             ->check(gf::InputPath)
             ->group(lm);
         app.add_option("--model-tile", f.model_tile, "ONNX: run in tiles of this many pixels (0 = whole image)")
-            ->check(CLI::Range(0, 16384))->group(lm);
+            ->check(CLI::Range(0, 16384))
+            ->group(lm);
         app.add_option(
                "--train-pixels", f.train_pixels,
                "Train a pixel model instead of mapping: LIST has lines 'IMAGE MASK [R,G,B] [WEIGHT]' (paths "
@@ -277,9 +290,10 @@ int main(int argc, char** argv) {
           raster.georef.crs = f.crs;
         }
         if (!f.regions.empty() && !raster.georef.valid && !f.pixel_units)
-          throw gf::InputError(f.input,
-                               "has no georeference (no GeoTIFF tags, no world file): give --extent minx,miny,maxx,maxy, "
-                               "or --pixel-units for regions in pixel coordinates");
+          throw gf::InputError(
+              f.input,
+              "has no georeference (no GeoTIFF tags, no world file): give --extent minx,miny,maxx,maxy, "
+              "or --pixel-units for regions in pixel coordinates");
         const auto& g = raster.georef;
         // A CRS given as WKT or PROJJSON is named by its name.
         const std::string crs_name =
@@ -293,7 +307,8 @@ int main(int argc, char** argv) {
         progress.begin("coverage", 1);
         const cov::CoverageResult result =
             f.model.empty() ? cov::coverage_map(raster, options)
-                            : cov::classify(model, raster, {options.bands, f.open_radius, f.close_radius, f.min_area, f.model_tile});
+                            : cov::classify(model, raster,
+                                            {options.bands, f.open_radius, f.close_radius, f.min_area, f.model_tile});
         progress.finish();
         const std::string method = f.model.empty() ? cov::index_name(result.index_used) : "model";
         common.info((f.model.empty() ? "index " + method : model.description()) + ", threshold " +
@@ -306,7 +321,8 @@ int main(int argc, char** argv) {
         outputs.add(f.output, cov::encode_coverage(result.mask, result.width, result.height, g, f.output, tiff));
         if (g.valid && f.output != "-" && ext == ".png") {
           outputs.add(cov::world_file_path(f.output), cov::world_file_text(g));
-          if (const std::string prj = cov::prj_text(g.crs); !prj.empty()) outputs.add(cov::prj_path(f.output), prj + "\n");
+          if (const std::string prj = cov::prj_text(g.crs); !prj.empty())
+            outputs.add(cov::prj_path(f.output), prj + "\n");
         }
         if (!f.regions.empty()) {
           cov::RegionOptions ro;
@@ -327,8 +343,8 @@ int main(int argc, char** argv) {
         if (!f.preview.empty()) {
           cov::PreviewStyle style;
           style.max_side = f.preview_size;
-          outputs.add(f.preview, cov::render_coverage_preview(rgb_bytes(raster), result.mask, raster.width,
-                                                              raster.height, style));
+          outputs.add(f.preview,
+                      cov::render_coverage_preview(rgb_bytes(raster), result.mask, raster.width, raster.height, style));
         }
         std::string report;
         if (!f.truth.empty()) {

@@ -22,8 +22,8 @@ namespace coverage_infer {
 namespace {
 
 namespace cov = gf::coverage;
-using gf::io::Json;
 using gf::geo::Vec2;
+using gf::io::Json;
 
 struct WindowLot {
   std::string id, zone;
@@ -32,12 +32,12 @@ struct WindowLot {
   double area = 0.0;
 };
 
-
 std::vector<Vec2> read_points(const gf::io::GeoJsonDocument& doc, const gf::geo::Projection& projection,
                               const std::string& where) {
   std::vector<Vec2> out;
   for (const gf::io::Feature& f : gf::io::read_features(doc, projection))
-    if ((f.kind == gf::io::GeometryKind::point || f.kind == gf::io::GeometryKind::multipoint) && property_matches(f.properties, where))
+    if ((f.kind == gf::io::GeometryKind::point || f.kind == gf::io::GeometryKind::multipoint) &&
+        property_matches(f.properties, where))
       out.insert(out.end(), f.points.begin(), f.points.end());
   return out;
 }
@@ -82,7 +82,8 @@ std::vector<Vec2> uniform_points(const std::vector<const WindowLot*>& lots, std:
       throw gf::InputError(lots.front()->id, "cannot draw uniform points in the lots (slivers of no width?)");
     const double u = rng.uniform() * total;
     const WindowLot& lot = *lots[std::min<std::size_t>(
-        lots.size() - 1, static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()))];
+        lots.size() - 1,
+        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin()))];
     for (int t = 0; t < 1000; ++t) {
       const Vec2 p{rng.uniform(lot.box.min.x, lot.box.max.x), rng.uniform(lot.box.min.y, lot.box.max.y)};
       if (gf::geo::contains(lot.shape, p)) {
@@ -161,7 +162,8 @@ CLI::App* add_stats_subcommand(CLI::App& app, StatsFlags& f) {
   s->add_option("--where", f.where, "Use only points whose property KEY equals VALUE (KEY=VALUE), or that have KEY");
   s->add_option("--min-points", f.min_points, "Per-lot statistics for lots with at least this many points")
       ->check(CLI::Range(2, 1000000));
-  s->add_option("--r-max", f.r_max, "Largest distance of the curves, metres (0 = automatic)")->check(CLI::Range(0.0, 1e5));
+  s->add_option("--r-max", f.r_max, "Largest distance of the curves, metres (0 = automatic)")
+      ->check(CLI::Range(0.0, 1e5));
   s->add_option("--bins", f.bins, "Radial bins of the curves")->check(CLI::Range(1, 10000));
   s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres (planar)")
       ->check(CLI::IsMember({"lonlat", "metres"}));
@@ -241,8 +243,11 @@ void run_stats(const StatsFlags& f, gf::CommonOptions& common) {
   };
 
   Json out = {{"generator",
-               {{"tool", "coverage-infer"}, {"version", gf::version_string()}, {"args", common.command_line},
-                {"seed", common.seed}, {"frame", projection.describe()}}}};
+               {{"tool", "coverage-infer"},
+                {"version", gf::version_string()},
+                {"args", common.command_line},
+                {"seed", common.seed},
+                {"frame", projection.describe()}}}};
   Group overall = analyse(all_lots);
   out["all"] = overall.json;
 

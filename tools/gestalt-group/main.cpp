@@ -70,27 +70,44 @@ int main(int argc, char** argv) {
         app.add_option("--elements", f.elements,
                        "What an element is: auto (the file's own parts: OBJ o/g, glTF node primitives; PLY/OFF "
                        "connected components), nodes, groups, components (every part split into connected components)")
-            ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
-        app.add_option("--up", f.up,
-                       "Up axis of an OBJ, PLY or OFF file: auto (decided from the model's floors, walls, roofs, ground "
-                       "and windows, see lib/mesh/up.h; -v prints the choice, parameters.up records it), y (IFC and "
-                       "AC3D exports) or z (CityGML, CityJSON); glTF is always y up")
-            ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
+            ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))
+            ->capture_default_str()
+            ->group(io);
+        app.add_option(
+               "--up", f.up,
+               "Up axis of an OBJ, PLY or OFF file: auto (decided from the model's floors, walls, roofs, ground "
+               "and windows, see lib/mesh/up.h; -v prints the choice, parameters.up records it), y (IFC and "
+               "AC3D exports) or z (CityGML, CityJSON); glTF is always y up")
+            ->check(CLI::IsMember({"auto", "y", "z"}))
+            ->capture_default_str()
+            ->group(io);
         gf::mesh::add_external_uris_flag(app, f.read, io);
         const std::string m = "Method";
         f.k_opt = app.add_option("--k", f.k, "Neighbours per element in the proximity graph")
-            ->check(CLI::Range(1, 64))->capture_default_str()->group(m);
+                      ->check(CLI::Range(1, 64))
+                      ->capture_default_str()
+                      ->group(m);
         f.t_p_opt = app.add_option("--t-p", f.t_p,
-                       "Proximity threshold on the Hausdorff distance, metres (0 = 3 % of the model's box diagonal, at most "
-                       "the median element's box diagonal)")
-            ->check(CLI::Range(0.0, 1e9))->capture_default_str()->group(m);
+                                   "Proximity threshold on the Hausdorff distance, metres (0 = 3 % of the model's box "
+                                   "diagonal, at most "
+                                   "the median element's box diagonal)")
+                        ->check(CLI::Range(0.0, 1e9))
+                        ->capture_default_str()
+                        ->group(m);
         f.t_s_opt = app.add_option("--t-s", f.t_s, "Similarity threshold of similarity groups, in [0, 1]")
-            ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(m);
+                        ->check(CLI::Range(0.0, 1.0))
+                        ->capture_default_str()
+                        ->group(m);
         f.views_opt = app.add_option("--views", f.views,
-                       "View directions for group dominance: fewer is faster, more is more accurate")
-            ->check(CLI::Range(1, 4096))->capture_default_str()->group(m);
-        f.rays_opt = app.add_option("--rays", f.rays, "Rays per element for element visibility: fewer is faster, more is more accurate")
-            ->check(CLI::Range(1, 65536))->capture_default_str()->group(m);
+                                     "View directions for group dominance: fewer is faster, more is more accurate")
+                          ->check(CLI::Range(1, 4096))
+                          ->capture_default_str()
+                          ->group(m);
+        f.rays_opt = app.add_option("--rays", f.rays,
+                                    "Rays per element for element visibility: fewer is faster, more is more accurate")
+                         ->check(CLI::Range(1, 65536))
+                         ->capture_default_str()
+                         ->group(m);
         app.add_option("--config", f.config,
                        "JSON file with method settings (proximity, candidates, similarity, energy, visibility; see "
                        "lib/gestalt/settings.h); the flags above win over it")
@@ -168,7 +185,8 @@ int main(int argc, char** argv) {
         gf::OutputSet outputs;
         outputs.add(f.output, gs::dump_groups(gs::groups_document(model, grouping, info)));
         if (!f.report.empty()) outputs.add(f.report, report.dump(1) + "\n");
-        if (!f.preview.empty()) outputs.add(f.preview, gs::group_preview_png(model, grouping.descriptors, grouping.group_of));
+        if (!f.preview.empty())
+          outputs.add(f.preview, gs::group_preview_png(model, grouping.descriptors, grouping.group_of));
         outputs.commit();
         if (f.explain >= 0)
           std::fputs(gs::explain_text(report["groups"][static_cast<std::size_t>(f.explain)]).c_str(), stdout);

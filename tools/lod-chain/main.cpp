@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <nlohmann/json.hpp>
 
 #include "abstraction/categories.h"
 #include "abstraction/gestalt_groups.h"
@@ -168,8 +168,8 @@ Json metrics_json(const gf::mesh::Model& level, const gf::mesh::Model& level0, d
 
 // lod-chain summary: one line per model and level from the manifests (for make table).
 void print_summary(const std::vector<std::string>& manifests) {
-  std::printf("%-28s %5s %8s %9s %8s %8s %8s  %-24s %9s %8s %8s\n", "model", "level", "elements", "triangles", "sil.mean",
-              "sil.p5", "haus.%", "baseline", "triangles", "sil.mean", "haus.%");
+  std::printf("%-28s %5s %8s %9s %8s %8s %8s  %-24s %9s %8s %8s\n", "model", "level", "elements", "triangles",
+              "sil.mean", "sil.p5", "haus.%", "baseline", "triangles", "sil.mean", "haus.%");
   for (const std::string& path : manifests) {
     const Json m = gf::io::read_json_file(path);
     std::string name = path.substr(path.find_last_of('/') + 1);
@@ -178,7 +178,8 @@ void print_summary(const std::vector<std::string>& manifests) {
       const std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
       name = dir.substr(dir.find_last_of('/') + 1);
     }
-    if (!m.contains("levels") || !m.at("levels").is_array()) throw gf::InputError(path, "not a lod-chain manifest (no levels)");
+    if (!m.contains("levels") || !m.at("levels").is_array())
+      throw gf::InputError(path, "not a lod-chain manifest (no levels)");
     for (const auto& l : m.at("levels")) {
       const Json& x = l.contains("metrics") ? l.at("metrics") : Json::object();
       const Json& b = l.contains("baseline") ? l.at("baseline") : Json::object();
@@ -188,8 +189,8 @@ void print_summary(const std::vector<std::string>& manifests) {
         return v && v->is_number() ? v->get<double>() : NAN;
       };
       std::printf("%-28s %5d %8d %9d %8.3f %8.3f %8.3f  %-24s %9s %8.3f %8.3f\n", name.c_str(), l.value("level", 0),
-                  l.value("elements", 0), l.value("triangles", 0), num(x, "silhouette", "mean"), num(x, "silhouette", "p5"),
-                  num(x, "hausdorff_pct"), b.value("method", std::string("-")).c_str(),
+                  l.value("elements", 0), l.value("triangles", 0), num(x, "silhouette", "mean"),
+                  num(x, "silhouette", "p5"), num(x, "hausdorff_pct"), b.value("method", std::string("-")).c_str(),
                   b.contains("triangles") ? std::to_string(b.at("triangles").get<long long>()).c_str() : "-",
                   num(b.contains("metrics") ? b.at("metrics") : Json::object(), "silhouette", "mean"),
                   num(b.contains("metrics") ? b.at("metrics") : Json::object(), "hausdorff_pct"));
@@ -286,7 +287,8 @@ int main(int argc, char** argv) {
       "measured against level 0 beside plain decimation (meshoptimizer) at the same triangle count.",
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
-        summary = app.add_subcommand("summary", "Print one line per model and level of lod-chain manifests (PREFIX.lod.json)");
+        summary = app.add_subcommand("summary",
+                                     "Print one line per model and level of lod-chain manifests (PREFIX.lod.json)");
         summary->add_option("manifests", manifests, "Manifests to tabulate")->required();
         score = app.add_subcommand(
             "score",
@@ -308,17 +310,26 @@ int main(int argc, char** argv) {
             ->check(gf::InputPath)
             ->group(io);
         app.add_option("-o,--output", f.output, "Prefix: writes PREFIX-lod0.., PREFIX.lod.json")->group(io);
-        app.add_flag("--preview", f.preview,
-                     "Also write PREFIX.lod.png: a contact sheet, one row per level, the chain's model beside the baseline's "
-                     "at the same triangle count, one camera framed on level 0")
+        app.add_flag(
+               "--preview", f.preview,
+               "Also write PREFIX.lod.png: a contact sheet, one row per level, the chain's model beside the baseline's "
+               "at the same triangle count, one camera framed on level 0")
             ->group(io);
-        app.add_option("--format", f.format, "Level files")->check(CLI::IsMember({"glb", "obj"}))->capture_default_str()->group(io);
+        app.add_option("--format", f.format, "Level files")
+            ->check(CLI::IsMember({"glb", "obj"}))
+            ->capture_default_str()
+            ->group(io);
         app.add_option("--elements", f.elements, "Without -g: what an element is (as gestalt-group)")
-            ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))->capture_default_str()->group(io);
-        app.add_option("--up", f.up,
-                       "Without -g: up axis of an OBJ, PLY or OFF file, as gestalt-group (auto: decided from the model, "
-                       "-v prints the choice); with -g the groups file's; glTF is always y up")
-            ->check(CLI::IsMember({"auto", "y", "z"}))->capture_default_str()->group(io);
+            ->check(CLI::IsMember({"auto", "nodes", "groups", "components"}))
+            ->capture_default_str()
+            ->group(io);
+        app.add_option(
+               "--up", f.up,
+               "Without -g: up axis of an OBJ, PLY or OFF file, as gestalt-group (auto: decided from the model, "
+               "-v prints the choice); with -g the groups file's; glTF is always y up")
+            ->check(CLI::IsMember({"auto", "y", "z"}))
+            ->capture_default_str()
+            ->group(io);
         gf::mesh::add_max_elements_flag(app, f.read, io, "Refuse models with more elements (as gestalt-group)");
         app.add_option("--labels", f.labels,
                        "CSV with a class label per element (columns group and label, or ifc_class)")
@@ -357,9 +368,13 @@ int main(int argc, char** argv) {
             ->excludes("--region-elements")
             ->group(rg);
         const std::string c = "Chain";
-        app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")->capture_default_str()->group(c);
+        app.add_option("--step", f.step, "Share of the elements each level removes, in (0, 0.9]")
+            ->capture_default_str()
+            ->group(c);
         app.add_option("--levels", f.levels, "Levels after level 0 (0 = until a target or a step that removes nothing)")
-            ->check(CLI::Range(0, 64))->capture_default_str()->group(c);
+            ->check(CLI::Range(0, 64))
+            ->capture_default_str()
+            ->group(c);
         app.add_option("--target-elements", f.target_elements, "Stop at this many elements or fewer")->group(c);
         app.add_option("--target-triangles", f.target_triangles, "Stop at this many triangles or fewer")->group(c);
         app.add_option(
@@ -369,23 +384,37 @@ int main(int argc, char** argv) {
             ->capture_default_str()
             ->group(c);
         app.add_option("--strength", f.strength, "abstract's strength (how many exemplars summaries keep)")
-            ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(c);
+            ->check(CLI::Range(0.0, 1.0))
+            ->capture_default_str()
+            ->group(c);
         const std::string m = "Metrics";
         app.add_flag("--no-metrics", f.no_metrics, "Skip the metrics and the baseline")->group(m);
         app.add_option("--baseline", f.baseline, "Decimation to compare with at each level's triangle count")
-            ->check(CLI::IsMember({"meshopt", "openmesh", "none"}))->capture_default_str()->group(m);
+            ->check(CLI::IsMember({"meshopt", "openmesh", "none"}))
+            ->capture_default_str()
+            ->group(m);
         app.add_option("--views", f.views, "Orthographic views (plus one along each large wall)")
-            ->check(CLI::Range(1, 1024))->capture_default_str()->group(m);
-        app.add_option("--resolution", f.resolution, "Pixels a side of each view")->check(CLI::Range(16, 4096))->capture_default_str()->group(m);
-        app.add_option("--samples", f.samples, "Surface samples per model for the distances")->capture_default_str()->group(m);
+            ->check(CLI::Range(1, 1024))
+            ->capture_default_str()
+            ->group(m);
+        app.add_option("--resolution", f.resolution, "Pixels a side of each view")
+            ->check(CLI::Range(16, 4096))
+            ->capture_default_str()
+            ->group(m);
+        app.add_option("--samples", f.samples, "Surface samples per model for the distances")
+            ->capture_default_str()
+            ->group(m);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
-            ->check(CLI::Range(0, 1024))->capture_default_str()->group("Common");
+            ->check(CLI::Range(0, 1024))
+            ->capture_default_str()
+            ->group("Common");
       },
       [&](gf::CommonOptions& common) {
         if (summary->parsed()) return print_summary(manifests);
         if (score->parsed()) return score_models(f, scored, common);
         std::unique_ptr<tbb::global_control> threads;
-        if (f.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
+        if (f.threads > 0)
+          threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, f.threads);
         if (f.input.empty() || f.output.empty()) throw gf::UsageError("", "give -i MODEL -o PREFIX");
         if (!(f.step > 0 && f.step <= 0.9)) throw gf::UsageError("--step", "must lie in (0, 0.9]");
         if (f.output == "-") throw gf::UsageError("-o", "a level set cannot go to standard output: give a prefix");
@@ -426,9 +455,11 @@ int main(int argc, char** argv) {
         if (!f.labels.empty()) gf::mesh::apply_labels_csv(model, f.labels);
         const std::size_t n0 = model.elements.size(), t0 = gf::lod::triangle_count(model);
         if (f.target_elements > 0 && f.target_elements >= n0)
-          throw gf::UsageError("--target-elements", std::to_string(f.target_elements) + " is not below level 0's " + std::to_string(n0) + " elements");
+          throw gf::UsageError("--target-elements", std::to_string(f.target_elements) + " is not below level 0's " +
+                                                        std::to_string(n0) + " elements");
         if (f.target_triangles > 0 && f.target_triangles >= t0)
-          throw gf::UsageError("--target-triangles", std::to_string(f.target_triangles) + " is not below level 0's " + std::to_string(t0) + " triangles");
+          throw gf::UsageError("--target-triangles", std::to_string(f.target_triangles) + " is not below level 0's " +
+                                                         std::to_string(t0) + " triangles");
 
         // The region the chain may change, on level 0's elements.
         std::vector<bool> region;
@@ -515,8 +546,9 @@ int main(int argc, char** argv) {
         for (const auto& e : level0.elements)
           for (const auto& p : e.positions)
             for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-        const double diagonal = std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                                         (hi[2] - lo[2]) * (hi[2] - lo[2])));
+        const double diagonal =
+            std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                     (hi[2] - lo[2]) * (hi[2] - lo[2])));
         gf::lod::ViewSet views;
         std::vector<gf::lod::ViewBuffers> masks0;
         std::vector<gf::lod::CountGroup> count_groups;
@@ -565,8 +597,9 @@ int main(int argc, char** argv) {
             level["metrics"] = ours;
             level["geometric_error"] = ours["hausdorff_m"];
             if (f.baseline != "none" && k > 0) {
-              const gf::lod::BaselineResult b =
-                  gf::lod::decimate(level0, tris, f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
+              const gf::lod::BaselineResult b = gf::lod::decimate(
+                  level0, tris,
+                  f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh);
               level["baseline"] = {{"method", b.method},
                                    {"triangles", b.triangles},
                                    {"metrics", metrics_json(b.model, level0, diagonal, views, masks0, f.samples,
@@ -584,7 +617,8 @@ int main(int argc, char** argv) {
           for (std::size_t k = 0; k < chain.levels.size(); ++k) {
             if (!has_baseline[k] && k > 0 && f.baseline != "none") {
               baselines[k] = gf::lod::decimate(level0, gf::lod::triangle_count(chain.levels[k].model),
-                                               f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt : gf::lod::BaselineMethod::openmesh)
+                                               f.baseline == "meshopt" ? gf::lod::BaselineMethod::meshopt
+                                                                       : gf::lod::BaselineMethod::openmesh)
                                  .model;
               has_baseline[k] = true;
             }
@@ -626,7 +660,8 @@ int main(int argc, char** argv) {
         // Indented, sorted keys, the generator (the command line) alone on one line.
         Json body = manifest;
         body.erase("generator");
-        const std::string text = "{\n \"generator\": " + manifest["generator"].dump() + "," + body.dump(1).substr(1) + "\n";
+        const std::string text =
+            "{\n \"generator\": " + manifest["generator"].dump() + "," + body.dump(1).substr(1) + "\n";
         outputs.add(f.output + ".lod.json", text);
         outputs.commit();
         common.info(std::to_string(chain.levels.size()) + " levels, stopped by " + chain.stop);

@@ -2,10 +2,10 @@
 // (thesis 5.3-5.4). Reads lots and buildings (GeoJSON, GeoPackage, Shapefile,
 // FlatGeobuf, in any CRS) or OpenStreetMap layers, writes one point per plant
 // in the inputs' CRS and optionally a preview PNG.
+#include <tbb/global_control.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <tbb/global_control.h>
 
 #include "core/error.h"
 #include "core/output.h"
@@ -66,7 +66,8 @@ Json plant_feature(const gf::ppm::Lot& lot, std::size_t n, const gf::ppm::Plant&
       {"age", round_to(p.age, 1)},
       {"pruning", round_to(p.pruning, 3)},
   };
-  return {{"type", "Feature"}, {"geometry", gf::io::point_geometry(p.position, projection, decimals)},
+  return {{"type", "Feature"},
+          {"geometry", gf::io::point_geometry(p.position, projection, decimals)},
           {"properties", std::move(props)}};
 }
 
@@ -110,7 +111,8 @@ Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& pro
   Json props = {{"kind", "building"}};
   if (!b.id.empty()) props["id"] = b.id;
   if (b.height) props["height"] = *b.height;
-  return {{"type", "Feature"}, {"geometry", gf::io::polygon_geometry(b.footprint, projection, decimals)},
+  return {{"type", "Feature"},
+          {"geometry", gf::io::polygon_geometry(b.footprint, projection, decimals)},
           {"properties", std::move(props)}};
 }
 
@@ -142,7 +144,8 @@ int main(int argc, char** argv) {
         app.add_option("--osm-buildings", f.osm_buildings, "OSM buildings GeoJSON")->check(gf::InputPath)->group(io);
         app.add_option("--road-clearance", f.road_clearance,
                        "With --osm-highways: metres kept free on each side of a road centre line")
-            ->check(CLI::Range(0.0, 50.0))->group(io);
+            ->check(CLI::Range(0.0, 50.0))
+            ->group(io);
         app.add_flag("--no-street-lots", f.no_street_lots,
                      "With --osm-highways: no street lots; each block is one lot kept --road-clearance off the "
                      "roads")
@@ -182,11 +185,16 @@ int main(int argc, char** argv) {
         app.add_option("--species", f.species, "Species catalogue JSON (default: configs/species.json)")
             ->check(gf::InputPath)
             ->group(pl);
-        app.add_option("--default-zone", f.default_zone, "Zone for lots that have none (default: such a lot is an error)")
-            ->check(CLI::IsMember({"residential", "commercial", "industrial", "street", "other"}))->group(pl);
-        app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")->group(pl);
-        app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")->group(pl);
-        app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")->group(pl);
+        app.add_option("--default-zone", f.default_zone,
+                       "Zone for lots that have none (default: such a lot is an error)")
+            ->check(CLI::IsMember({"residential", "commercial", "industrial", "street", "other"}))
+            ->group(pl);
+        app.add_option("--id-property", f.id_property, "Property holding the lot id (default: the feature's id)")
+            ->group(pl);
+        app.add_flag("--skip-invalid", f.skip_invalid, "Skip a bad lot or building with a warning instead of failing")
+            ->group(pl);
+        app.add_flag("--no-context", f.no_context, "Do not smooth parameters between neighbouring lots (eq. 5.4)")
+            ->group(pl);
         app.add_flag(
                "--independent-lots", f.independent_lots,
                "Keep the spacing rule within each lot only; by default a plant closer than r(x) + r(y) to one "
@@ -198,11 +206,16 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(1.0, 1e12))
             ->group(pl);
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
-            ->check(CLI::Range(0, 1024))->group(pl);
-        app.add_flag_callback("--help-params", [] {
-          print_params();
-          throw CLI::Success();
-        }, "List the PPM parameters with their ranges and exit")->group(pl);
+            ->check(CLI::Range(0, 1024))
+            ->group(pl);
+        app.add_flag_callback(
+               "--help-params",
+               [] {
+                 print_params();
+                 throw CLI::Success();
+               },
+               "List the PPM parameters with their ranges and exit")
+            ->group(pl);
       },
       [&](gf::CommonOptions& common) {
         const bool osm = !f.osm_highways.empty();
@@ -280,8 +293,10 @@ int main(int argc, char** argv) {
         for (std::size_t l = 0; l < site.lots.size(); ++l)
           for (std::size_t n = 0; n < plants[l].size(); ++n, ++total)
             features.push_back(plant_feature(site.lots[l], n, plants[l][n], catalogue, projection, decimals));
-        const Json generator = {{"tool", "ppm-place"},   {"version", gf::version_string()},
-                                {"args", common.command_line}, {"seed", common.seed},
+        const Json generator = {{"tool", "ppm-place"},
+                                {"version", gf::version_string()},
+                                {"args", common.command_line},
+                                {"seed", common.seed},
                                 {"frame", projection.describe()}};
         gf::OutputSet outputs;
         gf::io::add_vector_output(outputs, f.output, features, generator, projection, output_format, warn);

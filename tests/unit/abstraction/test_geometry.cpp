@@ -49,7 +49,9 @@ double signed_volume(const TriangleMesh& m) {
     const Vec3& a = m.positions[m.triangles[3 * t]];
     const Vec3& b = m.positions[m.triangles[3 * t + 1]];
     const Vec3& c = m.positions[m.triangles[3 * t + 2]];
-    v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+    v +=
+        (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) /
+        6;
   }
   return v;
 }
@@ -187,8 +189,8 @@ TEST(GeometryKernels, HullOfFlatOrTooFewPointsThrows) {
 
 TEST(GeometryKernels, Hull2dDropsInteriorAndCollinearPoints) {
   // A 2 m square with its edge midpoints, centre, an interior point and a repeat.
-  const std::vector<Vec2> pts{{1, 1}, {2, 2}, {0, 2}, {1, 0}, {2, 0}, {0, 0}, {2, 1},
-                              {0, 1}, {1, 2}, {0.5, 1.5}, {2, 2}};
+  const std::vector<Vec2> pts{{1, 1}, {2, 2}, {0, 2}, {1, 0},     {2, 0}, {0, 0},
+                              {2, 1}, {0, 1}, {1, 2}, {0.5, 1.5}, {2, 2}};
   const std::vector<Vec2> expected{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   EXPECT_EQ(convex_hull_2d(pts), expected);
 }
@@ -273,7 +275,8 @@ TEST(GeometryKernels, ObbContainsEveryPointOfACloud) {
   const Mat3 r = turned();
   std::vector<Vec3> pts;
   for (const Vec3& c : box_corners({-4, -1.5, -0.5}, {4, 1.5, 0.5})) pts.push_back(apply(r, c));
-  for (int k = 0; k < 50; ++k) pts.push_back(apply(r, {std::sin(k) * 3.9, std::cos(3 * k) * 1.4, std::sin(7 * k) * 0.4}));
+  for (int k = 0; k < 50; ++k)
+    pts.push_back(apply(r, {std::sin(k) * 3.9, std::cos(3 * k) * 1.4, std::sin(7 * k) * 0.4}));
   const OrientedBox box = oriented_bounding_box(pts);
   EXPECT_NEAR(box.half[0], 4, 1e-6);
   EXPECT_NEAR(box.half[1], 1.5, 1e-6);
@@ -503,7 +506,8 @@ TEST(GeometryKernels, TriangulateDegenerateAndCrossingInput) {
 
 bool inside_rect(const std::vector<Vec2>& r, const Vec2& p) {  // r: axis-aligned rectangle corners
   double x0 = r[0][0], x1 = r[0][0], y0 = r[0][1], y1 = r[0][1];
-  for (const Vec2& q : r) x0 = std::min(x0, q[0]), x1 = std::max(x1, q[0]), y0 = std::min(y0, q[1]), y1 = std::max(y1, q[1]);
+  for (const Vec2& q : r)
+    x0 = std::min(x0, q[0]), x1 = std::max(x1, q[0]), y0 = std::min(y0, q[1]), y1 = std::max(y1, q[1]);
   return p[0] > x0 && p[0] < x1 && p[1] > y0 && p[1] < y1;
 }
 
@@ -511,11 +515,11 @@ bool inside_rect(const std::vector<Vec2>& r, const Vec2& p) {  // r: axis-aligne
 // near its corners and edges (strictly inside it) agree with its centroid.
 void expect_no_triangle_straddles(const Subdivision& s, const std::vector<std::vector<Vec2>>& loops) {
   static const std::array<std::array<double, 3>, 6> samples{{{0.9, 0.05, 0.05},
-                                                              {0.05, 0.9, 0.05},
-                                                              {0.05, 0.05, 0.9},
-                                                              {0.48, 0.48, 0.04},
-                                                              {0.04, 0.48, 0.48},
-                                                              {0.48, 0.04, 0.48}}};
+                                                             {0.05, 0.9, 0.05},
+                                                             {0.05, 0.05, 0.9},
+                                                             {0.48, 0.48, 0.04},
+                                                             {0.04, 0.48, 0.48},
+                                                             {0.48, 0.04, 0.48}}};
   for (std::size_t t = 0; t < s.triangles.size(); t += 3) {
     const Vec2& a = s.points[s.triangles[t]];
     const Vec2& b = s.points[s.triangles[t + 1]];

@@ -36,7 +36,6 @@ Model model_of(std::vector<Element> elements) {
   return m;
 }
 
-
 // A row of n unit boxes, centres `spacing` apart along x.
 ab::Lattice row_lattice(int n, double spacing) {
   ab::Lattice l;
@@ -66,13 +65,15 @@ TEST(AbstractionSummary, RowOf24AtSixKeepsTheExtent) {
   EXPECT_NEAR(lo, 0.0, 1e-6);
   EXPECT_NEAR(hi, 47.0, 1e-6);
   for (std::size_t j = 1; j < r.exemplars.size(); ++j) {
-    const double a = ab::surface_centroid(r.exemplars[j - 1].element)[0], b = ab::surface_centroid(r.exemplars[j].element)[0];
+    const double a = ab::surface_centroid(r.exemplars[j - 1].element)[0],
+                 b = ab::surface_centroid(r.exemplars[j].element)[0];
     EXPECT_NEAR(b - a, 8.545454545, 1e-6) << j;
   }
   // Scaled along x only: 1 m -> s'/s = 4.27 m long, 1 m wide and high.
   for (const auto& e : r.exemplars) {
     double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
-    for (const auto& p : e.element.positions) xl = std::min(xl, p[0]), xh = std::max(xh, p[0]), yl = std::min(yl, p[1]), yh = std::max(yh, p[1]);
+    for (const auto& p : e.element.positions)
+      xl = std::min(xl, p[0]), xh = std::max(xh, p[0]), yl = std::min(yl, p[1]), yh = std::max(yh, p[1]);
     EXPECT_NEAR(xh - xl, 47.0 / 5.5 / 2.0, 1e-6);
     EXPECT_NEAR(yh - yl, 1.0, 1e-9);
   }
@@ -113,16 +114,17 @@ TEST(AbstractionSummary, GridColumnsKeepRowsAndAlign) {
 }
 
 TEST(AbstractionSummary, CountFollowsOcclusion) {
-  EXPECT_EQ(ab::summary_count(10, 0.5, 0.0), 5);   // hidden: a = 0.5
-  EXPECT_EQ(ab::summary_count(10, 0.5, 1.0), 8);   // fully seen: a = 0.25 -> 7.5 -> 8
-  EXPECT_EQ(ab::summary_count(10, 1.0, 0.0), 2);   // never fewer than two
+  EXPECT_EQ(ab::summary_count(10, 0.5, 0.0), 5);  // hidden: a = 0.5
+  EXPECT_EQ(ab::summary_count(10, 0.5, 1.0), 8);  // fully seen: a = 0.25 -> 7.5 -> 8
+  EXPECT_EQ(ab::summary_count(10, 1.0, 0.0), 2);  // never fewer than two
   EXPECT_GT(ab::summary_count(40, 0.5, 0.9), ab::summary_count(40, 0.5, 0.1));
 }
 
 TEST(AbstractionEmbrace, BoxesAreClosedAndHoldTheMembers) {
   const Model m = model_of({gestalt_test::box({0, 0, 0}, {1, 1, 1}), gestalt_test::box({2, 0.5, 0}, {1, 1, 2})});
   const ab::Members g = ab::gather_members(m, {0, 1});
-  for (const ab::EmbraceShape s : {ab::EmbraceShape::box, ab::EmbraceShape::aabb, ab::EmbraceShape::obb, ab::EmbraceShape::hull}) {
+  for (const ab::EmbraceShape s :
+       {ab::EmbraceShape::box, ab::EmbraceShape::aabb, ab::EmbraceShape::obb, ab::EmbraceShape::hull}) {
     const ab::Embraced e = ab::embrace(m, g, s, ab::away_from({1.5, 0.75, -5}));
     const ab::MeshCheck c = ab::check_mesh(e.mesh);
     EXPECT_TRUE(c.closed && c.outward && !c.self_intersecting) << ab::embrace_shape_name(s);
@@ -135,7 +137,8 @@ TEST(AbstractionEmbrace, BoxesAreClosedAndHoldTheMembers) {
       }
     }
   }
-  EXPECT_NEAR(ab::check_mesh(ab::embrace(m, g, ab::EmbraceShape::aabb, ab::away_from({0, 0, 0})).mesh).volume, 3 * 1.5 * 2, 1e-9);
+  EXPECT_NEAR(ab::check_mesh(ab::embrace(m, g, ab::EmbraceShape::aabb, ab::away_from({0, 0, 0})).mesh).volume,
+              3 * 1.5 * 2, 1e-9);
 }
 
 TEST(AbstractionEmbrace, UprightBoxFollowsTheMainHorizontalDirection) {
@@ -534,11 +537,11 @@ std::vector<Element> portal(Vec3 at, double turn, double column = 0.3) {
 TEST(AbstractionTransfer, FindsEveryCopyOfAConfigurationButNotADistractor) {
   std::vector<Element> all;
   for (const auto& [at, turn, column] : std::vector<std::tuple<Vec3, double, double>>{
-           {{0, 0, 0}, 0.0, 0.3},            // the pattern: elements 0, 1, 2
-           {{12, 0, 0}, 0.0, 0.3},           // a copy beside it
-           {{0, 12, 0}, M_PI / 2, 0.3},      // a copy turned a quarter
-           {{24, 10, 0}, M_PI / 6, 0.3},     // a copy turned 30 degrees
-           {{12, 12, 0}, 0.0, 0.9}})         // a distractor: the same layout, columns three times as thick
+           {{0, 0, 0}, 0.0, 0.3},         // the pattern: elements 0, 1, 2
+           {{12, 0, 0}, 0.0, 0.3},        // a copy beside it
+           {{0, 12, 0}, M_PI / 2, 0.3},   // a copy turned a quarter
+           {{24, 10, 0}, M_PI / 6, 0.3},  // a copy turned 30 degrees
+           {{12, 12, 0}, 0.0, 0.9}})      // a distractor: the same layout, columns three times as thick
     for (auto& e : portal(at, turn, column)) all.push_back(std::move(e));
   const Model m = model_of(all);
   gf::Rng rng(1);
@@ -584,7 +587,8 @@ TEST(AbstractionPrinting, ThicknessIsTheThinnestFewPercentOfInwardRays) {
   const Element slab = gestalt_test::box({0, 0, 0}, {2, 1, 0.2});
   EXPECT_NEAR(ab::part_thickness(slab), 0.2, 1e-6);
   Element inward = slab;  // wound inwards: measured the other way
-  for (std::size_t t = 0; t + 2 < inward.triangles.size(); t += 3) std::swap(inward.triangles[t + 1], inward.triangles[t + 2]);
+  for (std::size_t t = 0; t + 2 < inward.triangles.size(); t += 3)
+    std::swap(inward.triangles[t + 1], inward.triangles[t + 2]);
   EXPECT_NEAR(ab::part_thickness(inward), 0.2, 1e-6);
   Element sheet;  // a one-sided LoD3 polygon has no thickness
   sheet.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}};
@@ -739,14 +743,17 @@ ab::Stroke timed(std::vector<ab::Pixel2> points, double t0) {
 
 TEST(AbstractionSketch, StrokeKindsAndSets) {
   const double diagonal = 1000;
-  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 0}, {100, 100}, {0, 100}, {0, 5}}, 0), diagonal), ab::StrokeKind::closed);
-  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 10}, {0, 20}, {100, 30}, {0, 40}, {100, 50}}, 0), diagonal), ab::StrokeKind::zigzag);
+  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 0}, {100, 100}, {0, 100}, {0, 5}}, 0), diagonal),
+            ab::StrokeKind::closed);
+  EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {100, 10}, {0, 20}, {100, 30}, {0, 40}, {100, 50}}, 0), diagonal),
+            ab::StrokeKind::zigzag);
   EXPECT_EQ(ab::classify_stroke(timed({{0, 0}, {50, 5}, {100, 0}}, 0), diagonal), ab::StrokeKind::line);
   // Three strokes: the second starts 0.5 s after the first ends, 10 px from it (3 % of 1000 = 30 px): one set;
   // the third starts 5 s later: a set of its own.
   ab::Sketch s;
   s.camera.width = 800, s.camera.height = 600;  // diagonal 1000
-  s.strokes = {timed({{100, 100}, {200, 100}}, 0), timed({{205, 108}, {300, 100}}, 0.51), timed({{100, 400}, {200, 400}}, 5.5)};
+  s.strokes = {timed({{100, 100}, {200, 100}}, 0), timed({{205, 108}, {300, 100}}, 0.51),
+               timed({{100, 400}, {200, 400}}, 5.5)};
   const auto sets = ab::stroke_sets(s);
   ASSERT_EQ(sets.size(), 2u);
   EXPECT_EQ(sets[0].strokes, (std::vector<std::size_t>{0, 1}));

@@ -163,8 +163,9 @@ TEST(Output, ReplacedFilesKeepTheirModeAndTwoOutputsThroughALinkAreRefused) {
 
   // A dangling link names the file it would create: the same as naming that file.
   fs::create_symlink("x.json", s.file("a.json"));
-  EXPECT_NE(error_of([&] { gf::check_paths({}, {{"-o", s.file("a.json")}, {"--preview", s.file("x.json")}}); })
-                .find("is also the output of -o"),
+  EXPECT_NE(error_of([&] {
+              gf::check_paths({}, {{"-o", s.file("a.json")}, {"--preview", s.file("x.json")}});
+            }).find("is also the output of -o"),
             std::string::npos);
   gf::OutputSet both;
   both.add(s.file("a.json"), "first");

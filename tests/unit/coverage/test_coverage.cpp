@@ -31,8 +31,8 @@ fs::path shared_imagery() {
 #endif
 }
 
-#define REQUIRE_SHARED(sub)                                                               \
-  const fs::path data_dir = shared_imagery() / (sub);                                     \
+#define REQUIRE_SHARED(sub)                           \
+  const fs::path data_dir = shared_imagery() / (sub); \
   if (!fs::is_directory(data_dir)) GTEST_SKIP() << "shared data not found: " << data_dir
 
 using gf_test::temp_dir;
@@ -57,8 +57,8 @@ TEST(CoverageIndices, KnownValues) {
   // Guards: black pixels and VARI's pole give finite values.
   EXPECT_EQ(excess_green(0, 0, 0), 0.0f);
   EXPECT_EQ(ndvi(0, 0), 0.0f);
-  EXPECT_EQ(vari(0.2f, 0.2f, 0.4f), 0.0f);                // G + R - B = 0
-  EXPECT_LE(std::fabs(vari(0.2f, 0.3f, 0.49f)), 1.0f);    // near the pole: clamped
+  EXPECT_EQ(vari(0.2f, 0.2f, 0.4f), 0.0f);              // G + R - B = 0
+  EXPECT_LE(std::fabs(vari(0.2f, 0.3f, 0.49f)), 1.0f);  // near the pole: clamped
   EXPECT_EQ(parse_index("vari", "--index"), VegetationIndex::vari);
   EXPECT_THROW(parse_index("ndwi", "--index"), gf::UsageError);
 }
@@ -84,8 +84,8 @@ TEST(CoverageMap, ThresholdAndMorphologyRemoveSpeckles) {
   o.threshold_mode = CoverageOptions::Threshold::otsu;
   const CoverageResult r = coverage_map(im, o);
   EXPECT_EQ(r.index_used, VegetationIndex::exg);
-  EXPECT_EQ(r.mask[3 * 64 + 3], 0);     // speck removed by the opening
-  EXPECT_EQ(r.mask[20 * 64 + 30], 255);  // block kept
+  EXPECT_EQ(r.mask[3 * 64 + 3], 0);                                         // speck removed by the opening
+  EXPECT_EQ(r.mask[20 * 64 + 30], 255);                                     // block kept
   EXPECT_NEAR(r.vegetation_fraction, 400.0 / (64 * 48), 30.0 / (64 * 48));  // the disc opening rounds corners only
   CoverageOptions raw = o;
   raw.open_radius = raw.close_radius = 0;
@@ -447,7 +447,8 @@ TEST(RasterIo, NaipFourBandsNdviPositiveOnTrees) {
     while (std::getline(csv, line)) {
       double x = 0, y = 0;
       if (std::sscanf(line.c_str(), "%lf,%lf", &x, &y) != 2) continue;
-      const int xi = std::clamp(static_cast<int>(x), 0, r.width - 1), yi = std::clamp(static_cast<int>(y), 0, r.height - 1);
+      const int xi = std::clamp(static_cast<int>(x), 0, r.width - 1),
+                yi = std::clamp(static_cast<int>(y), 0, r.height - 1);
       ++trees;
       positive += ndvi(r.at(xi, yi, 0), r.at(xi, yi, 3)) > 0.0f;
     }

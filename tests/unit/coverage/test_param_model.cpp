@@ -71,11 +71,14 @@ TEST(LotFeatures, PointsAndPlantsRenderAlike) {
   for (auto& p : plants) p.radius = 2.5, points.push_back(p.position);
   const LotRaster a = render_plants(lot, plants, 0.5, false), b = render_points(lot, points, 2.5, 0.5);
   EXPECT_EQ(a.covered, b.covered);
-  const LotRaster c = stencil(lot, [&](Vec2 p) {
-    for (const Vec2& q : points)
-      if (gf::geo::distance_squared(p, q) < 2.5 * 2.5) return true;
-    return false;
-  }, 0.5);
+  const LotRaster c = stencil(
+      lot,
+      [&](Vec2 p) {
+        for (const Vec2& q : points)
+          if (gf::geo::distance_squared(p, q) < 2.5 * 2.5) return true;
+        return false;
+      },
+      0.5);
   EXPECT_EQ(a.covered, c.covered);
 }
 

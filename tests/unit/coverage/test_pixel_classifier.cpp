@@ -156,7 +156,10 @@ Proto tensor(const std::string& name, const std::vector<std::int64_t>& dims, con
 
 Proto value_info(const std::string& name, int channels) {
   Proto shape;
-  shape.msg(1, Proto().varint(1, 1)).msg(1, Proto().varint(1, channels)).msg(1, Proto().str(2, "H")).msg(1, Proto().str(2, "W"));
+  shape.msg(1, Proto().varint(1, 1))
+      .msg(1, Proto().varint(1, channels))
+      .msg(1, Proto().str(2, "H"))
+      .msg(1, Proto().str(2, "W"));
   Proto tensor_type;
   tensor_type.varint(1, 1).msg(2, shape);
   return Proto().str(1, name).msg(2, Proto().msg(1, tensor_type));
@@ -194,7 +197,8 @@ TEST(PixelClassifier, OnnxConvolutionComputesExcessGreen) {
   for (int i = 0; i < im.width * im.height; ++i) {
     float r, g, b, v;
     do {
-      r = static_cast<float>(rng.uniform()), g = static_cast<float>(rng.uniform()), b = static_cast<float>(rng.uniform());
+      r = static_cast<float>(rng.uniform()), g = static_cast<float>(rng.uniform()),
+      b = static_cast<float>(rng.uniform());
       v = 2 * g - r - b;
     } while (std::fabs(v) < 1e-3f);  // no ties at the threshold
     im.data.insert(im.data.end(), {r, g, b});
@@ -229,9 +233,10 @@ Quality evaluate(const CoverageModel& model, const std::vector<LabelledImage>& s
                 s.predicted_fraction, s.truth_fraction);
   }
   const Quality q = acc.result();
-  std::printf("%-7s pixel model, %zu held-out images: mean IoU %.3f  pooled IoU %.3f  mean |fraction error| %.3f  "
-              "mean fraction error %+.3f\n",
-              name, set.size(), q.mean_iou, q.pooled_iou, q.mean_abs_fraction_error, q.mean_fraction_error);
+  std::printf(
+      "%-7s pixel model, %zu held-out images: mean IoU %.3f  pooled IoU %.3f  mean |fraction error| %.3f  "
+      "mean fraction error %+.3f\n",
+      name, set.size(), q.mean_iou, q.pooled_iou, q.mean_abs_fraction_error, q.mean_fraction_error);
   return q;
 }
 
@@ -251,16 +256,16 @@ Quality held_out(const std::string& set) {
 TEST(PixelClassifierQuality, ZurichHeldOutTiles) {
   if (!fs::is_directory(kShared / "detectree-zurich")) GTEST_SKIP() << "shared data not found: " << kShared;
   const Quality q = held_out("zurich");
-  EXPECT_GE(q.mean_iou, 0.37);  // measured 0.391
-  EXPECT_GE(q.pooled_iou, 0.39);  // 0.412
+  EXPECT_GE(q.mean_iou, 0.37);                 // measured 0.391
+  EXPECT_GE(q.pooled_iou, 0.39);               // 0.412
   EXPECT_LE(q.mean_abs_fraction_error, 0.16);  // 0.139
 }
 
 TEST(PixelClassifierQuality, DubaiHeldOutTiles) {
   if (!fs::is_directory(kShared / "dubai-aerial-hitl")) GTEST_SKIP() << "shared data not found: " << kShared;
   const Quality q = held_out("dubai");
-  EXPECT_GE(q.mean_iou, 0.32);  // measured 0.344
-  EXPECT_GE(q.pooled_iou, 0.50);  // 0.526
+  EXPECT_GE(q.mean_iou, 0.32);                 // measured 0.344
+  EXPECT_GE(q.pooled_iou, 0.50);               // 0.526
   EXPECT_LE(q.mean_abs_fraction_error, 0.09);  // 0.075
 }
 

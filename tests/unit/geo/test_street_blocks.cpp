@@ -41,7 +41,7 @@ TEST(StreetBlocks, Grid) {
 TEST(StreetBlocks, DeadEndDoesNotChangeBlock) {
   std::vector<Polyline> roads = grid(3, 100.0);
   roads.push_back({{100.0, 150.0}, {160.0, 150.0}, {160.0, 170.0}});  // into the centre block
-  roads.push_back({{130.0, 120.0}, {140.0, 125.0}});                   // a loose road inside it
+  roads.push_back({{130.0, 120.0}, {140.0, 125.0}});                  // a loose road inside it
   const std::vector<Polygon> blocks = street_blocks(roads);
   ASSERT_EQ(blocks.size(), 9u);
   for (const Polygon& b : blocks) {
@@ -67,7 +67,7 @@ TEST(StreetBlocks, TJunctions) {
   EXPECT_NEAR(area(blocks[0]), 10000.0, 1e-6);  // left, centroid x 50
   EXPECT_NEAR(area(blocks[1]), 4000.0, 1e-6);   // right bottom, centroid (150, 20)
   EXPECT_NEAR(area(blocks[2]), 6000.0, 1e-6);   // right top, centroid (150, 70)
-  EXPECT_EQ(blocks[0].outer.size(), 5u);         // four corners and the T-junction at (100, 40)
+  EXPECT_EQ(blocks[0].outer.size(), 5u);        // four corners and the T-junction at (100, 40)
 }
 
 TEST(StreetBlocks, HoleFromIsolatedRingRoad) {

@@ -87,8 +87,7 @@ TEST(Validate, DegenerateRings) {
   EXPECT_EQ(polygon_problem({{{0, 0}, {1, 1}}, {}}), "outer ring: fewer than 3 distinct vertices");
   EXPECT_EQ(polygon_problem({{{0, 0}, {1, 1}, {1, 1}, {0, 0}}, {}}), "outer ring: fewer than 3 distinct vertices");
   EXPECT_EQ(polygon_problem({{{0, 0}, {1, 1}, {2, 2}}, {}}), "zero area");
-  EXPECT_EQ(polygon_problem({square(0, 0, 10), {{{1, 1}, {2, 2}, {1, 1}}}}),
-            "hole 1: fewer than 3 distinct vertices");
+  EXPECT_EQ(polygon_problem({square(0, 0, 10), {{{1, 1}, {2, 2}, {1, 1}}}}), "hole 1: fewer than 3 distinct vertices");
   EXPECT_EQ(polygon_problem({square(0, 0, 10), {square(1, 1, 1), {{1, 5}, {2, 5}, {3, 5}}}}), "hole 2: zero area");
 }
 
@@ -117,12 +116,12 @@ TEST(Validate, DuplicateVerticesRemoved) {
 
 TEST(Validate, MultiPolygon) {
   const Polygon a{square(0, 0, 10), {}};
-  const Polygon b{square(10, 0, 10), {}};       // shares an edge with a
-  const Polygon c{square(20, 10, 10), {}};      // touches b at a corner
-  const Polygon d{square(5, 5, 10), {}};        // crosses a and b
-  const Polygon e{square(2, 2, 2), {}};         // inside a
-  const Polygon f{square(0, 0, 10), {}};        // equal to a
-  const Polygon g{square(-5, 0, 10), {}};       // half over a, edges collinear
+  const Polygon b{square(10, 0, 10), {}};                          // shares an edge with a
+  const Polygon c{square(20, 10, 10), {}};                         // touches b at a corner
+  const Polygon d{square(5, 5, 10), {}};                           // crosses a and b
+  const Polygon e{square(2, 2, 2), {}};                            // inside a
+  const Polygon f{square(0, 0, 10), {}};                           // equal to a
+  const Polygon g{square(-5, 0, 10), {}};                          // half over a, edges collinear
   const Polygon ring{square(-10, -10, 60), {square(-5, -5, 50)}};  // a lies in its hole
   EXPECT_EQ(multipolygon_problem({a, b, c}), "");
   EXPECT_EQ(multipolygon_problem({a, b, c, ring}), "");

@@ -10,13 +10,13 @@
 #include <set>
 #include <sstream>
 
+#include "../test_util.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "gestalt/candidates.h"
 #include "gestalt/proximity.h"
 #include "mesh/descriptors.h"
 #include "mesh/read.h"
-#include "../test_util.h"
 
 namespace fs = std::filesystem;
 using namespace gf;
@@ -42,7 +42,8 @@ mesh::Element make_box(Vec3 lo, Vec3 size, const std::string& name) {
 mesh::Element make_quad(Vec3 lo, double width, double height, const std::string& name) {
   mesh::Element e;
   e.name = name;
-  e.positions = {lo, {lo[0] + width, lo[1], lo[2]}, {lo[0] + width, lo[1], lo[2] + height}, {lo[0], lo[1], lo[2] + height}};
+  e.positions = {
+      lo, {lo[0] + width, lo[1], lo[2]}, {lo[0] + width, lo[1], lo[2] + height}, {lo[0], lo[1], lo[2] + height}};
   e.triangles = {0, 1, 2, 0, 2, 3};
   return e;
 }
@@ -79,10 +80,11 @@ std::vector<const CandidateGroup*> of_type(const Analysis& a, GroupType t) {
 }
 
 void print_counts(const std::string& what, const Analysis& a) {
-  std::printf("%s: %zu edges, %zu proximity, %zu similarity, %zu regularity groups; proximity graph %.3f s, candidates %.3f s\n",
-              what.c_str(), a.edges.size(), of_type(a, GroupType::proximity).size(),
-              of_type(a, GroupType::similarity).size(), of_type(a, GroupType::regularity).size(), a.seconds_proximity,
-              a.seconds_candidates);
+  std::printf(
+      "%s: %zu edges, %zu proximity, %zu similarity, %zu regularity groups; proximity graph %.3f s, candidates %.3f "
+      "s\n",
+      what.c_str(), a.edges.size(), of_type(a, GroupType::proximity).size(), of_type(a, GroupType::similarity).size(),
+      of_type(a, GroupType::regularity).size(), a.seconds_proximity, a.seconds_candidates);
 }
 
 using gf_test::shared_meshes;
@@ -350,7 +352,8 @@ TEST(CandidateGroupsReal, IngolstadtWindowsGroupOnlyWithWindows) {
       const Vec3& c0 = a.descriptors[g.elements[0]].centroid;
       for (std::uint32_t id : g.elements) {
         const Vec3& c = a.descriptors[id].centroid;
-        planar = planar && std::abs(((c[0] - c0[0]) * nrm[0] + (c[1] - c0[1]) * nrm[1] + (c[2] - c0[2]) * nrm[2]) / len) < 0.5;
+        planar = planar &&
+                 std::abs(((c[0] - c0[0]) * nrm[0] + (c[1] - c0[1]) * nrm[1] + (c[2] - c0[2]) * nrm[2]) / len) < 0.5;
       }
     }
     std::printf("  regularity: %zu windows, %d rows x %d columns, spacing %.2f m%s\n", g.elements.size(), g.rows,
@@ -402,8 +405,8 @@ TEST(CandidateGroupsReal, SteelFrameColumnsOfOneSectionGroupTogether) {
       if (std::any_of(g->elements.begin(), g->elements.end(), [&](std::uint32_t id) { return klass(id) == "IfcBeam"; }))
         continue;
       best = std::max<std::size_t>(best, std::count_if(ids.begin(), ids.end(), [&](std::uint32_t id) {
-        return std::binary_search(g->elements.begin(), g->elements.end(), id);
-      }));
+                                     return std::binary_search(g->elements.begin(), g->elements.end(), id);
+                                   }));
     }
     std::printf("  %s: %zu columns, %zu in one beam-free similarity group\n", section.c_str(), ids.size(), best);
     best_total += best;

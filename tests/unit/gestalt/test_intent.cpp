@@ -22,7 +22,8 @@ TEST(GroupingIntent, APickedCandidateThatLostTheCutWinsIt) {
   // Candidates that no final group comes from: they lost the cut.
   std::vector<std::uint32_t> lost;
   for (std::uint32_t c = 0; c < g.candidates.size(); ++c)
-    if (std::none_of(g.groups.begin(), g.groups.end(), [&](const gs::FinalGroup& f) { return f.candidate == c; })) lost.push_back(c);
+    if (std::none_of(g.groups.begin(), g.groups.end(), [&](const gs::FinalGroup& f) { return f.candidate == c; }))
+      lost.push_back(c);
   ASSERT_FALSE(lost.empty()) << "the scene has no losing candidate to pick";
   int wins = 0;
   for (const std::uint32_t c : lost) {
@@ -31,9 +32,10 @@ TEST(GroupingIntent, APickedCandidateThatLostTheCutWinsIt) {
     if (!f.won) continue;
     ++wins;
     EXPECT_EQ(f.members_won, f.members);
-    EXPECT_TRUE(std::any_of(f.groups.begin(), f.groups.end(), [&](const gs::FinalGroup& x) {
-      return x.candidate == c && x.elements == g.candidates[c].elements;
-    })) << "candidate " << c;
+    EXPECT_TRUE(std::any_of(
+        f.groups.begin(), f.groups.end(),
+        [&](const gs::FinalGroup& x) { return x.candidate == c && x.elements == g.candidates[c].elements; }))
+        << "candidate " << c;
   }
   EXPECT_GE(wins, 1);
 }
@@ -55,7 +57,8 @@ TEST(GroupingIntent, AGroupsFileGivesBackItsOptions) {
   EXPECT_FALSE(back.visibility);
   const gs::Grouping again = gs::group_model(scene.model, back, quiet);
   ASSERT_EQ(again.candidates.size(), g.candidates.size());
-  for (std::size_t c = 0; c < g.candidates.size(); ++c) EXPECT_EQ(again.candidates[c].elements, g.candidates[c].elements) << c;
+  for (std::size_t c = 0; c < g.candidates.size(); ++c)
+    EXPECT_EQ(again.candidates[c].elements, g.candidates[c].elements) << c;
   EXPECT_EQ(again.labeling.label, g.labeling.label);
 }
 

@@ -11,7 +11,8 @@ TEST(GeoJson, ReadsPolygonsWithHolesAndDropsClosingVertex) {
   const auto doc = parse_geojson(R"({"type": "FeatureCollection", "features": [
     {"type": "Feature", "id": "a", "properties": {"zone": "other"}, "geometry": {"type": "Polygon",
      "coordinates": [[[0,0],[10,0],[10,10],[0,10],[0,0]], [[2,2],[4,2],[4,4],[2,2]]]}},
-    {"type": "Feature", "properties": {"id": 7}, "geometry": {"type": "Point", "coordinates": [1.5, 2.25]}}]})", "t.geojson");
+    {"type": "Feature", "properties": {"id": 7}, "geometry": {"type": "Point", "coordinates": [1.5, 2.25]}}]})",
+                                 "t.geojson");
   const auto f = read_features(doc, gf::geo::Projection());
   ASSERT_EQ(f.size(), 2u);
   EXPECT_EQ(f[0].id, "a");
@@ -31,7 +32,8 @@ TEST(GeoJson, ErrorsNameFileAndFeature) {
     EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos);
   }
   const auto doc = parse_geojson(R"({"type": "FeatureCollection", "features": [
-    {"type": "Feature", "id": "x", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0,0],[1,0]]]}}]})", "f.geojson");
+    {"type": "Feature", "id": "x", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[0,0],[1,0]]]}}]})",
+                                 "f.geojson");
   try {
     read_features(doc, gf::geo::Projection());
     FAIL();
@@ -43,7 +45,8 @@ TEST(GeoJson, ErrorsNameFileAndFeature) {
 
 TEST(GeoJson, ProjectionRoundTripsLonLat) {
   const auto doc = parse_geojson(R"({"type": "Feature", "properties": {}, "geometry": {"type": "Point",
-     "coordinates": [13.4414127, 52.4721647]}})", "p");
+     "coordinates": [13.4414127, 52.4721647]}})",
+                                 "p");
   const auto proj = choose_projection({&doc}, gf::geo::Units::lonlat);
   EXPECT_EQ(proj.zone(), 33);
   const auto f = read_features(doc, proj);
@@ -55,7 +58,8 @@ TEST(GeoJson, ProjectionRoundTripsLonLat) {
 
 TEST(GeoJson, RejectsMetresAsLonLat) {
   const auto doc = parse_geojson(R"({"type": "Feature", "properties": {}, "geometry": {"type": "Point",
-     "coordinates": [385000, 5815000]}})", "m");
+     "coordinates": [385000, 5815000]}})",
+                                 "m");
   EXPECT_THROW(choose_projection({&doc}, gf::geo::Units::lonlat), gf::InputError);
   EXPECT_NO_THROW(choose_projection({&doc}, gf::geo::Units::metres));
 }

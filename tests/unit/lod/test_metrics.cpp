@@ -424,8 +424,10 @@ TEST(LodBuffers, TiltedTopFace) {
   const double h = std::tan(15.0 * 3.14159265358979323846 / 180.0);
   for (Element& e : tilted.elements)
     for (Vec3& p : e.positions) {
-      if (p[0] == 1.0 && p[2] == 1.0) p[2] = 1.0 + h;
-      else if (p[2] == 1.0) p[2] = 1.0 + h * p[0];  // the top's inner vertices: stay on its plane
+      if (p[0] == 1.0 && p[2] == 1.0)
+        p[2] = 1.0 + h;
+      else if (p[2] == 1.0)
+        p[2] = 1.0 + h * p[0];  // the top's inner vertices: stay on its plane
     }
   const gf::lod::ViewSet views = gf::lod::make_views(tilted, 24, 128, 3);
   const Buffers a = gf::lod::view_buffers(flat, views), b = gf::lod::view_buffers(tilted, views);

@@ -7,13 +7,13 @@
 #include <map>
 #include <sstream>
 
+#include "../test_util.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "io/gltf.h"
 #include "mesh/descriptors.h"
 #include "mesh/read.h"
 #include "mesh/write.h"
-#include "../test_util.h"
 
 namespace fs = std::filesystem;
 using namespace gf::mesh;
@@ -40,16 +40,18 @@ Element make_box(Vec3 lo, Vec3 size, const std::string& name = "box") {
   Element e;
   e.name = name;
   for (int k = 0; k < 8; ++k)
-    e.positions.push_back({lo[0] + size[0] * (k & 1), lo[1] + size[1] * ((k >> 1) & 1), lo[2] + size[2] * ((k >> 2) & 1)});
+    e.positions.push_back(
+        {lo[0] + size[0] * (k & 1), lo[1] + size[1] * ((k >> 1) & 1), lo[2] + size[2] * ((k >> 2) & 1)});
   for (const auto& q : box_quads)
-    e.triangles.insert(e.triangles.end(), {std::uint32_t(q[0]), std::uint32_t(q[1]), std::uint32_t(q[2]), std::uint32_t(q[0]),
-                                           std::uint32_t(q[2]), std::uint32_t(q[3])});
+    e.triangles.insert(e.triangles.end(), {std::uint32_t(q[0]), std::uint32_t(q[1]), std::uint32_t(q[2]),
+                                           std::uint32_t(q[0]), std::uint32_t(q[2]), std::uint32_t(q[3])});
   return e;
 }
 
 std::string obj_box_vertices(Vec3 lo, double s) {
   std::ostringstream o;
-  for (int k = 0; k < 8; ++k) o << "v " << lo[0] + s * (k & 1) << " " << lo[1] + s * ((k >> 1) & 1) << " " << lo[2] + s * ((k >> 2) & 1) << "\n";
+  for (int k = 0; k < 8; ++k)
+    o << "v " << lo[0] + s * (k & 1) << " " << lo[1] + s * ((k >> 1) & 1) << " " << lo[2] + s * ((k >> 2) & 1) << "\n";
   return o.str();
 }
 
@@ -80,8 +82,9 @@ void expect_near3(const Vec3& a, const Vec3& b, double tol) {
 TEST(MeshObj, GroupsQuadsNegativeIndicesMaterials) {
   std::string text = "# header\nmtllib x.mtl\no first\nusemtl stone\n" + obj_box_vertices({0, 0, 0}, 1);
   text += "vt 0 0\nvn 0 0 1\n";
-  for (const auto& q : box_quads) text += "f " + std::to_string(q[0] + 1) + "/1/1 " + std::to_string(q[1] + 1) + "//1 " +
-                                          std::to_string(q[2] + 1) + "/1 " + std::to_string(q[3] + 1) + "\n";
+  for (const auto& q : box_quads)
+    text += "f " + std::to_string(q[0] + 1) + "/1/1 " + std::to_string(q[1] + 1) + "//1 " + std::to_string(q[2] + 1) +
+            "/1 " + std::to_string(q[3] + 1) + "\n";
   text += "g second cube\nusemtl glass\nusemtl ignored\n" + obj_box_vertices({3, 0, 0}, 2);
   for (const auto& q : box_quads)
     text += "f " + std::to_string(q[0] - 8) + " " + std::to_string(q[1] - 8) + " " + std::to_string(q[2] - 8) + " " +
@@ -121,7 +124,8 @@ TEST(MeshObj, GroupsQuadsNegativeIndicesMaterials) {
 }
 
 TEST(MeshObj, YUpBecomesZUp) {
-  const Model m = read_model(write_text("y.obj", "v 1 2 3\nv 2 2 3\nv 1 5 3\nf 1 2 3\n").string(), ElementMode::automatic, Up::y);
+  const Model m =
+      read_model(write_text("y.obj", "v 1 2 3\nv 2 2 3\nv 1 5 3\nf 1 2 3\n").string(), ElementMode::automatic, Up::y);
   ASSERT_EQ(m.elements.size(), 1u);
   EXPECT_EQ(m.elements[0].name, "default");
   expect_near3(m.elements[0].positions[0], {1, -3, 2}, 0);
@@ -193,7 +197,8 @@ TEST(MeshWrite, ObjAndGlbRoundTrip) {
   EXPECT_EQ(o.elements[0].material, "plaster");
   gf::Rng rng(1);  // the reader renumbers vertices in order of first use: compare boxes
   expect_near3(describe(o.elements[0], rng).aabb_max, {100001, 200002, 13}, 1e-6);
-  const Model yo = read_model(write_text("y.obj", write_obj(m, {Up::y, "", ""})).string(), ElementMode::automatic, Up::y);
+  const Model yo =
+      read_model(write_text("y.obj", write_obj(m, {Up::y, "", ""})).string(), ElementMode::automatic, Up::y);
   expect_near3(describe(yo.elements[0], rng).aabb_min, {100000, 200000, 10}, 1e-6);
 
   const Model g = read_model(write_text("m.glb", write_glb(m)).string());
@@ -205,16 +210,18 @@ TEST(MeshWrite, ObjAndGlbRoundTrip) {
 
 TEST(MeshOpenMesh, OffAndPlySplitIntoComponents) {
   std::string off = "OFF\n16 12 0\n";
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 16\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 16\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
   std::string verts, faces;
   for (int c = 0; c < 2; ++c)
     for (int k = 0; k < 8; ++k)
-      verts += std::to_string(3 * c + (k & 1)) + " " + std::to_string((k >> 1) & 1) + " " + std::to_string((k >> 2) & 1) + "\n";
+      verts += std::to_string(3 * c + (k & 1)) + " " + std::to_string((k >> 1) & 1) + " " +
+               std::to_string((k >> 2) & 1) + "\n";
   for (int c = 0; c < 2; ++c)
     for (const auto& q : box_quads)
-      faces += "4 " + std::to_string(q[0] + 8 * c) + " " + std::to_string(q[1] + 8 * c) + " " + std::to_string(q[2] + 8 * c) +
-               " " + std::to_string(q[3] + 8 * c) + "\n";
+      faces += "4 " + std::to_string(q[0] + 8 * c) + " " + std::to_string(q[1] + 8 * c) + " " +
+               std::to_string(q[2] + 8 * c) + " " + std::to_string(q[3] + 8 * c) + "\n";
   for (const auto& [name, head] : {std::pair{"cubes.off", off}, std::pair{"cubes.ply", ply}}) {
     const fs::path p = write_text(name, head + verts + faces);
     const Model m = read_model(p.string());

@@ -41,8 +41,9 @@ TEST(Presets, ZonesInheritDefaultsAndSetOverrides) {
   EXPECT_EQ(p.zone("residential").layers[0].strategy, Strategy::boundary);
   EXPECT_DOUBLE_EQ(*p.zone("residential").layers[0].patch[Param::tau], 0.9);
 
-  const Presets q = make_presets(builtin(), nullptr, "",
-                                 {"tau=0.5", "residential.mu=4", "envelope.walls=3", "street.strategy=equidistant,random"});
+  const Presets q =
+      make_presets(builtin(), nullptr, "",
+                   {"tau=0.5", "residential.mu=4", "envelope.walls=3", "street.strategy=equidistant,random"});
   EXPECT_DOUBLE_EQ(q.zone("residential").params[Param::mu], 4.0);
   EXPECT_DOUBLE_EQ(q.zone("other").params[Param::mu], 3.0);
   EXPECT_FALSE(q.zone("residential").layers[0].patch[Param::tau]);  // --set holds in every layer
@@ -84,7 +85,8 @@ SpeciesCatalogue catalogue() {
     {"id": "t2", "kind": "tree", "height_max": 25, "crown_radius_max": 6, "k": 0.04},
     {"id": "t3", "kind": "tree", "height_max": 15, "crown_radius_max": 4, "k": 0.06},
     {"id": "s1", "kind": "shrub", "height_max": 3, "crown_radius_max": 1.5, "k": 0.1},
-    {"id": "s2", "kind": "shrub", "height_max": 5, "crown_radius_max": 2, "k": 0.1}]})"), "test");
+    {"id": "s2", "kind": "shrub", "height_max": 5, "crown_radius_max": 2, "k": 0.1}]})"),
+                       "test");
 }
 
 TEST(Structure, RhoThetaLambdaAlphaGamma) {
@@ -130,8 +132,11 @@ TEST(Species, SizesGrowWithAge) {
   EXPECT_EQ(s.height_at(0), 0.0);
   EXPECT_LT(s.height_at(10), s.height_at(30));
   EXPECT_LT(s.height_at(200), s.height_max + 1e-9);
-  EXPECT_THROW(parse_species(Json::parse(R"({"species": [{"id": "x", "kind": "vine", "height_max": 1, "crown_radius_max": 1, "k": 1}]})"), "t"),
-               gf::InputError);
+  EXPECT_THROW(
+      parse_species(
+          Json::parse(R"({"species": [{"id": "x", "kind": "vine", "height_max": 1, "crown_radius_max": 1, "k": 1}]})"),
+          "t"),
+      gf::InputError);
 }
 
 }  // namespace

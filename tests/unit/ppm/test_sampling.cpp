@@ -35,11 +35,13 @@ TEST(FreeSpace, MatchesDirectTest) {
     int free_count = 0;
     for (int i = 0; i < 20000; ++i) {
       const Vec2 p{rng.uniform(-5, 85), rng.uniform(-5, 55)};
-      bool expected = gf::geo::contains(lot, p) && gf::geo::distance_to_boundary(lot, p) >= env.lot_edge &&
-                      !gf::geo::contains(b.footprint, p) && gf::geo::distance_to_boundary(b.footprint, p) >= env.walls &&
-                      gf::geo::distance(p, b.doors[0]) >= env.doors && gf::geo::distance(p, b.windows[0]) >= env.windows &&
-                      gf::geo::distance_to_segment(p, road[0].a, road[0].b) >= road[0].clearance;
-      if (kind == ActiveArea::Kind::band) expected = expected && gf::geo::distance_to_boundary(lot, p) <= env.lot_edge + 4.0;
+      bool expected =
+          gf::geo::contains(lot, p) && gf::geo::distance_to_boundary(lot, p) >= env.lot_edge &&
+          !gf::geo::contains(b.footprint, p) && gf::geo::distance_to_boundary(b.footprint, p) >= env.walls &&
+          gf::geo::distance(p, b.doors[0]) >= env.doors && gf::geo::distance(p, b.windows[0]) >= env.windows &&
+          gf::geo::distance_to_segment(p, road[0].a, road[0].b) >= road[0].clearance;
+      if (kind == ActiveArea::Kind::band)
+        expected = expected && gf::geo::distance_to_boundary(lot, p) <= env.lot_edge + 4.0;
       if (kind == ActiveArea::Kind::circles) expected = expected && gf::geo::distance(p, {25, 30}) <= 12.0;
       ASSERT_EQ(space.is_free(p), expected) << "at (" << p.x << ", " << p.y << ")";
       free_count += expected;
