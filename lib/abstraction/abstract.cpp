@@ -222,8 +222,9 @@ class Abstracter {
     const std::size_t index = records_.size();
     const std::string base = g.display_name() + "." + made.op;
     std::vector<std::string> labels, materials;
-    for (const std::uint32_t id : sources)
-      labels.push_back(current_[id].label), materials.push_back(current_[id].material);
+    // Label and material by the members' majority, not the hidden parts taken in.
+    for (std::size_t i = 0; i + made.absorbed.size() < sources.size(); ++i)
+      labels.push_back(current_[sources[i]].label), materials.push_back(current_[sources[i]].material);
     for (std::size_t i = 0; i < made.elements.size(); ++i) {
       mesh::Element& e = made.elements[i];
       e.name = made.elements.size() > 1 || made.op == "summary" ? base + "." + std::to_string(i) : base;
