@@ -356,12 +356,20 @@ struct Regularity {
       return out;
     };
     const std::vector<std::size_t> candidates = spread_of(500), probe = spread_of(2000);
+    // parallel(offs[i], offs[c]) with the lengths computed once (the same
+    // arithmetic, so the same answers): up to 10^6 tests per lattice.
+    std::vector<double> len(offs.size());
+    for (std::size_t i = 0; i < offs.size(); ++i) len[i] = norm(offs[i]);
+    auto parallel_to = [&](std::size_t i, std::size_t c) {
+      const double na = len[i], ns = len[c];
+      if (!(std::abs(na - ns) <= o.t_l * ns) || !(na > 0) || !(ns > 0)) return false;
+      return std::clamp(std::abs(dot(offs[i], offs[c]) / (na * ns)), -1.0, 1.0) >= cos_t;
+    };
     support = 0;
     std::size_t winner = 0, most = 0;
     for (std::size_t c : candidates) {
-      const Vec3& s = offs[c];
       std::size_t count = 0;
-      for (std::size_t i : probe) count += parallel(offs[i], s);
+      for (std::size_t i : probe) count += parallel_to(i, c);
       if (count > most) most = count, winner = c;
     }
     if (most == 0) return {0, 0, 0};

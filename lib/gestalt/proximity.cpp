@@ -110,18 +110,30 @@ int PointGrid::last_ring(const Vec3& q) const {
 }
 
 double PointGrid::nearest(const Vec3& q, double good_enough, std::size_t* index) const {
-  double best = inf;
+  // Squared distances, one square root at the end; with good_enough > 0 the
+  // rest of a ring is skipped once a point that near is met (the Hausdorff
+  // search's early break: Taha & Hanbury 2015).
+  double best2 = inf;
   std::size_t best_i = 0;
+  const double good2 = good_enough > 0 ? good_enough * good_enough : -1.0;
+  bool done = false;
   const int last = last_ring(q);
-  for (int r = first_ring(q); r <= last; ++r) {
+  for (int r = first_ring(q); r <= last && !done; ++r) {
     visit_ring(q, r, [&](std::size_t i) {
-      const double d = distance(q, points_[i]);
-      if (d < best || (d == best && i < best_i)) best = d, best_i = i;
+      if (done) return;
+      const Vec3& p = points_[i];
+      const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < best2 || (d2 == best2 && i < best_i)) {
+        best2 = d2, best_i = i;
+        done = best2 <= good2;
+      }
     });
-    if (best <= good_enough || best <= ring_bound(r)) break;
+    const double bound = ring_bound(r);
+    if (best2 <= bound * bound) break;
   }
   if (index) *index = best_i;
-  return best;
+  return std::sqrt(best2);
 }
 
 std::vector<std::size_t> PointGrid::k_nearest(const Vec3& q, std::size_t k, std::size_t skip) const {
