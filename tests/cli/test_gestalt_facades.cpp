@@ -95,7 +95,8 @@ Facades window_facades(const gf::mesh::Model& model) {
 
 struct Score {
   double f1 = 0;
-  int mixed = 0;  // final groups holding windows of facades more than 45 degrees apart
+  int mixed = 0;         // final groups holding windows of facades more than 45 degrees apart
+  int door_windows = 0;  // final groups holding a door and windows
   std::string note;
 };
 
@@ -123,12 +124,19 @@ Score score_building(const std::string& name) {
     for (int a : facades)
       for (int b : facades) mixed = mixed || gf::mesh::dot(f.outward[a], f.outward[b]) < std::cos(M_PI / 4);
     s.mixed += mixed;
+    bool door = false, window = false;
+    for (std::uint32_t e : found.back()) {
+      if (e >= model.elements.size()) continue;
+      door = door || model.elements[e].label == "Door";
+      window = window || model.elements[e].label == "Window";
+    }
+    s.door_windows += door && window;
   }
   const gs::BestMatch m = gs::best_match_f1(f.truth, found, std::vector<double>(model.elements.size(), 1.0));
   s.f1 = m.mean_f1;
   char line[96];
-  std::snprintf(line, sizeof line, "%s: %zu facades, %zu groups, F1 %.3f, mixed groups %d;", name.c_str(),
-                f.truth.size(), found.size(), m.mean_f1, s.mixed);
+  std::snprintf(line, sizeof line, "%s: %zu facades, %zu groups, F1 %.3f, mixed groups %d, door+window %d;",
+                name.c_str(), f.truth.size(), found.size(), m.mean_f1, s.mixed, s.door_windows);
   s.note = line;
   for (std::size_t t = 0; t < f.truth.size(); ++t) {
     std::snprintf(line, sizeof line, " %zu->%s%.2f", f.truth[t].size(),
@@ -163,6 +171,9 @@ TEST_P(GestaltFacades, WindowsGroupPerFacadePlane) {
   std::printf("%s%s\n", s.note.c_str(), GetParam().floor < 0.80 ? " (known gap: kept above its floor)" : "");
   EXPECT_GE(s.f1, GetParam().floor) << s.note;
   EXPECT_EQ(s.mixed, 0) << s.note;
+  // Doors and windows are 0.88-0.92 alike in D2: a door stays out of the
+  // window groups by its place (it stands on its wall's foot), on every building.
+  EXPECT_EQ(s.door_windows, 0) << s.note;
 }
 
 INSTANTIATE_TEST_SUITE_P(Ingolstadt, GestaltFacades,
