@@ -132,6 +132,17 @@ Json countability_json(const gf::mesh::Model& level, const std::vector<gf::lod::
   return {{"groups", groups.size()}, {"countable", countable}, {"counts", counts}, {"cv", cvs}};
 }
 
+// Level 0's box diagonal, metres (the distances' unit; at least 1e-9).
+double box_diagonal(const gf::mesh::Model& m) {
+  gf::mesh::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& e : m.elements)
+    for (const auto& p : e.positions)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  return std::max(1e-9, std::sqrt(d2));
+}
+
 // The camera's own view (--camera): silhouette IoU against level 0 there, framed as the other views.
 struct CameraView {
   gf::lod::ViewSet view;  // one direction; no direction without a camera
@@ -211,13 +222,7 @@ void score_models(const Flags& f, const std::vector<std::string>& paths, gf::Com
   if (up_guess) common.info(gf::mesh::describe_up_guess(*up_guess));
   const std::size_t t0 = gf::lod::triangle_count(level0);
   if (t0 == 0) throw gf::InputError(paths[0], "has no triangles: nothing to score against");
-  gf::mesh::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (const auto& e : level0.elements)
-    for (const auto& p : e.positions)
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  const double diagonal =
-      std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                               (hi[2] - lo[2]) * (hi[2] - lo[2])));
+  const double diagonal = box_diagonal(level0);
   const gf::lod::ViewSet views = gf::lod::make_views(level0, f.views, f.resolution, common.seed);
   const std::vector<gf::lod::ViewBuffers> buffers0 = gf::lod::view_buffers(level0, views);
   const gf::abstraction::CategoryRules none;
@@ -542,13 +547,7 @@ int main(int argc, char** argv) {
 
         // Metrics against level 0, ours and the baseline's at the same triangle count.
         const gf::mesh::Model& level0 = chain.levels.front().model;
-        gf::mesh::Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-        for (const auto& e : level0.elements)
-          for (const auto& p : e.positions)
-            for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-        const double diagonal =
-            std::max(1e-9, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                     (hi[2] - lo[2]) * (hi[2] - lo[2])));
+        const double diagonal = box_diagonal(level0);
         gf::lod::ViewSet views;
         std::vector<gf::lod::ViewBuffers> masks0;
         std::vector<gf::lod::CountGroup> count_groups;
