@@ -82,11 +82,14 @@ struct CoFacing {
   const std::vector<mesh::Descriptor>& d;
   const std::vector<Vec3>& facing;
   double min_length, cos_limit;
+  double plane_cos = -1;  // cos(t_plane): flat parts' planes at most that far apart (-1: any)
   // Seen from one side (false without facing vectors).
   bool one_side(std::uint32_t e) const { return !facing.empty() && norm(facing[e]) >= min_length; }
   // A flat part seen from one side.
   bool flat(std::uint32_t e) const { return d[e].sigma[2] <= kFlat * d[e].sigma[1] && one_side(e); }
+  bool plate(std::uint32_t e) const { return d[e].sigma[2] <= kFlat * d[e].sigma[1]; }
   bool operator()(std::uint32_t a, std::uint32_t b) const {
+    if (plate(a) && plate(b) && !within_cosine(d[a].axes[2], d[b].axes[2], plane_cos, true)) return false;
     if (!flat(a) || !flat(b)) return true;
     return within_cosine(facing[a], facing[b], cos_limit);
   }
@@ -673,7 +676,8 @@ std::vector<CandidateGroup> candidate_groups(const mesh::Model& model, const std
   if (!facing.empty() && facing.size() != n)
     throw InputError("candidate_groups",
                      std::to_string(facing.size()) + " facings for " + std::to_string(n) + " elements");
-  const CoFacing co_facing{descriptors, facing, options.facing_min, std::cos(options.t_facing)};
+  const CoFacing co_facing{descriptors, facing, options.facing_min, std::cos(options.t_facing),
+                           options.t_plane >= M_PI ? -1.0 : std::cos(options.t_plane)};
   const auto similar = similarity_components(descriptors, edges, usable, options, co_facing);
   const Regularity regularity{descriptors, options};
   // Regular paths run along G (eq. 3.2-3.3), so the lattice search runs on

@@ -8,6 +8,12 @@
 //   pair across them (up to 64 x 64 spread members for very large ones) has
 //   descriptor_similarity > t_s ("a similarity between all their elements that
 //   is larger than ts"), so chains window ~ big window ~ wall never form.
+//   Two flat parts (least PCA spread <= 0.3 x the middle one) whose planes
+//   lie more than t_plane apart (unsigned normals) are never alike, however
+//   near their shape distributions: a horizontal slab (a step, a floor) and
+//   an upright one (a wall) of the same proportions are no group to a
+//   person (Wertheimer's similarity covers orientation; the D2 descriptor
+//   does not see it).
 //   Every pair must also be seen together (co-facing): where both elements
 //   are flat parts on a surface (least PCA spread <= 0.3 x the middle one)
 //   seen from its one side (the facing vector of element_visibility at least
@@ -119,6 +125,7 @@ struct CandidateOptions {
   int similarity_k = 8;                  // nearest centroids linked for similarity besides G's edges
   int like_k = 8;                        // nearest like flat parts linked in the second round (0: no second round)
   double t_facing = 0.7853981633974483;  // radians: most angle between the facings of one similarity group
+  double t_plane = 0.7853981633974483;   // radians: most angle between the planes of two flat parts of one (pi: off)
   double facing_min = 0.35;              // facing length from which an element counts as seen from one side
   int max_gap = 1;                       // missing lattice cells bridged beyond a regular grid (0: none)
   double region_host = 0.5;          // common region: a part's box diagonal at most this x its host's (0: no regions)

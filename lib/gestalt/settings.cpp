@@ -80,6 +80,7 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
            {"similarity_k", whole(c.similarity_k, 0, 64)},
            {"like_k", whole(c.like_k, 0, 64)},
            {"t_facing", num(c.t_facing, 0, M_PI)},
+           {"t_plane", num(c.t_plane, 0, M_PI)},
            {"facing_min", num(c.facing_min, 0, 1)},
            {"max_gap", whole(c.max_gap, 0, 64)},
            {"region_host", num(c.region_host, 0, 1)},

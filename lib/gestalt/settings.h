@@ -6,7 +6,7 @@
 //   {"proximity":  {"k": 6, "samples": 256},
 //    "candidates": {"t_p": 0, "t_p_relative": 0.03, "t_p_element": 1.0, "t_s": 0.9,
 //                   "t_l": 0.15, "t_angle": 0.15, "min_size": 2, "similarity_k": 8, "like_k": 8,
-//                   "t_facing": 0.785398, "facing_min": 0.35, "max_gap": 1,
+//                   "t_facing": 0.785398, "t_plane": 0.785398, "facing_min": 0.35, "max_gap": 1,
 //                   "region_host": 0.5, "region_depth": 0.3, "region_size_octaves": 0.5,
 //                   "region_size_step": 0.125,
 //                   "region_angle": 0.35},

@@ -81,12 +81,14 @@ SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag, 
 
 // Kinds that miss the targets today, with the floor they must keep so that
 // a regression still fails (issue 11, left open): the portico's steps,
-// slabs of several depths, are seen from different sides.
+// slabs of several depths seen from different sides, no longer join the
+// wall behind them (t_plane, candidates.h: 0.825 -> 0.904), but the lowest
+// step still falls out of their group in some seeds.
 struct KnownGap {
   gs::SceneKind kind;
   double floor;
 };
-constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::portico, 0.75}};
+constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::portico, 0.85}};
 
 double floor_of(gs::SceneKind kind, double target) {
   for (const KnownGap& g : kKnownGaps)
@@ -147,6 +149,7 @@ TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
       {gs::SceneKind::shop_door, R"({"candidates": {"like_k": 0, "max_gap": 0, "region_host": 0}})"},
       {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},  // small stacks
       {gs::SceneKind::mixed_kinds, R"({"candidates": {"region_host": 0}})"},     // common region
+      {gs::SceneKind::portico, R"({"candidates": {"t_plane": 3.14159}})"},       // steps are not the wall
   };
   for (const Case& c : cases) {
     double with = 0, without = 0;
