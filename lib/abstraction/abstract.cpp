@@ -66,6 +66,15 @@ std::string majority(const std::vector<std::string>& values) {
   return best;
 }
 
+// |hi - lo| of an element's vertices (Members::diagonal of it alone).
+double box_diagonal(const mesh::Element& e) {
+  if (e.positions.empty()) return 0;
+  Vec3 lo = e.positions[0], hi = lo;
+  for (const Vec3& p : e.positions)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  return norm(mesh::sub(hi, lo));
+}
+
 // Mean width of the members along a direction.
 double mean_width(const mesh::Model& model, const std::vector<std::uint32_t>& ids, const Vec3& dir) {
   double sum = 0;
@@ -342,14 +351,16 @@ class Abstracter {
 
   Made embraced(const mesh::Model& now, const Members& m, EmbraceShape shape, const std::string& why, bool fall_back) {
     Made made;
+    // The largest gap on the members' spanning tree: the far-apart test and the wrap's alpha.
+    const double gap = fall_back ? wrap_alpha(now, m) : 0.0;
     if (fall_back && m.ids.size() >= 2) {
       // Parts far apart for their size (like buildings across a district) are
       // no cluster a person would draw one shape around: any shape of them
       // is mostly empty space.
       std::vector<double> sizes;
-      for (const std::uint32_t id : m.ids) sizes.push_back(gather_members(now, {id}).diagonal);
+      for (const std::uint32_t id : m.ids) sizes.push_back(box_diagonal(now.elements.at(id)));
       std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
-      const double median = sizes[sizes.size() / 2], gap = wrap_alpha(now, m);
+      const double median = sizes[sizes.size() / 2];
       if (gap > kFarApart * median) {
         made.op = "none";
         made.reason = why + "; its members lie too far apart to embrace (largest gap on their spanning tree " +
@@ -368,7 +379,7 @@ class Abstracter {
     for (const EmbraceShape s : chain) {
       if (fall_back && s == EmbraceShape::wrap) {
         // A wrap's facets are about alpha across: skip one that cannot beat the members.
-        const double alpha = wrap_alpha(now, m);
+        const double alpha = gap;
         double area = 0;
         try {
           area = surface_area(convex_hull(m.soup.positions));

@@ -8,6 +8,7 @@
 
 #include "abstraction/sketch.h"
 #include "core/error.h"
+#include "geo/polygon.h"
 
 namespace gf::abstraction {
 
@@ -17,16 +18,6 @@ std::string px(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", x);
   return buf;
-}
-
-// Even-odd rule; the closing edge implied.
-bool inside(const std::vector<Pixel2>& poly, double x, double y) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Pixel2 &a = poly[i], &b = poly[j];
-    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
-  }
-  return in;
 }
 
 }  // namespace
@@ -63,12 +54,14 @@ std::vector<bool> lasso_region(const mesh::Model& model, const Lasso& lasso) {
   double x0 = lasso.points[0][0], x1 = x0, y0 = lasso.points[0][1], y1 = y0;
   for (const Pixel2& p : lasso.points)
     x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]), y0 = std::min(y0, p[1]), y1 = std::max(y1, p[1]);
+  geo::Ring ring;  // even-odd, the closing edge implied
+  for (const Pixel2& p : lasso.points) ring.push_back({p[0], p[1]});
   const IdBuffer ids = id_buffer(model, lasso.camera);
   for (int j = std::max(0, static_cast<int>(y0)); j < std::min(ids.h, static_cast<int>(y1) + 1); ++j)
     for (int i = std::max(0, static_cast<int>(x0)); i < std::min(ids.w, static_cast<int>(x1) + 1); ++i) {
       const std::int32_t e =
           ids.id[static_cast<std::size_t>(j) * static_cast<std::size_t>(ids.w) + static_cast<std::size_t>(i)];
-      if (e >= 0 && !region[static_cast<std::size_t>(e)] && inside(lasso.points, i + 0.5, j + 0.5))
+      if (e >= 0 && !region[static_cast<std::size_t>(e)] && geo::contains(ring, {i + 0.5, j + 0.5}))
         region[static_cast<std::size_t>(e)] = true;
     }
   return region;

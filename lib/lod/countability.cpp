@@ -23,19 +23,8 @@ using mesh::normalised;
 using mesh::scale;
 using mesh::sub;
 
-// The image basis of a view looking along d (as metrics.cpp view_frames).
-struct Basis {
-  Vec3 right, up;
-};
-Basis basis_of(const Vec3& d0) {
-  const Vec3 d = normalised(d0, Vec3{0, 0, -1});
-  const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-  const Vec3 up = normalised(sub(helper, scale(d, dot(helper, d))), Vec3{0, 0, 1});
-  return {cross(d, up), up};
-}
-
 // Pixel coordinates (column, row; pixel centres at k + 0.5) of a point.
-std::array<double, 2> to_pixel(const ViewSet& v, const Basis& b, const Vec3& p) {
+std::array<double, 2> to_pixel(const ViewSet& v, const ImageBasis& b, const Vec3& p) {
   const double px = 2.0 * v.radius / static_cast<double>(v.resolution);
   const Vec3 q = sub(p, v.centre);
   return {(dot(q, b.right) + v.radius) / px, (v.radius - dot(q, b.up)) / px};
@@ -187,7 +176,7 @@ std::vector<CountGroup> count_groups(const mesh::Model& level0, const abstractio
     g.normal = normalised(n, parts[wall[0]].normal);
     mean = scale(mean, 1.0 / static_cast<double>(wall.size()));
     const Vec3 d = scale(g.normal, -1.0);
-    const Basis b = basis_of(d);
+    const ImageBasis b = image_basis(d);
     // Extent in the image plane, and the median part's narrower side.
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     std::vector<double> sides;

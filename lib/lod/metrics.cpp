@@ -96,9 +96,8 @@ std::vector<Frame> view_frames(const ViewSet& views) {
   std::vector<Frame> frames;
   for (const Vec3& d0 : views.directions) {
     const Vec3 d = mesh::normalised(d0, {0, 0, 0});
-    const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-    const Vec3 up = mesh::normalised(sub(helper, scale(d, dot(helper, d))), {0, 0, 0});
-    frames.push_back({d, cross(d, up), up, add(views.centre, scale(d, -2.0 * views.radius))});
+    const ImageBasis b = image_basis(d);
+    frames.push_back({d, b.right, b.up, add(views.centre, scale(d, -2.0 * views.radius))});
   }
   return frames;
 }
@@ -500,6 +499,13 @@ std::size_t matched(const std::vector<std::uint8_t>& from, const std::vector<std
 }
 
 }  // namespace
+
+ImageBasis image_basis(const Vec3& direction) {
+  const Vec3 d = mesh::normalised(direction, {0, 0, 0});
+  const Vec3 helper = std::abs(d[2]) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
+  const Vec3 up = mesh::normalised(sub(helper, scale(d, dot(helper, d))), {0, 0, 0});
+  return {cross(d, up), up};
+}
 
 std::vector<ViewBuffers> view_buffers(const mesh::Model& model, const ViewSet& views) {
   if (views.resolution < 1)

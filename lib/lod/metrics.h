@@ -55,6 +55,14 @@ struct Distances {
   double mean = 0;       // mean of both directions' mean sample distances, metres
 };
 
+// The image plane of a view looking along `direction` (unit or not): up =
+// world z projected on it (world x when looking within about 26 degrees of
+// vertical), right = direction x up; both unit. Every view here uses it.
+struct ImageBasis {
+  Vec3 right{1, 0, 0}, up{0, 0, 1};
+};
+ImageBasis image_basis(const Vec3& direction);
+
 Distances surface_distances(const mesh::Model& a, const mesh::Model& b, std::size_t samples = 50000,
                             std::uint64_t seed = 1);
 

@@ -52,6 +52,14 @@ std::map<std::string, ObjPart> obj_parts(const std::string& file) {
   return out;
 }
 
+// Each part's vertex lines, by name (parts with vertices only).
+std::map<std::string, std::string> part_vertices(const std::string& file) {
+  std::map<std::string, std::string> out;
+  for (const auto& [name, p] : obj_parts(file))
+    if (p.vertices > 0) out[name] = p.v_lines;
+  return out;
+}
+
 // The properties every chain must have (issue: levels, steps, triangles, silhouettes, distances).
 // strict: the issue's level count and step size too. looks: the silhouette
 // and distance bounds (off only where a known gap is written down below).
@@ -464,13 +472,6 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 5; ++c) left += "left_" + std::to_string(r) + "_" + std::to_string(c) + "\n";
   cli::write_text(tmp.file("left.txt"), left);
-  // Each part's vertex lines, by name.
-  auto parts = [&](const std::string& file) {
-    std::map<std::string, std::string> out;
-    for (const auto& [name, p] : obj_parts(file))
-      if (p.vertices > 0) out[name] = p.v_lines;
-    return out;
-  };
   for (const std::vector<std::string>& region :
        {std::vector<std::string>{"--region-box", "0,-1,0,12.5,1,10"},
         std::vector<std::string>{"--region-elements",
@@ -484,12 +485,12 @@ TEST(LodChain, RegionKeepsWhatLiesOutsideInEveryLevel) {
     args.insert(args.end(), region.begin(), region.end());
     const auto r = cli::run_tool("lod-chain", args, tmp);
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto level0 = parts(tmp.file("set-lod0.obj"));
+    const auto level0 = part_vertices(tmp.file("set-lod0.obj"));
     const Json manifest = cli::read_json(tmp.file("set.lod.json"));
     ASSERT_GE(manifest["levels"].size(), 2u);
     EXPECT_LT(manifest["levels"][1]["elements"].get<int>(), 41);
     for (std::size_t k = 1; k < manifest["levels"].size(); ++k) {
-      const auto level = parts(tmp.file("set-lod" + std::to_string(k) + ".obj"));
+      const auto level = part_vertices(tmp.file("set-lod" + std::to_string(k) + ".obj"));
       int left = 0;
       for (const auto& [name, vertices] : level0) {
         if (name.rfind("left", 0) == 0) continue;
@@ -551,23 +552,17 @@ TEST(LodChain, LassoTakesWhatTheCameraSeesInsideIt) {
   cli::write_text(tmp.file("lasso.json"),
                   "{\"camera\": " + camera + ", \"lasso\": [[8, 4], [250, 4], [250, 236], [8, 236], [8, 10]]}");
   cli::write_text(tmp.file("open.json"), "{\"camera\": " + camera + ", \"lasso\": [[8, 4], [250, 4], [250, 236]]}");
-  auto parts = [&](const std::string& file) {
-    std::map<std::string, std::string> out;
-    for (const auto& [name, p] : obj_parts(file))
-      if (p.vertices > 0) out[name] = p.v_lines;
-    return out;
-  };
   const auto r = cli::run_tool("lod-chain",
                                {"-i", tmp.file("walls.obj"), "--up", "z", "-o", tmp.file("set"), "--levels", "2",
                                 "--no-metrics", "--format", "obj", "--region-lasso", tmp.file("lasso.json")},
                                tmp);
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto level0 = parts(tmp.file("set-lod0.obj"));
+  const auto level0 = part_vertices(tmp.file("set-lod0.obj"));
   const Json manifest = cli::read_json(tmp.file("set.lod.json"));
   ASSERT_GE(manifest["levels"].size(), 2u);
   EXPECT_EQ(manifest["parameters"]["region"]["lasso"], "lasso.json");
   for (std::size_t k = 1; k < manifest["levels"].size(); ++k) {
-    const auto level = parts(tmp.file("set-lod" + std::to_string(k) + ".obj"));
+    const auto level = part_vertices(tmp.file("set-lod" + std::to_string(k) + ".obj"));
     int left = 0;
     for (const auto& [name, vertices] : level0) {
       if (name.rfind("left", 0) == 0) left += level.count(name) ? 1 : 0;
