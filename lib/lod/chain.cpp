@@ -9,6 +9,8 @@
 #include "abstraction/geometry.h"
 #include "abstraction/gestalt_groups.h"
 #include "abstraction/members.h"
+#include "core/rng.h"
+#include "gestalt/visibility.h"
 #include "mesh/pca.h"
 #include "mesh/vec3.h"
 
@@ -65,10 +67,12 @@ bool cut_to_region(abstraction::Group& g, const std::vector<bool>& region) {
 // main axis of its members' centres, so a level embraces no more than it
 // must: a row of 15 houses goes a few at a time, level after level, instead
 // of into one hull at once. Regularity groups (summaries keep their count)
-// and common-region groups (one outline per opening) stay whole.
+// and common-region groups (one outline per opening) stay whole. `made`:
+// the indices of the runs in the result.
 std::vector<abstraction::Group> in_runs(const mesh::Model& m, std::vector<abstraction::Group> groups,
-                                        std::size_t needed) {
+                                        std::size_t needed, std::vector<std::size_t>& made) {
   std::vector<abstraction::Group> out;
+  made.clear();
   const std::size_t run = needed + 1;
   for (auto& g : groups) {
     if (g.type == "regularity" || g.region || g.elements.size() - 1 <= 2 * needed) {
@@ -94,6 +98,7 @@ std::vector<abstraction::Group> in_runs(const mesh::Model& m, std::vector<abstra
       const std::size_t from = j * run, to = j + 1 == runs ? order.size() : std::min(order.size(), from + run);
       for (std::size_t i = from; i < to; ++i) part.elements.push_back(g.elements[order[i]]);
       std::sort(part.elements.begin(), part.elements.end());
+      made.push_back(out.size());
       out.push_back(std::move(part));
     }
   }
@@ -153,7 +158,18 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       for (std::size_t i = 0; i < region.size(); ++i) ao.frozen[i] = !region[i];
     }
     ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
-    groups = in_runs(current, std::move(groups), std::max<std::size_t>(1, n - ao.stop_at_elements));
+    std::vector<std::size_t> runs;
+    groups = in_runs(current, std::move(groups), std::max<std::size_t>(1, n - ao.stop_at_elements), runs);
+    if (!runs.empty() && o.grouping.visibility) {
+      // Each run is seen as itself (the camera's view where there is one):
+      // its own dominance, so the runs a viewer sees least go first.
+      std::vector<std::vector<std::uint32_t>> lists;
+      for (const std::size_t i : runs) lists.push_back(groups[i].elements);
+      gestalt::VisibilityOptions vo = o.grouping.settings.visibility;
+      vo.seed = derive_seed(o.grouping.seed, "visibility");
+      const std::vector<double> d = gestalt::group_dominance(current, lists, vo, progress);
+      for (std::size_t j = 0; j < runs.size(); ++j) groups[runs[j]].dominance = d[j];
+    }
     set_costs(current, groups);
     ao.strength = o.strength;
     if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];

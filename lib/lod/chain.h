@@ -12,7 +12,8 @@
 // a window grid keeps fewer but countable windows level after level) until
 // the level has at most (1 - step) x n_k elements. A group that alone would
 // remove more than twice the step's share is cut into runs of neighbours
-// first (chain.cpp in_runs), so a level embraces no more than it must. An operation that would
+// first (chain.cpp in_runs), so a level embraces no more than it must; each
+// run gets its own dominance (from the camera where there is one). An operation that would
 // add triangles is left out (abstract.h keep_triangles), so triangles never
 // rise. Hidden parts an embracing shape buries are taken in (abstract.h
 // AbstractOptions::hidden), so a level can close up a building's inside. The chain ends at the first of: `levels`

@@ -348,8 +348,9 @@ TEST(LodChain, ScoreRatesModelsAgainstALevelZero) {
 }
 
 // View-dependent on the Rotterdam block (3.7.3): from a camera looking north
-// and down, level 1 takes the houses it cannot see, so its own view keeps
-// its silhouette (>= 0.99) while the generic views lose more.
+// and down, level 1 takes the run of houses it sees least (each run's own
+// dominance, from the camera), so its own view keeps its silhouette (>= 0.99)
+// while the generic views lose more than the chain without a camera loses.
 TEST(LodChain, CameraViewKeepsItsSilhouetteOnTheRotterdamBlock) {
   const std::string model = cli::shared_data("meshes/cityjson-cjio/rotterdam_subset.obj");
   if (!fs::exists(model)) GTEST_SKIP() << "no shared data";
@@ -368,11 +369,15 @@ TEST(LodChain, CameraViewKeepsItsSilhouetteOnTheRotterdamBlock) {
               one["camera_silhouette"].get<double>(), one["silhouette"]["mean"].get<double>());
   EXPECT_GE(one["camera_silhouette"].get<double>(), 0.99) << one.dump();
   EXPECT_LT(one["silhouette"]["mean"].get<double>(), one["camera_silhouette"].get<double>() - 0.005) << one.dump();
-  // Without a camera there is no camera view.
+  // Without a camera there is no camera view, and level 1 takes another run
+  // of houses: the one the generic views miss least, which the camera sees.
   const auto plain = cli::run_tool(
-      "lod-chain", {"-i", model, "-o", tmp.file("p"), "--levels", "1", "--views", "8", "--samples", "5000"}, tmp);
+      "lod-chain", {"-i", model, "-o", tmp.file("p"), "--levels", "1", "--views", "16", "--samples", "20000"}, tmp);
   ASSERT_EQ(plain.code, 0) << plain.err;
-  EXPECT_TRUE(cli::read_json(tmp.file("p.lod.json"))["levels"][1]["metrics"]["camera_silhouette"].is_null());
+  const Json free = cli::read_json(tmp.file("p.lod.json"))["levels"][1]["metrics"];
+  EXPECT_TRUE(free["camera_silhouette"].is_null());
+  EXPECT_GT(free["silhouette"]["mean"].get<double>(), one["silhouette"]["mean"].get<double>() + 0.005)
+      << "the camera changed nothing: " << free.dump() << " " << one.dump();
 }
 
 TEST(LodChain, ByteStableAcrossRunsAndThreads) {
