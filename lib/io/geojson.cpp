@@ -377,7 +377,10 @@ Json crs_member(const geo::Projection& projection) {
 }
 
 double round_to(double v, int decimals) {
-  const double scale = std::pow(10.0, decimals);
+  // Powers of ten up to 1e22 are exact doubles, the values pow() returns.
+  static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const double scale = decimals >= 0 && decimals <= 22 ? kPowers[decimals] : std::pow(10.0, decimals);
   const double r = std::round(v * scale) / scale;
   return r == 0.0 ? 0.0 : r;  // no "-0"
 }
@@ -410,16 +413,22 @@ Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& 
   return {{"type", "MultiPolygon"}, {"coordinates", all}};
 }
 
-std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator, const Json& crs) {
-  std::string out = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n";
-  if (!crs.is_null()) out += "\"crs\":" + crs.dump() + ",\n";
-  out += "\"features\":[\n";
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    out += features[i].dump();
-    out += i + 1 < features.size() ? ",\n" : "\n";
-  }
-  out += "]}\n";
+std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs) {
+  std::string head = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n";
+  if (!crs.is_null()) head += "\"crs\":" + crs.dump() + ",\n";
+  head += "\"features\":[\n";
+  std::string out;
+  out.reserve(head.size() + features.body().size() + 4);
+  out += head;
+  out += features.body();
+  out += features.size() ? "\n]}\n" : "]}\n";
   return out;
+}
+
+std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator, const Json& crs) {
+  FeatureText text;
+  for (const Json& f : features) text.add(f.dump());
+  return dump_feature_collection(text, generator, crs);
 }
 
 }  // namespace gf::io

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -108,5 +109,38 @@ Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& 
 // "crs" when `crs` is not null; one feature per line.
 std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator,
                                     const Json& crs = nullptr);
+// Features written as text (each what Json::dump() prints for it, e.g.
+// through io/json_text.h) into one buffer, for outputs too large to hold
+// as documents: the body of a FeatureCollection, features separated by
+// ",\n" (a dumped feature holds no raw newline, so the split is exact).
+class FeatureText {
+ public:
+  // The buffer to append the next feature to (the separator written).
+  std::string& next() {
+    if (count_++) body_ += ",\n";
+    return body_;
+  }
+  void add(std::string_view feature) { next().append(feature); }
+  std::size_t size() const { return count_; }
+  const std::string& body() const { return body_; }
+  void reserve(std::size_t bytes) { body_.reserve(bytes); }
+  // Calls f(std::string_view) with each feature's text in order.
+  template <class F>
+  void for_each(F&& f) const {
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < count_; ++k) {
+      const std::size_t end = k + 1 < count_ ? body_.find(",\n", at) : body_.size();
+      f(std::string_view(body_).substr(at, end - at));
+      at = end + 2;
+    }
+  }
+
+ private:
+  std::string body_;
+  std::size_t count_ = 0;
+};
+
+// The same from features already written as text.
+std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs = nullptr);
 
 }  // namespace gf::io

@@ -74,21 +74,42 @@ int geometry_family(const Json& feature) {
 
 }  // namespace
 
+OutputCrs OutputCrs::of(const geo::Projection& projection) {
+  OutputCrs crs;
+  crs.member = crs_member(projection);
+  crs.known = projection.units() == geo::Units::lonlat || projection.output_crs().has_value();
+  if (projection.output_crs()) crs.name = projection.output_crs()->name();
+  return crs;
+}
+
 void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
                        const Json& generator, const geo::Projection& projection, VectorFormat format,
                        const WarnFn& warn) {
-  const Json crs = crs_member(projection);
+  FeatureText text;
+  for (const Json& f : features) text.add(f.dump());
+  add_vector_output(outputs, path, text, generator, OutputCrs::of(projection), format, warn);
+}
+
+void add_vector_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
+                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn) {
   switch (format) {
     case VectorFormat::geojson:
-      outputs.add(path, dump_feature_collection(features, generator, crs));
+      outputs.add(path, dump_feature_collection(features, generator, crs.member));
       return;
     case VectorFormat::geojsonseq: {
-      if (!crs.is_null())
-        throw UsageError(path, "GeoJSON text sequences are WGS 84 lon/lat (RFC 8142): write " +
-                                   projection.output_crs()->name() +
+      if (!crs.member.is_null())
+        throw UsageError(path, "GeoJSON text sequences are WGS 84 lon/lat (RFC 8142): write " + crs.name +
                                    " to another format, or add --output-crs EPSG:4326");
+      // RFC 8142 starts each record with RS (0x1E); .geojsonl and
+      // .geojsonseq are the newline-delimited kind without it, as GDAL does.
+      const bool rs = ends_with(lower(path), ".geojsons");
       std::string text;
-      for (const Json& f : features) text += f.dump() + "\n";
+      text.reserve(features.body().size() + 2 * features.size());
+      features.for_each([&](std::string_view f) {
+        if (rs) text += '\x1e';
+        text += f;
+        text += '\n';
+      });
       outputs.add(path, std::move(text));
       return;
     }
@@ -99,18 +120,17 @@ void add_vector_output(OutputSet& outputs, const std::string& path, const std::v
   if (format == VectorFormat::shapefile) {
     if (!ends_with(lower(path), ".shp")) throw UsageError(path, "a Shapefile's name ends in .shp");
     int family = 0;
-    for (const Json& f : features) {
-      const int k = geometry_family(f);
+    features.for_each([&](std::string_view text) {
+      const int k = geometry_family(Json::parse(text));
       if (k && family && k != family)
         throw UsageError(path,
                          "a Shapefile holds one kind of geometry, and this output mixes points, lines or "
                          "polygons (lots, buildings and roads): write it as a GeoPackage");
       if (k) family = k;
-    }
+    });
   }
-  const bool known_crs = projection.units() == geo::Units::lonlat || projection.output_crs().has_value();
   for (auto& [name, bytes] :
-       detail::gdal_write(path, dump_feature_collection(features, generator, crs), known_crs, format, warn))
+       detail::gdal_write(path, dump_feature_collection(features, generator, crs.member), crs.known, format, warn))
     outputs.add(name, std::move(bytes));
 }
 

@@ -46,18 +46,31 @@ GeoJsonDocument load_vector(const std::string& path, const VectorReadOptions& op
 
 using WarnFn = std::function<void(const std::string& where, const std::string& what)>;
 
+// The CRS an output names, taken from the projection's output side.
+struct OutputCrs {
+  Json member;        // the legacy GeoJSON "crs" member; null for WGS 84 lon/lat and unknown planar metres
+  bool known = true;  // false for planar metres of no known CRS
+  std::string name;   // the CRS's name, for messages
+  static OutputCrs of(const geo::Projection& projection);
+};
+
 // Queues the file(s) of a FeatureCollection for `path` in `format`, its
 // coordinates in the projection's output CRS, which the file names: one
 // file, or for a Shapefile the .shp with its .shx, .dbf, .prj and .cpg.
 // GeoJSON (with the "crs" member when not WGS 84) and GeoJSON text
-// sequences (one feature a line; WGS 84 or planar only, as RFC 8142 says)
-// are written here, the others by GDAL. GDAL's warnings (e.g. Shapefile
-// field names cut to 10 characters) go to `warn`. Byte-identical for the
-// same features. UsageError for a Shapefile whose features mix points,
-// lines and polygons, or whose name does not end in .shp.
+// sequences (RFC 8142: one feature a record, each after an RS character
+// for .geojsons, newline-delimited for .geojsonl and .geojsonseq; WGS 84 or
+// planar only, as RFC 8142 says) are written here, the others by GDAL.
+// GDAL's warnings (e.g. Shapefile field names cut to 10 characters) go to
+// `warn`. Byte-identical for the same features. UsageError for a Shapefile
+// whose features mix points, lines and polygons, or whose name does not end
+// in .shp.
 void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
                        const Json& generator, const geo::Projection& projection, VectorFormat format,
                        const WarnFn& warn);
+// The same for features already written as text (io/geojson.h FeatureText).
+void add_vector_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
+                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn);
 
 namespace detail {
 // The GDAL side, for formats other than GeoJSON. `geojson` is the

@@ -6,12 +6,12 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <unordered_map>
 
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "geo/box_grid.h"
 #include "ppm/context.h"
 #include "ppm/strategies.h"
 #include "ppm/structure.h"
@@ -59,56 +59,23 @@ Params layer_params(const LotPlan& plan, std::size_t layer) {
 }
 
 std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans) {
-  std::vector<std::vector<std::uint32_t>> near(site.lots.size());
-  if (site.buildings.empty()) return near;
-  // Buildings bucketed in 100 m cells by their boxes; a building wider than
-  // 64 x 64 cells goes to a list that every lot tests directly, and a lot
-  // wider than the grid tests every building, so that no box of hostile
-  // size makes the work grow with its area.
-  const double cell = 100.0;
-  constexpr double kMaxCells = 4096.0;
-  auto key = [](long i, long j) { return (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); };
-  auto cells_of = [&](const geo::Box& box) {
-    return (std::floor(box.max.x / cell) - std::floor(box.min.x / cell) + 1.0) *
-           (std::floor(box.max.y / cell) - std::floor(box.min.y / cell) + 1.0);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
-  std::vector<std::uint32_t> wide;
-  for (std::uint32_t b = 0; b < site.buildings.size(); ++b) {
-    const geo::Box& box = site.buildings[b].box;
-    if (!(cells_of(box) <= kMaxCells)) {
-      wide.push_back(b);
-      continue;
-    }
-    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell));
-         ++j)
-      for (long i = static_cast<long>(std::floor(box.min.x / cell));
-           i <= static_cast<long>(std::floor(box.max.x / cell)); ++i)
-        grid[key(i, j)].push_back(b);
-  }
+  std::vector<geo::Box> lots, buildings;
+  lots.reserve(site.lots.size());
   for (std::size_t l = 0; l < site.lots.size(); ++l) {
     const Envelope& e = plans[l].envelope;
-    const geo::Box box = site.lots[l].box.inflated(std::max({e.walls, e.doors, e.windows}));
-    std::vector<std::uint32_t>& out = near[l];
-    if (!(cells_of(box) <= static_cast<double>(grid.size()))) {
-      for (std::uint32_t b = 0; b < site.buildings.size(); ++b)
-        if (site.buildings[b].box.overlaps(box)) out.push_back(b);
-      continue;
-    }
-    for (std::uint32_t b : wide)
-      if (site.buildings[b].box.overlaps(box)) out.push_back(b);
-    for (long j = static_cast<long>(std::floor(box.min.y / cell)); j <= static_cast<long>(std::floor(box.max.y / cell));
-         ++j)
-      for (long i = static_cast<long>(std::floor(box.min.x / cell));
-           i <= static_cast<long>(std::floor(box.max.x / cell)); ++i) {
-        const auto it = grid.find(key(i, j));
-        if (it == grid.end()) continue;
-        for (std::uint32_t b : it->second)
-          if (site.buildings[b].box.overlaps(box)) out.push_back(b);
-      }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    lots.push_back(site.lots[l].box.inflated(std::max({e.walls, e.doors, e.windows})));
   }
+  for (const Building& b : site.buildings) buildings.push_back(b.box);
+  return geo::overlapping_boxes(lots, buildings);
+}
+
+std::vector<std::vector<std::uint32_t>> lots_near_lots(const Site& site, const std::vector<double>& reach) {
+  std::vector<geo::Box> boxes;
+  boxes.reserve(site.lots.size());
+  for (std::size_t l = 0; l < site.lots.size(); ++l) boxes.push_back(site.lots[l].box.inflated(reach[l]));
+  std::vector<std::vector<std::uint32_t>> near = geo::overlapping_boxes(boxes, boxes);
+  for (std::size_t l = 0; l < near.size(); ++l)
+    near[l].erase(std::remove(near[l].begin(), near[l].end(), static_cast<std::uint32_t>(l)), near[l].end());
   return near;
 }
 
@@ -243,11 +210,17 @@ void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plan
   for (const auto& lot : plants)
     for (const Plant& p : lot) r_max = std::max(r_max, p.radius);
   if (!(r_max > 0)) return;
+  // Plants lie within their lot's box: a lot whose box comes nowhere near
+  // another's (closer than 2 r_max) has nothing to give way to and nothing
+  // to take, and is left out of the work.
+  const std::vector<std::vector<std::uint32_t>> near =
+      lots_near_lots(site, std::vector<double>(site.lots.size(), r_max));
   // Who keeps a contested spot: street lots first (street trees are
   // planted to a plan; the gardens beside them give way), then by id, then
   // file order.
-  std::vector<std::size_t> order(plants.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::size_t> order;
+  for (std::size_t l = 0; l < plants.size(); ++l)
+    if (!near[l].empty() && !plants[l].empty()) order.push_back(l);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const Lot &la = site.lots[a], &lb = site.lots[b];
     const bool sa = la.zone == "street", sb = lb.zone == "street";

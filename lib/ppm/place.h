@@ -85,4 +85,8 @@ void resolve_across_lots(const Site& site, std::vector<std::vector<Plant>>& plan
 // Buildings whose envelope may reach into each lot (indices into site.buildings).
 std::vector<std::vector<std::uint32_t>> buildings_near_lots(const Site& site, const std::vector<LotPlan>& plans);
 
+// For every lot, the other lots whose boxes, each inflated by its lot's
+// `reach` (metres), overlap its own inflated box (sorted indices).
+std::vector<std::vector<std::uint32_t>> lots_near_lots(const Site& site, const std::vector<double>& reach);
+
 }  // namespace gf::ppm

@@ -16,9 +16,11 @@
 #include "core/output.h"
 #include "core/paths.h"
 #include "core/rng.h"
+#include "io/geojson.h"
 #include "ppm/free_space.h"
 #include "ppm/place.h"
 #include "ppm/plant_index.h"
+#include "ppm/plant_output.h"
 
 using namespace gf;
 using namespace gf::ppm;
@@ -131,6 +133,22 @@ int main(int argc, char** argv) {
     std::printf("  mean nearest / hexagonal spacing at the same density  %.3f\n", mean_nn / hex);
     std::printf("  free area where one more plant (r = mu) still fits    %.4f\n",
                 static_cast<double>(fits) / static_cast<double>(free_points));
+
+    // The writer: the plants as ppm-place writes them (GeoJSON text), one
+    // string a feature as the output takes them, best of 3.
+    const geo::Projection planar;
+    double write_s = 1e30;
+    std::size_t bytes = 0;
+    for (int r = 0; r < 3; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      io::FeatureText text;
+      for (std::size_t n = 0; n < ps.size(); ++n) append_plant_feature(text.next(), lot, n, ps[n], cat, planar, 3);
+      const std::string file = io::dump_feature_collection(text, nlohmann::json::object());
+      write_s = std::min(write_s, seconds_since(t0));
+      bytes = file.size();
+    }
+    std::printf("  written             %.0f plants/s (%.1f MB of GeoJSON in %.3f s; aim >= 1e6 plants/s)\n",
+                static_cast<double>(ps.size()) / write_s, static_cast<double>(bytes) / 1e6, write_s);
   }
 
   // 2. Synthetic city.

@@ -5,6 +5,8 @@
 // exit 1 with nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -314,11 +316,18 @@ TEST(GisFormats, PlanarSequencesAndShapefileLimits) {
   std::istringstream lines(cli::read_text(t.file("p.geojsons")));
   std::size_t n = 0;
   for (std::string line; std::getline(lines, line); ++n) {
-    const Json f = Json::parse(line);
+    ASSERT_EQ(line.substr(0, 1), "\x1e");  // RFC 8142: each record after RS
+    const Json f = Json::parse(line.substr(1));
     EXPECT_EQ(f["type"], "Feature");
     EXPECT_LT(std::abs(f["geometry"]["coordinates"][0].get<double>() + 71.1), 0.1);
   }
   EXPECT_GT(n, 30u);
+  // Newline-delimited GeoJSON (.geojsonl): the same records without RS.
+  const RunResult nd = cli::run_ppm_place({"-i", t.file("block.geojson"), "-o", t.file("p.geojsonl")}, t);
+  ASSERT_EQ(nd.code, 0) << describe(nd);
+  std::string rs_free = cli::read_text(t.file("p.geojsons"));
+  rs_free.erase(std::remove(rs_free.begin(), rs_free.end(), '\x1e'), rs_free.end());
+  EXPECT_EQ(cli::read_text(t.file("p.geojsonl")), rs_free);
   TempDir q;
   const RunResult seq_ft =
       cli::run_ppm_place({"-i", t.file("block.geojson"), "--output-crs", "EPSG:2249", "-o", q.file("p.geojsons")}, q);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,36 @@ TEST(PpmPlaceOutput, OnePointFeaturePerPlantWithDocumentedProperties) {
   }
   const auto lots = cli::by_lot(plants);
   for (const cli::InLot& lot : input.lots) EXPECT_TRUE(lots.count(lot.id)) << "no plants in lot " << lot.id;
+}
+
+TEST(PpmPlaceOutput, EveryPlantLineIsTheDumpOfItsFeature) {
+  // Plants are written as text, never as a document: each line must be the
+  // bytes nlohmann's dump() prints for what it parses to, escapes included.
+  TempDir t;
+  const std::string id =
+      "Stra\xc3\x9f"
+      "e \"7\" \\ tab\t";
+  const Json doc = {{"type", "FeatureCollection"},
+                    {"features",
+                     {{{"type", "Feature"},
+                       {"properties", {{"id", id}, {"zone", "residential"}, {"ppm", {{"sigma", 0.37}}}}},
+                       {"geometry", {{"type", "Polygon"}, {"coordinates", {rect(0.125, 0, 60, 41.5)}}}}}}}};
+  const std::string in = write_input(t, "lots.geojson", doc);
+  const std::string out = t.file("plants.geojson");
+  const RunResult r = place(t, in, out);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  std::istringstream lines(cli::read_text(out));
+  std::size_t features = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("{\"geometry\"", 0) != 0) continue;
+    if (line.back() == ',') line.pop_back();
+    const Json f = Json::parse(line);
+    ASSERT_EQ(f.dump(), line);
+    EXPECT_EQ(f["properties"]["lot_id"], id);
+    ++features;
+  }
+  EXPECT_GT(features, 20u);
+  EXPECT_EQ(features, cli::load_plants(out).size());
 }
 
 TEST(PpmPlaceOutput, RadiiFollowMuAndSigma) {

@@ -16,6 +16,7 @@
 #include "io/vector.h"
 #include "ppm/osm.h"
 #include "ppm/place.h"
+#include "ppm/plant_output.h"
 #include "ppm/preview.h"
 
 namespace {
@@ -48,27 +49,6 @@ void print_params() {
     std::snprintf(range, sizeof range, "%g-%g", i.lo, i.hi);
     std::printf("%-8s %-9s %-6s %s%s\n", i.name, range, i.unit, i.meaning, i.integer ? " (whole number)" : "");
   }
-}
-
-Json plant_feature(const gf::ppm::Lot& lot, std::size_t n, const gf::ppm::Plant& p,
-                   const gf::ppm::SpeciesCatalogue& catalogue, const gf::geo::Projection& projection, int decimals) {
-  using gf::io::round_to;
-  Json props = {
-      {"id", lot.id + "/" + std::to_string(n)},
-      {"lot_id", lot.id},
-      {"strategy", gf::ppm::strategy_name(p.strategy)},
-      {"layer", p.layer},
-      {"species", catalogue.species[static_cast<std::size_t>(p.species)].id},
-      {"kind", p.tree ? "tree" : "shrub"},
-      {"radius", round_to(p.radius, 3)},
-      {"crown_radius", round_to(p.crown_radius, 3)},
-      {"height", round_to(p.height, 3)},
-      {"age", round_to(p.age, 1)},
-      {"pruning", round_to(p.pruning, 3)},
-  };
-  return {{"type", "Feature"},
-          {"geometry", gf::io::point_geometry(p.position, projection, decimals)},
-          {"properties", std::move(props)}};
 }
 
 Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf::geo::Projection& projection,
@@ -288,18 +268,22 @@ int main(int argc, char** argv) {
         gf::Progress progress(common.progress_mode());
         const auto plants = gf::ppm::place_plants(site, plans, catalogue, options, progress);
 
-        std::vector<Json> features;
+        gf::io::FeatureText features;
         std::size_t total = 0;
+        for (const auto& lot : plants) total += lot.size();
+        features.reserve(total * 300);
         for (std::size_t l = 0; l < site.lots.size(); ++l)
-          for (std::size_t n = 0; n < plants[l].size(); ++n, ++total)
-            features.push_back(plant_feature(site.lots[l], n, plants[l][n], catalogue, projection, decimals));
+          for (std::size_t n = 0; n < plants[l].size(); ++n)
+            gf::ppm::append_plant_feature(features.next(), site.lots[l], n, plants[l][n], catalogue, projection,
+                                          decimals);
         const Json generator = {{"tool", "ppm-place"},
                                 {"version", gf::version_string()},
                                 {"args", common.command_line},
                                 {"seed", common.seed},
                                 {"frame", projection.describe()}};
         gf::OutputSet outputs;
-        gf::io::add_vector_output(outputs, f.output, features, generator, projection, output_format, warn);
+        gf::io::add_vector_output(outputs, f.output, features, generator, gf::io::OutputCrs::of(projection),
+                                  output_format, warn);
         if (!f.lots_output.empty()) {
           std::vector<Json> lots;
           for (std::size_t l = 0; l < site.lots.size(); ++l)
