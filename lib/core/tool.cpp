@@ -1,5 +1,6 @@
 #include "core/tool.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -114,6 +115,7 @@ int run_tool(const std::string& tool, const std::string& description, int argc, 
   CommonOptions common;
   common.tool = tool;
   for (int i = 1; i < argc; ++i) common.command_line += (i > 1 ? " " : "") + std::string(argv[i]);
+  common.arguments.assign(argv + std::min(argc, 1), argv + argc);
 
   CLI::App app(description, tool);
   app.option_defaults()->always_capture_default();

@@ -28,6 +28,7 @@ struct CommonOptions {
   int verbose = 0;                // -v (repeatable)
   std::string progress = "auto";  // --progress[=json]
   std::string command_line;       // the arguments, for the generator block
+  std::vector<std::string> arguments;  // the same, one a word (argv[1..])
 
   ProgressMode progress_mode() const { return parse_progress_mode(progress, quiet); }
   // Prints "tool: warning: where: what" unless quiet.

@@ -425,6 +425,64 @@ std::string dump_feature_collection(const FeatureText& features, const Json& gen
   return out;
 }
 
+FeatureCollectionText split_feature_collection(std::string text, const std::string& path) {
+  FeatureCollectionText out;
+  out.text = std::move(text);
+  const std::string_view all(out.text);
+  std::size_t at = 0;
+  std::size_t line_no = 0;
+  auto next_line = [&](std::string_view& line) {
+    if (at >= all.size()) return false;
+    std::size_t end = all.find('\n', at);
+    if (end == std::string_view::npos) end = all.size();
+    line = all.substr(at, end - at);
+    at = end + 1;
+    ++line_no;
+    return true;
+  };
+  auto fail = [&](const std::string& what) -> void {
+    throw InputError(path + ": line " + std::to_string(line_no),
+                     what + " (not a FeatureCollection as this toolchain writes it: one feature a line)");
+  };
+  auto member = [&](std::string_view line, std::string_view name) {
+    const std::string head = "\"" + std::string(name) + "\":";
+    if (line.rfind(head, 0) != 0 || line.size() < head.size() + 1 || line.back() != ',') return Json();
+    try {
+      return Json::parse(line.substr(head.size(), line.size() - head.size() - 1));
+    } catch (const Json::exception&) {
+      fail("the " + std::string(name) + " is not valid JSON");
+    }
+    return Json();
+  };
+  std::string_view line;
+  if (!next_line(line) || line != "{\"type\":\"FeatureCollection\",") fail("expected {\"type\":\"FeatureCollection\",");
+  if (!next_line(line) || (out.generator = member(line, "generator")).is_null()) fail("expected the generator");
+  if (!next_line(line)) fail("the file ends early");
+  if (line.rfind("\"crs\":", 0) == 0) {
+    if ((out.crs = member(line, "crs")).is_null()) fail("the crs is not valid JSON");
+    if (!next_line(line)) fail("the file ends early");
+  }
+  if (line != "\"features\":[") fail("expected \"features\":[");
+  bool closed = false;
+  while (next_line(line)) {
+    if (line == "]}") {
+      closed = true;
+      break;
+    }
+    if (line.size() < 2 || line.front() != '{') fail("expected a feature");
+    if (line.back() == ',') line.remove_suffix(1);
+    if (line.back() != '}') fail("expected a feature");
+    out.features.push_back(line);
+  }
+  if (!closed) fail("the file ends before the closing ]}");
+  for (std::size_t i = 0; i + 1 < out.features.size(); ++i)
+    if (out.features[i].data()[out.features[i].size()] != ',') fail("a feature without the comma after it");
+  if (!out.features.empty() && out.features.back().data()[out.features.back().size()] == ',')
+    fail("a comma after the last feature");
+  if (at != all.size()) fail("text after the closing ]}");
+  return out;
+}
+
 std::string dump_feature_collection(const std::vector<Json>& features, const Json& generator, const Json& crs) {
   FeatureText text;
   for (const Json& f : features) text.add(f.dump());

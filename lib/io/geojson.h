@@ -143,4 +143,17 @@ class FeatureText {
 // The same from features already written as text.
 std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs = nullptr);
 
+// A file that dump_feature_collection wrote, split back into its parts
+// without parsing the features (each stays the bytes it was written as).
+struct FeatureCollectionText {
+  std::string text;  // the whole file; `features` point into it
+  Json generator;
+  Json crs;  // null when the file has none
+  std::vector<std::string_view> features;
+};
+// InputError naming `path` when the text is not laid out as
+// dump_feature_collection lays it out (another writer's GeoJSON: read it
+// with load_geojson instead).
+FeatureCollectionText split_feature_collection(std::string text, const std::string& path);
+
 }  // namespace gf::io

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/error.h"
 #include "core/output.h"
@@ -14,10 +15,12 @@
 #include "io/geojson.h"
 #include "io/gis_flags.h"
 #include "io/vector.h"
+#include "merge.h"
 #include "ppm/osm.h"
 #include "ppm/place.h"
 #include "ppm/plant_output.h"
 #include "ppm/preview.h"
+#include "ppm/shard.h"
 
 namespace {
 
@@ -39,6 +42,8 @@ struct Flags {
   gf::ppm::StreetLotOptions street;
   bool no_street_lots = false;
   double max_plants = gf::ppm::kDefaultMaxPlants;
+  std::string shard;
+  double shard_tile = 0.0;  // 0: by the site and N (ppm/shard.h shard_tile)
 };
 
 void print_params() {
@@ -100,11 +105,14 @@ Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& pro
 
 int main(int argc, char** argv) {
   Flags f;
+  ppm_place::MergeFlags merge_flags;
+  CLI::App* merge_command = nullptr;
   return gf::run_tool(
       "ppm-place",
       "Places urban vegetation in city lots with procedural placement models.\n"
       "Lots: a GeoJSON of lot polygons (id, zone, optional strategy and ppm parameters) and buildings\n"
-      "(kind: building), or OpenStreetMap layers (--osm-*), whose street blocks become the lots.",
+      "(kind: building), or OpenStreetMap layers (--osm-*), whose street blocks become the lots.\n"
+      "At city scale: --shard K/N places one shard; 'ppm-place merge -i SHARD... -o PLANTS' joins them.",
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
@@ -141,7 +149,6 @@ int main(int argc, char** argv) {
         app.add_option("-o,--output", f.output,
                        "Plants to write, format by extension or --format ('-' = GeoJSON on standard output)")
             ->check(gf::OutputPath)
-            ->required()
             ->group(io);
         app.add_option("--preview", f.preview, "Also write a top-down PNG of lots, envelopes and plants")
             ->check(gf::OutputPath)
@@ -188,6 +195,18 @@ int main(int argc, char** argv) {
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))
             ->group(pl);
+        const std::string cs = "City scale";
+        app.add_option("--shard", f.shard,
+                       "Place only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles, with the "
+                       "halo their plants depend on; 'merge' joins the N outputs byte-identical to one run")
+            ->group(cs);
+        app.add_option("--shard-tile", f.shard_tile,
+                       "With --shard: edge of the square tiles lots go to by their centre (metres in the work "
+                       "frame; 0 = the largest of 16, 32 ... 1024 m that gives 8 N tiles); tiles go to shards in "
+                       "Morton order, cut by estimated work")
+            ->check(CLI::Range(0.0, 1.0e6))
+            ->group(cs);
+        merge_command = ppm_place::add_merge_subcommand(app, merge_flags);
         app.add_flag_callback(
                "--help-params",
                [] {
@@ -198,6 +217,9 @@ int main(int argc, char** argv) {
             ->group(pl);
       },
       [&](gf::CommonOptions& common) {
+        if (merge_command->parsed()) return ppm_place::run_merge(merge_flags, common);
+        if (f.output.empty())
+          throw gf::UsageError("--output", "is required: name the plants to write (-o PLANTS.geojson)");
         const bool osm = !f.osm_highways.empty();
         if (osm == !f.input.empty())
           throw gf::UsageError("", "give either -i LOTS.geojson or --osm-highways (with --osm-areas, --osm-buildings)");
@@ -207,6 +229,24 @@ int main(int argc, char** argv) {
         const gf::io::VectorFormat output_format = gf::io::output_vector_format(f.output, f.gis.format);
         const gf::io::VectorFormat lots_format =
             f.lots_output.empty() ? output_format : gf::io::output_vector_format(f.lots_output, f.gis.format);
+        std::optional<gf::ppm::ShardSpec> shard;
+        gf::ppm::ShardRecord record;
+        if (!f.shard.empty()) {
+          shard = gf::ppm::parse_shard(f.shard);
+          if (output_format != gf::io::VectorFormat::geojson)
+            throw gf::UsageError("--shard",
+                                 "a shard is written as GeoJSON, which the merge reads; choose the "
+                                 "format at the merge (ppm-place merge ... -o PLANTS.gpkg)");
+          if (!f.lots_output.empty() || !f.preview.empty())
+            throw gf::UsageError("--shard",
+                                 "--lots-output and --preview are whole-site outputs: write them "
+                                 "from a run without --shard");
+          record.spec = *shard;
+          gf::ppm::shard_arguments(common.arguments, record);
+        } else if (common.arguments.end() !=
+                   std::find(common.arguments.begin(), common.arguments.end(), "--shard-tile")) {
+          throw gf::UsageError("--shard-tile", "needs --shard K/N");
+        }
         auto warn = [&](const std::string& where, const std::string& what) { common.warn(where, what); };
         std::unique_ptr<tbb::global_control> threads;
         if (f.threads > 0)
@@ -265,22 +305,67 @@ int main(int argc, char** argv) {
         options.spacing_across_lots = !f.independent_lots;
         options.max_plants = f.max_plants;
         const auto plans = gf::ppm::plan_lots(site, presets, catalogue, options);
+
+        // The lots to place: all of them, or a shard's with its halo
+        // (ppm/shard.h); `own` marks those whose plants are written.
+        const gf::ppm::Site* work = &site;
+        const std::vector<gf::ppm::LotPlan>* work_plans = &plans;
+        std::vector<char> own(site.lots.size(), 1);
+        gf::ppm::Site shard_site;
+        std::vector<gf::ppm::LotPlan> shard_plans;
+        std::vector<std::uint32_t> site_index;
+        if (shard) {
+          record.tile = gf::ppm::shard_tile(site, shard->n, f.shard_tile);
+          const std::vector<std::uint32_t> shard_of = gf::ppm::shard_of_lots(site, plans, shard->n, record.tile);
+          std::vector<std::uint32_t> mine;
+          for (std::uint32_t l = 0; l < shard_of.size(); ++l)
+            if (shard_of[l] == shard->k) mine.push_back(l);
+          site_index = gf::ppm::placement_halo(site, plans, mine, options.spacing_across_lots);
+          own.assign(site_index.size(), 0);
+          for (std::size_t i = 0; i < site_index.size(); ++i) {
+            shard_site.lots.push_back(site.lots[site_index[i]]);
+            shard_plans.push_back(plans[site_index[i]]);
+            own[i] = shard_of[site_index[i]] == shard->k;
+          }
+          shard_site.buildings = std::move(site.buildings);
+          work = &shard_site;
+          work_plans = &shard_plans;
+          common.info("shard " + f.shard + ", tiles of " + gf::io::Json(record.tile).dump() +
+                      " m: " + std::to_string(mine.size()) + " of " + std::to_string(site.lots.size()) + " lots, " +
+                      std::to_string(site_index.size() - mine.size()) + " more in the halo");
+        }
         gf::Progress progress(common.progress_mode());
-        const auto plants = gf::ppm::place_plants(site, plans, catalogue, options, progress);
+        const auto plants = gf::ppm::place_plants(*work, *work_plans, catalogue, options, progress);
 
         gf::io::FeatureText features;
         std::size_t total = 0;
-        for (const auto& lot : plants) total += lot.size();
+        for (std::size_t l = 0; l < plants.size(); ++l)
+          if (own[l]) total += plants[l].size();
         features.reserve(total * 300);
-        for (std::size_t l = 0; l < site.lots.size(); ++l)
+        for (std::size_t l = 0; l < work->lots.size(); ++l) {
+          if (!own[l]) continue;
           for (std::size_t n = 0; n < plants[l].size(); ++n)
-            gf::ppm::append_plant_feature(features.next(), site.lots[l], n, plants[l][n], catalogue, projection,
+            gf::ppm::append_plant_feature(features.next(), work->lots[l], n, plants[l][n], catalogue, projection,
                                           decimals);
-        const Json generator = {{"tool", "ppm-place"},
-                                {"version", gf::version_string()},
-                                {"args", common.command_line},
-                                {"seed", common.seed},
-                                {"frame", projection.describe()}};
+          if (shard) record.lots.emplace_back(site_index[l], plants[l].size());
+        }
+        Json generator = {{"tool", "ppm-place"},
+                          {"version", gf::version_string()},
+                          {"args", shard ? gf::ppm::join_arguments(record.arguments) : common.command_line},
+                          {"seed", common.seed},
+                          {"frame", projection.describe()}};
+        if (shard) {
+          std::vector<std::string> files;
+          for (const std::string* path :
+               {&f.input, &f.buildings, &f.osm_highways, &f.osm_areas, &f.osm_buildings, &f.species, &common.config})
+            if (!path->empty()) files.push_back(*path);
+          files.push_back(zones_path);
+          if (f.species.empty()) files.push_back(gf::config_file("species.json"));
+          record.input = gf::ppm::shard_input_hash(files, record);
+          record.lot_count = site.lots.size();
+          record.crs = gf::io::OutputCrs::of(projection);
+          generator["shard"] = record.to_json();
+        }
         gf::OutputSet outputs;
         gf::io::add_vector_output(outputs, f.output, features, generator, gf::io::OutputCrs::of(projection),
                                   output_format, warn);
@@ -299,6 +384,6 @@ int main(int argc, char** argv) {
           outputs.add(f.preview, gf::ppm::render_preview(site, plans, plants, catalogue, po));
         }
         outputs.commit();
-        common.info("placed " + std::to_string(total) + " plants in " + std::to_string(site.lots.size()) + " lots");
+        common.info("placed " + std::to_string(total) + " plants in " + std::to_string(work->lots.size()) + " lots");
       });
 }

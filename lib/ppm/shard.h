@@ -1,0 +1,116 @@
+// City scale: ppm-place cut into shards that cannot change the answer.
+//
+// Lots go to square tiles by their centre (`tile` metres in the work
+// frame), tiles to shards in Morton order, cut into N runs of about equal
+// work (estimate_plants + 1 a lot). Shard K writes the plants of its own
+// lots only, and they are the bytes the one-machine run writes for them:
+//
+//   - parameters: every shard reads the whole input and plans every lot
+//     (plan_lots is cheap: presets and the context smoothing of eq. 5.4), so
+//     each lot's smoothed parameters are the one-machine run's; the lots
+//     within xi of its own lots are the halo of the smoothing;
+//   - placement: a lot's plants depend on its own stream (seed and lot id),
+//     its geometry and the buildings near it, all of which every shard has;
+//   - spacing across lots (resolve_across_lots): a lot gives way only to
+//     lots before it in the rule's order (street lots, then id) whose plants
+//     come within r(x) + r(y) of its own. Those lots give way in turn to
+//     lots before them, so the halo is the closure: the lots before a needed
+//     lot whose boxes come within reach of it (2 (mu + 3 sigma) of each, the
+//     largest radius a plant can draw, with the margin of its index), until
+//     nothing is added. The chain only runs down the order, so it stays
+//     short (a lot's earlier neighbours, theirs, ...), and the halo's
+//     resolve gives own lots exactly the one-machine result.
+//
+// merge_shards puts the shards' plants back in lot order, line by line (the
+// features are copied as written, never parsed): the merged file is
+// byte-identical to the one-machine run for any N.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/geojson.h"
+#include "io/vector.h"
+#include "ppm/place.h"
+
+namespace gf::ppm {
+
+using io::Json;
+
+struct ShardSpec {
+  std::uint32_t k = 0, n = 1;
+};
+
+// "K/N" with 0 <= K < N <= 100000; UsageError naming --shard otherwise.
+ShardSpec parse_shard(const std::string& text);
+
+// The edge of the tiles, metres: `requested` when above 0, else the largest
+// power of two from 16 m to 1,024 m that makes at least 8 n non-empty tiles
+// (16 m when none does), so that the cut has tiles enough to balance.
+double shard_tile(const Site& site, std::uint32_t n, double requested);
+
+// The shard (0 .. n - 1) of every lot, for tiles of `tile` metres.
+std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
+                                         double tile);
+
+// The largest radius a plant of the lot can have (the largest of its layers'
+// RadiusDistribution::hi).
+double largest_radius(const LotPlan& plan);
+
+// The lots whose plants decide those of `own` (sorted site indices, `own`
+// included): `own` itself when plants do not give way across lots, else the
+// closure described above.
+std::vector<std::uint32_t> placement_halo(const Site& site, const std::vector<LotPlan>& plans,
+                                          const std::vector<std::uint32_t>& own, bool across_lots);
+
+// The "shard" record of a shard's generator.
+struct ShardRecord {
+  ShardSpec spec;
+  double tile = 0.0;
+  std::string input;                                      // hash of the inputs and the arguments (hex)
+  std::size_t lot_count = 0;                              // lots in the whole site
+  std::vector<std::pair<std::size_t, std::size_t>> lots;  // (site index, plants written), in order
+  std::vector<std::string> arguments;                     // the command line without the shard flags
+  std::size_t output_argument = 0;                        // the word of `arguments` naming the output
+  std::string output_prefix;  // what comes before the path in that word ("", "--output=", "-o")
+  io::OutputCrs crs;
+
+  Json to_json() const;
+  // InputError naming `path` for a record that is missing or malformed.
+  static ShardRecord from_json(const Json& generator, const std::string& path);
+};
+
+// `arguments` without --shard K/N and --shard-tile M (either form), and where
+// the output's path is in what is left: for the generator and the merge.
+// UsageError when the output's word cannot be found.
+void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record);
+
+// A hash of the inputs' bytes and of the arguments but the output's path
+// (hex): shards of one run share it.
+std::string shard_input_hash(const std::vector<std::string>& files, const ShardRecord& record);
+
+// The words joined by spaces, as CommonOptions::command_line.
+std::string join_arguments(const std::vector<std::string>& words);
+
+// One shard's file, split (io::split_feature_collection) and checked.
+struct ShardFile {
+  std::string path;
+  io::FeatureCollectionText text;
+  ShardRecord record;
+};
+// InputError naming the file when it is not a ppm-place shard.
+ShardFile read_shard(const std::string& path);
+
+struct MergedPlants {
+  io::FeatureText features;
+  Json generator;  // the one-machine run's: the shards', without "shard", args naming `output`
+  io::OutputCrs crs;
+};
+// The shards (in any order) back in lot order. InputError (exit 1) naming
+// the file for shards of other inputs, seeds, versions or N than the first,
+// for a shard given twice or whose lots overlap another's, and naming the
+// shard ("shard 3/8") for one that is missing.
+MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::string& output);
+
+}  // namespace gf::ppm
