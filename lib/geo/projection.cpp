@@ -1,5 +1,8 @@
 #include "geo/projection.h"
 
+#include <array>
+
+#include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 
 #include <cmath>
@@ -127,6 +130,32 @@ Vec2 Projection::lonlat(Vec2 p) const {
   if (units_ == Units::metres) throw InputError("projection", "planar metres have no lon/lat");
   if (work_) return work_->forward(p);
   return utm_reverse(p, zone_, north_);
+}
+
+std::array<double, 16> Projection::local_to_ecef(Vec2 origin) const {
+  // Measured, not derived: the work frame's east and north steps at the
+  // origin carried to ECEF give the columns (grid convergence and scale
+  // included), up is the ellipsoid normal.
+  const GeographicLib::Geocentric& earth = GeographicLib::Geocentric::WGS84();
+  auto ecef = [&](Vec2 p, double h, std::array<double, 3>& out) {
+    const Vec2 ll = lonlat(p);
+    earth.Forward(ll.y, ll.x, h, out[0], out[1], out[2]);
+  };
+  constexpr double step = 1.0;
+  std::array<double, 3> o, e, n, u;
+  ecef(origin, 0.0, o);
+  ecef({origin.x + step, origin.y}, 0.0, e);
+  ecef({origin.x, origin.y + step}, 0.0, n);
+  ecef(origin, step, u);
+  std::array<double, 16> m{};
+  for (int i = 0; i < 3; ++i) {
+    m[static_cast<std::size_t>(i)] = (e[i] - o[i]) / step;
+    m[static_cast<std::size_t>(4 + i)] = (n[i] - o[i]) / step;
+    m[static_cast<std::size_t>(8 + i)] = (u[i] - o[i]) / step;
+    m[static_cast<std::size_t>(12 + i)] = o[i];
+  }
+  m[15] = 1.0;
+  return m;
 }
 
 int Projection::utm_epsg() const {

@@ -15,6 +15,8 @@
 // metres and are written back unchanged.
 #pragma once
 
+#include <array>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +52,11 @@ class Projection {
   Vec2 reverse(Vec2 p) const;
   // Work metres -> WGS 84 lon/lat degrees (Units::lonlat only).
   Vec2 lonlat(Vec2 p) const;
+  // The 4 x 4 matrix (column-major, as 3D Tiles' "transform") taking the
+  // work frame at `origin` (x east, y north, z up from the ellipsoid, metres)
+  // to WGS 84 ECEF metres: the columns are the frame's east, north and up
+  // steps there, so grid convergence and scale are in (Units::lonlat only).
+  std::array<double, 16> local_to_ecef(Vec2 origin) const;
   // e.g. "UTM zone 33N (WGS84)", "local metres", "EPSG:2249 via UTM zone 19N (WGS84)".
   std::string describe() const;
   int zone() const { return zone_; }

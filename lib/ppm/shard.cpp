@@ -61,42 +61,49 @@ double shard_tile(const Site& site, std::uint32_t n, double requested) {
   return 16.0;
 }
 
-std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
-                                         double tile) {
-  const std::size_t count = site.lots.size();
-  std::vector<std::uint32_t> shard(count, 0);
-  if (count == 0 || n <= 1) return shard;
-  // Tile coordinates by centre, from the smallest, clamped to 32 bits.
-  std::vector<std::pair<double, double>> cell(count);
+std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::uint32_t n) {
+  std::vector<std::uint32_t> shard(tiles.size(), 0);
+  if (tiles.empty() || n <= 1) return shard;
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
-  for (std::size_t l = 0; l < count; ++l) {
-    cell[l] = {std::floor(site.lots[l].centre.x / tile), std::floor(site.lots[l].centre.y / tile)};
-    x0 = std::min(x0, cell[l].first);
-    y0 = std::min(y0, cell[l].second);
+  for (const TileWork& t : tiles) {
+    x0 = std::min(x0, t.x);
+    y0 = std::min(y0, t.y);
   }
   auto clamp32 = [](double v) {
     return static_cast<std::uint32_t>(
         std::clamp(v, 0.0, static_cast<double>(std::numeric_limits<std::uint32_t>::max())));
   };
-  std::map<std::uint64_t, std::vector<std::size_t>> tiles;  // Morton code -> lots, in site order
-  for (std::size_t l = 0; l < count; ++l)
-    tiles[morton(clamp32(cell[l].first - x0), clamp32(cell[l].second - y0))].push_back(l);
-  std::vector<double> work;
+  std::vector<std::pair<std::uint64_t, std::size_t>> order;  // (Morton code, tile)
+  for (std::size_t t = 0; t < tiles.size(); ++t)
+    order.emplace_back(morton(clamp32(tiles[t].x - x0), clamp32(tiles[t].y - y0)), t);
+  std::sort(order.begin(), order.end());
   double total = 0.0;
-  for (const auto& [code, lots] : tiles) {
-    double w = 0.0;
-    for (std::size_t l : lots) w += estimate_plants(site.lots[l], plans[l]) + 1.0;
-    work.push_back(w);
-    total += w;
-  }
+  for (const auto& [code, t] : order) total += tiles[t].work;
   double before = 0.0;
-  std::size_t t = 0;
-  for (const auto& [code, lots] : tiles) {
-    const double middle = (before + 0.5 * work[t]) / total;
-    const auto k = static_cast<std::uint32_t>(std::min<double>(n - 1, std::floor(middle * n)));
-    for (std::size_t l : lots) shard[l] = k;
-    before += work[t++];
+  for (const auto& [code, t] : order) {
+    const double middle = total > 0.0 ? (before + 0.5 * tiles[t].work) / total : 0.0;
+    shard[t] = static_cast<std::uint32_t>(std::min<double>(n - 1, std::floor(middle * n)));
+    before += tiles[t].work;
   }
+  return shard;
+}
+
+std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
+                                         double tile) {
+  std::map<std::pair<double, double>, std::size_t> index;  // tile -> its place in `tiles`
+  std::vector<TileWork> tiles;
+  std::vector<std::size_t> tile_of(site.lots.size());
+  for (std::size_t l = 0; l < site.lots.size(); ++l) {
+    const std::pair<double, double> key{std::floor(site.lots[l].centre.x / tile),
+                                        std::floor(site.lots[l].centre.y / tile)};
+    const auto [it, added] = index.emplace(key, tiles.size());
+    if (added) tiles.push_back({key.first, key.second, 0.0});
+    tile_of[l] = it->second;
+    tiles[it->second].work += estimate_plants(site.lots[l], plans[l]) + 1.0;
+  }
+  const std::vector<std::uint32_t> shard_of_tile = cut_tiles(tiles, n);
+  std::vector<std::uint32_t> shard(site.lots.size());
+  for (std::size_t l = 0; l < site.lots.size(); ++l) shard[l] = shard_of_tile[tile_of[l]];
   return shard;
 }
 
@@ -185,8 +192,8 @@ ShardRecord ShardRecord::from_json(const Json& generator, const std::string& pat
   return r;
 }
 
-void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record) {
-  record.arguments.clear();
+std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments) {
+  std::vector<std::string> out;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& a = arguments[i];
     if (a == "--shard" || a == "--shard-tile") {
@@ -194,8 +201,13 @@ void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& rec
       continue;
     }
     if (a.rfind("--shard=", 0) == 0 || a.rfind("--shard-tile=", 0) == 0) continue;
-    record.arguments.push_back(a);
+    out.push_back(a);
   }
+  return out;
+}
+
+void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record) {
+  record.arguments = without_shard_flags(arguments);
   const std::vector<std::string>& w = record.arguments;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if ((w[i] == "-o" || w[i] == "--output") && i + 1 < w.size()) {
@@ -217,11 +229,9 @@ void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& rec
   throw UsageError("--shard", "cannot find the output (-o PATH) among the arguments");
 }
 
-std::string shard_input_hash(const std::vector<std::string>& files, const ShardRecord& record) {
-  std::uint64_t h = hash_string("ppm-place shard");
+std::string shard_input_hash(const std::vector<std::string>& files, const std::vector<std::string>& words) {
+  std::uint64_t h = hash_string("shard");
   for (const std::string& path : files) h = mix64(h ^ hash_string(read_file(path)));
-  std::vector<std::string> words = record.arguments;
-  if (record.output_argument < words.size()) words[record.output_argument] = record.output_prefix;
   for (const std::string& w : words) h = mix64(h ^ hash_string(w));
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

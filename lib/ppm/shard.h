@@ -50,6 +50,15 @@ ShardSpec parse_shard(const std::string& text);
 // (16 m when none does), so that the cut has tiles enough to balance.
 double shard_tile(const Site& site, std::uint32_t n, double requested);
 
+// A tile (its column and row, any integers) and its estimated work.
+struct TileWork {
+  double x = 0.0, y = 0.0;
+  double work = 0.0;
+};
+// The shard (0 .. n - 1) of every tile: tiles in Morton order, cut into n
+// runs of about equal work (a tile goes where the middle of its work falls).
+std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::uint32_t n);
+
 // The shard (0 .. n - 1) of every lot, for tiles of `tile` metres.
 std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
                                          double tile);
@@ -81,14 +90,17 @@ struct ShardRecord {
   static ShardRecord from_json(const Json& generator, const std::string& path);
 };
 
-// `arguments` without --shard K/N and --shard-tile M (either form), and where
-// the output's path is in what is left: for the generator and the merge.
+// record.arguments = without_shard_flags(arguments), and where the output's
+// path is in them: for the generator and the merge.
 // UsageError when the output's word cannot be found.
 void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record);
 
-// A hash of the inputs' bytes and of the arguments but the output's path
-// (hex): shards of one run share it.
-std::string shard_input_hash(const std::vector<std::string>& files, const ShardRecord& record);
+// A hash of the inputs' bytes and of `words` (the arguments without the
+// shard flags and the output's path), hex: the shards of one run share it.
+std::string shard_input_hash(const std::vector<std::string>& files, const std::vector<std::string>& words);
+
+// `arguments` without --shard K/N and --shard-tile M (either form).
+std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments);
 
 // The words joined by spaces, as CommonOptions::command_line.
 std::string join_arguments(const std::vector<std::string>& words);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -108,6 +109,56 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
 
 RunResult run_program(const std::string& program, const std::vector<std::string>& args, const TempDir& scratch) {
   return run_command(shell_quote(program), args, scratch);
+}
+
+namespace {
+std::uint32_t u32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  if (at + 4 <= s.size()) std::memcpy(&v, s.data() + at, 4);
+  return v;
+}
+
+std::string validator_node_path() {
+  if (const char* d = std::getenv("GF_GLTF_VALIDATOR_DIR")) return std::string("NODE_PATH=") + shell_quote(d) + " ";
+  if (const char* d = std::getenv("NODE_PATH")) return std::string("NODE_PATH=") + shell_quote(d) + " ";
+  return "";
+}
+}  // namespace
+
+Json glb_json(const std::string& bytes) {
+  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF" || u32(bytes, 4) != 2 || u32(bytes, 8) != bytes.size() ||
+      u32(bytes, 16) != 0x4E4F534Au)
+    return nullptr;
+  return Json::parse(bytes.substr(20, u32(bytes, 12)), nullptr, false);
+}
+
+std::string gltf_validator_missing() {
+  if (std::system("command -v node >/dev/null 2>&1") != 0) return "Node.js (node) not installed";
+  if (std::system((validator_node_path() + "node -e \"require('gltf-validator')\" >/dev/null 2>&1").c_str()) != 0)
+    return "gltf-validator not installed (npm install --prefix DIR gltf-validator; "
+           "GF_GLTF_VALIDATOR_DIR=DIR/node_modules)";
+  return "";
+}
+
+std::string gltf_validator_errors(const std::vector<std::string>& files, const TempDir& scratch) {
+  const std::string script = scratch.path().string() + ".validate.js";
+  write_text(
+      script,
+      "const v = require('gltf-validator'); const fs = require('fs'); let bad = 0;\n"
+      "(async () => { for (const f of process.argv.slice(2)) {\n"
+      "  const r = await v.validateBytes(new Uint8Array(fs.readFileSync(f)));\n"
+      "  for (const m of r.issues.messages) if (m.severity === 0) console.log(f, m.code, m.pointer, m.message);\n"
+      "  if (r.issues.numErrors > 0) bad = 1; }\n"
+      "  process.exit(bad); })().catch(e => { console.log(String(e)); process.exit(2); });\n");
+  std::string cmd = validator_node_path() + "node " + shell_quote(script);
+  for (const std::string& f : files) cmd += " " + shell_quote(f);
+  cmd += " > " + shell_quote(script + ".out") + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::string out = read_text(script + ".out");
+  std::remove(script.c_str());
+  std::remove((script + ".out").c_str());
+  if (status != 0 && out.empty()) out = "the validator exited with status " + std::to_string(status);
+  return status == 0 ? "" : out;
 }
 
 void obj_box(std::ostringstream& out, int& base, const std::string& name, double x, double y, double z, double sx,

@@ -67,6 +67,15 @@ std::string facade_obj();
 // point (x, y, z) written as (x, z, -y), which a y-up reading turns back.
 std::string facade_obj_y_up();
 
+// The JSON chunk of a GLB, after checking the header; null on a bad file.
+Json glb_json(const std::string& bytes);
+// Why the Khronos glTF validator cannot run here ("" when it can): Node.js
+// and the npm package gltf-validator, found through GF_GLTF_VALIDATOR_DIR
+// (a node_modules folder) or NODE_PATH.
+std::string gltf_validator_missing();
+// The validator's errors for the files, one line each ("" when none).
+std::string gltf_validator_errors(const std::vector<std::string>& files, const TempDir& scratch);
+
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 Json read_json(const std::string& path);

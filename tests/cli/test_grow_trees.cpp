@@ -73,19 +73,7 @@ std::string describe(const RunResult& r) {
   return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err;
 }
 
-std::uint32_t u32(const std::string& s, std::size_t at) {
-  std::uint32_t v = 0;
-  if (at + 4 <= s.size()) std::memcpy(&v, s.data() + at, 4);
-  return v;
-}
-
-// The JSON chunk of a GLB, after checking the header; null on a bad file.
-Json glb_json(const std::string& bytes) {
-  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF" || u32(bytes, 4) != 2 || u32(bytes, 8) != bytes.size() ||
-      u32(bytes, 16) != 0x4E4F534Au)
-    return nullptr;
-  return Json::parse(bytes.substr(20, u32(bytes, 12)), nullptr, false);
-}
+using cli::glb_json;
 
 std::set<std::string> plant_node_names(const Json& j) {
   std::set<std::string> names;
@@ -188,34 +176,15 @@ TEST(GrowTrees, BadPlantsFailOrAreSkipped) {
 }
 
 TEST(GrowTrees, PassesTheKhronosValidator) {
-  std::string node_path;
-  if (const char* d = std::getenv("GF_GLTF_VALIDATOR_DIR"))
-    node_path = std::string("NODE_PATH='") + d + "' ";
-  else if (const char* d2 = std::getenv("NODE_PATH"))
-    node_path = std::string("NODE_PATH='") + d2 + "' ";
-  if (std::system("command -v node >/dev/null 2>&1") != 0) GTEST_SKIP() << "Node.js (node) not installed";
-  if (std::system((node_path + "node -e \"require('gltf-validator')\" >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "gltf-validator not installed (npm install --prefix DIR gltf-validator; "
-                    "GF_GLTF_VALIDATOR_DIR=DIR/node_modules)";
+  const std::string missing = cli::gltf_validator_missing();
+  if (!missing.empty()) GTEST_SKIP() << missing;
   Case c(good_plants());
   const RunResult r = c.grow(c.t.file("s.glb"), {"--lod", "all"});
   ASSERT_EQ(r.code, 0) << describe(r);
-  const std::string script = c.t.path().string() + ".validate.js";
-  cli::write_text(
-      script,
-      "const v = require('gltf-validator'); const fs = require('fs'); let bad = 0;\n"
-      "(async () => { for (const f of process.argv.slice(2)) {\n"
-      "  const r = await v.validateBytes(new Uint8Array(fs.readFileSync(f)));\n"
-      "  for (const m of r.issues.messages) if (m.severity === 0) console.log(f, m.code, m.pointer, m.message);\n"
-      "  if (r.issues.numErrors > 0) bad = 1; }\n"
-      "  process.exit(bad); })().catch(e => { console.log(String(e)); process.exit(2); });\n");
-  std::string cmd = node_path + "node '" + script + "'";
-  for (const std::string s : {"s", "s-reduced", "s-billboard", "s-points"}) cmd += " '" + c.t.file(s + ".glb") + "'";
-  cmd += " > '" + script + ".out' 2>&1";
-  const int status = std::system(cmd.c_str());
-  EXPECT_EQ(status, 0) << cli::read_text(script + ".out");
-  std::remove(script.c_str());
-  std::remove((script + ".out").c_str());
+  std::vector<std::string> files;
+  for (const std::string s : {"s", "s-reduced", "s-billboard", "s-points"}) files.push_back(c.t.file(s + ".glb"));
+  const std::string report = cli::gltf_validator_errors(files, c.t);
+  EXPECT_TRUE(report.empty()) << report;
 }
 
 }  // namespace

@@ -5,12 +5,16 @@
 // optionally with the skeletons as JSON and a preview PNG. The output frame,
 // nodes, extras and levels of detail: growth/scene.h. Bad plants are errors
 // (exit 1, nothing written), or with --skip-invalid skipped with a warning;
-// the checks: growth/plants_input.h.
+// the checks: growth/plants_input.h. --tiles DIR writes an OGC 3D Tiles
+// tileset (growth/tiles.h); with --shard K/N only one shard's tiles, and
+// `grow-trees merge --tiles DIR` writes the tileset of all shards.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -24,10 +28,12 @@
 #include "growth/plants_input.h"
 #include "growth/scene.h"
 #include "growth/skeleton_json.h"
+#include "growth/tiles.h"
 #include "growth/tree_mesh.h"
 #include "io/geojson.h"
 #include "io/gis_flags.h"
 #include "io/vector.h"
+#include "ppm/shard.h"
 #include "ppm/site.h"
 #include "ppm/species.h"
 
@@ -47,6 +53,12 @@ struct Flags {
   int threads = 0;
   int preview_size = 1200;
   double max_growth_work = gf::growth::kDefaultMaxMarkerCycles;
+  std::string tiles, shard;
+  double tile_size = gf::growth::kDefaultTileSize;
+};
+
+struct MergeFlags {
+  std::string tiles;
 };
 
 std::string with_suffix(const std::string& path, const std::string& suffix) {
@@ -58,8 +70,74 @@ std::string with_suffix(const std::string& path, const std::string& suffix) {
 
 }  // namespace
 
+void run_merge(const MergeFlags& m, gf::CommonOptions& common) {
+  namespace fs = std::filesystem;
+  const fs::path dir(m.tiles);
+  if (!fs::is_directory(dir / "shards"))
+    throw gf::InputError(m.tiles, "no shards/ folder: not the --tiles folder of a sharded grow-trees run");
+  std::vector<std::string> records;
+  for (const auto& e : fs::directory_iterator(dir / "shards"))
+    if (e.path().extension() == ".json") records.push_back(e.path().string());
+  std::sort(records.begin(), records.end());
+  if (records.empty()) throw gf::InputError((dir / "shards").string(), "no shard records");
+  std::vector<gf::growth::TileRecord> tiles;
+  gf::growth::TilesetFrame frame;
+  gf::io::Json first;
+  std::string first_path;
+  std::vector<std::string> by_k;
+  for (const std::string& path : records) {
+    const gf::io::Json j = gf::io::read_json_file(path);
+    const gf::io::Json shard = j.value("shard", gf::io::Json());
+    if (!shard.is_object() || !shard.contains("k") || !shard.contains("n") || !shard.contains("input"))
+      throw gf::InputError(path, "not a grow-trees shard record");
+    const auto k = shard["k"].get<std::size_t>(), n = shard["n"].get<std::size_t>();
+    gf::growth::TilesetFrame this_frame;
+    auto these = gf::growth::tile_records_from_json(j, this_frame, path);
+    if (first.is_null()) {
+      first = j;
+      first_path = path;
+      frame = this_frame;
+      by_k.assign(n, "");
+    } else {
+      const gf::io::Json& a = first["shard"];
+      if (n != a["n"].get<std::size_t>() || shard["input"] != a["input"] ||
+          j["asset_extras"] != first["asset_extras"] ||
+          j.value("transform", gf::io::Json()) != first.value("transform", gf::io::Json()) ||
+          j["tile_size"] != first["tile_size"] || j["generator"] != first["generator"])
+        throw gf::InputError(path, "a shard of another run (its inputs, arguments, N or frame differ from " +
+                                       first_path + "'s): remove it or run the shards again");
+    }
+    if (k >= by_k.size()) throw gf::InputError(path, "its shard record has K outside 0 .. N - 1");
+    if (!by_k[k].empty())
+      throw gf::InputError(path, "shard " + std::to_string(k) + " recorded twice (also " + by_k[k] + ")");
+    by_k[k] = path;
+    for (const auto& t : these) {
+      for (gf::growth::Lod lod :
+           {gf::growth::Lod::points, gf::growth::Lod::billboard, gf::growth::Lod::reduced, gf::growth::Lod::full})
+        if (!fs::is_regular_file(dir / gf::growth::tile_file(t.key, lod)))
+          throw gf::InputError(path, "its tile " + gf::growth::tile_file(t.key, lod) + " is missing");
+      tiles.push_back(t);
+    }
+  }
+  for (std::size_t k = 0; k < by_k.size(); ++k)
+    if (by_k[k].empty())
+      throw gf::InputError("shard " + std::to_string(k) + "/" + std::to_string(by_k.size()),
+                           "missing: no record in " + (dir / "shards").string());
+  std::sort(tiles.begin(), tiles.end(),
+            [](const gf::growth::TileRecord& a, const gf::growth::TileRecord& b) { return a.key < b.key; });
+  for (std::size_t i = 1; i < tiles.size(); ++i)
+    if (tiles[i].key == tiles[i - 1].key)
+      throw gf::InputError(m.tiles, "tile " + tiles[i].key.name() + " is in two shards (shards of another cut)");
+  gf::OutputSet outputs;
+  outputs.add((dir / "tileset.json").string(), gf::growth::tileset_json(tiles, frame));
+  outputs.commit();
+  common.info("tileset of " + std::to_string(tiles.size()) + " tiles from " + std::to_string(by_k.size()) + " shards");
+}
+
 int main(int argc, char** argv) {
   Flags f;
+  MergeFlags merge_flags;
+  CLI::App* merge_command = nullptr;
   return gf::run_tool(
       "grow-trees",
       "Grows the plants placed by ppm-place into branching skeletons, lot by lot, and writes them\n"
@@ -67,20 +145,29 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app, gf::CommonOptions&) {
         const std::string io = "Input and output";
-        app.add_option("-i,--input", f.input, "Plants (as written by ppm-place), any vector format")
+        app.add_option("-i,--input", f.input, "Plants (as written by ppm-place), any vector format (required)")
             ->check(gf::InputPath)
-            ->required()
             ->group(io);
-        app.add_option("--lots", f.lots, "Lots (e.g. ppm-place --lots-output; may hold buildings), any vector format")
+        app.add_option("--lots", f.lots,
+                       "Lots (e.g. ppm-place --lots-output; may hold buildings), any vector format (required)")
             ->check(gf::InputPath)
-            ->required()
             ->group(io);
         app.add_option("--buildings", f.buildings, "Buildings (kind: building, height in m), any vector format")
             ->check(gf::InputPath)
             ->group(io);
-        app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output)")
+        app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output); needed unless --tiles")
             ->check(gf::OutputPath)
-            ->required()
+            ->group(io);
+        app.add_option("--tiles", f.tiles,
+                       "Also (or instead) write an OGC 3D Tiles 1.1 tileset into this folder: tileset.json and "
+                       "tiles/X_Y/{points,billboard,reduced,full}.glb, lots in square tiles by their centre")
+            ->group(io);
+        app.add_option("--tile-size", f.tile_size, "With --tiles: edge of the tiles, metres in the lots' frame")
+            ->check(CLI::Range(8.0, 100000.0))
+            ->group(io);
+        app.add_option("--shard", f.shard,
+                       "With --tiles: grow only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its "
+                       "tiles; writes those tiles and a record of them, 'merge --tiles DIR' writes tileset.json")
             ->group(io);
         app.add_option("--lod", f.lod,
                        "Level of detail: full, reduced, billboard, points, or all (full to -o, the others to "
@@ -123,8 +210,30 @@ int main(int argc, char** argv) {
         app.add_option("--threads", f.threads, "Worker threads (0 = all cores); the output does not depend on it")
             ->check(CLI::Range(0, 1024))
             ->group(gr);
+        merge_command = app.add_subcommand(
+            "merge",
+            "Writes DIR/tileset.json from the records the N shards of a --tiles DIR --shard K/N run left in\n"
+            "DIR/shards: the tileset of the one-machine run, byte for byte.");
+        merge_command->fallthrough();
+        merge_command->add_option("--tiles", merge_flags.tiles, "The --tiles folder the shards wrote")->required();
       },
       [&](gf::CommonOptions& common) {
+        if (merge_command->parsed()) return run_merge(merge_flags, common);
+        if (f.input.empty()) throw gf::UsageError("--input", "is required: the plants to grow (-i PLANTS.geojson)");
+        if (f.lots.empty()) throw gf::UsageError("--lots", "is required: the lots of the plants (--lots LOTS.geojson)");
+        namespace fs = std::filesystem;
+        std::optional<gf::ppm::ShardSpec> shard;
+        if (!f.shard.empty()) {
+          shard = gf::ppm::parse_shard(f.shard);
+          if (f.tiles.empty()) throw gf::UsageError("--shard", "needs --tiles DIR (the shards write tiles)");
+          if (!f.output.empty() || !f.skeleton_json.empty() || !f.preview.empty())
+            throw gf::UsageError("--shard",
+                                 "-o, --skeleton-json and --preview are whole-scene outputs: with "
+                                 "--shard only --tiles is written");
+        }
+        if (f.output.empty() && f.tiles.empty()) throw gf::UsageError("--output", "is required (or --tiles DIR)");
+        if (!f.tiles.empty() && fs::exists(f.tiles) && !fs::is_directory(f.tiles))
+          throw gf::UsageError("--tiles", f.tiles + " is not a folder");
         if (f.output == "-") {
           if (f.lod == "all") throw gf::UsageError("", "--lod all writes several files: give -o SCENE.glb");
           common.quiet = true;
@@ -188,6 +297,36 @@ int main(int argc, char** argv) {
           for (std::size_t l = 0; l < site.lots.size(); ++l)
             if (wanted.erase(site.lots[l].id)) lots.push_back(l);
           if (!wanted.empty()) throw gf::UsageError("--only", "no lot '" + *wanted.begin() + "' in " + f.lots);
+        }
+
+        // 3D Tiles: the tile of every lot grown; with --shard, only the
+        // lots of this shard's tiles (Morton order, cut by plants).
+        std::vector<gf::growth::TileKey> lot_tile;
+        if (!f.tiles.empty()) {
+          for (std::size_t l : lots) lot_tile.push_back(gf::growth::tile_of(site.lots[l].centre, f.tile_size));
+          if (shard) {
+            std::map<gf::growth::TileKey, std::size_t> index;
+            std::vector<gf::ppm::TileWork> work;
+            std::vector<std::size_t> tile_index;
+            for (std::size_t k = 0; k < lots.size(); ++k) {
+              const auto [it, added] = index.emplace(lot_tile[k], work.size());
+              if (added) work.push_back({static_cast<double>(lot_tile[k].x), static_cast<double>(lot_tile[k].y), 0.0});
+              work[it->second].work += static_cast<double>(by_lot[lots[k]].size()) + 1.0;
+              tile_index.push_back(it->second);
+            }
+            const std::vector<std::uint32_t> shard_of = gf::ppm::cut_tiles(work, shard->n);
+            std::vector<std::size_t> mine;
+            std::vector<gf::growth::TileKey> mine_tiles;
+            for (std::size_t k = 0; k < lots.size(); ++k)
+              if (shard_of[tile_index[k]] == shard->k) {
+                mine.push_back(lots[k]);
+                mine_tiles.push_back(lot_tile[k]);
+              }
+            common.info("shard " + f.shard + ": " + std::to_string(mine.size()) + " of " + std::to_string(lots.size()) +
+                        " lots");
+            lots = std::move(mine);
+            lot_tile = std::move(mine_tiles);
+          }
         }
 
         // Scene origin: whole metres nearest the centre of all lots and buildings.
@@ -256,14 +395,73 @@ int main(int argc, char** argv) {
         progress.finish();
 
         std::vector<gf::growth::Grown> grown;
+        std::vector<std::size_t> grown_lot;  // index into `lots`
         for (std::size_t k = 0; k < lots.size(); ++k)
-          for (std::size_t i = 0; i < skeletons[k].size(); ++i)
+          for (std::size_t i = 0; i < skeletons[k].size(); ++i) {
             grown.push_back({&by_lot[lots[k]][i], &skeletons[k][i], std::move(meshes[k][i])});
+            grown_lot.push_back(k);
+          }
+
+        if (!f.tiles.empty()) {
+          // Tile by tile, each its four levels committed together; the
+          // tileset (or a shard's record of its tiles) last, as the manifest.
+          const fs::path dir(f.tiles);
+          gf::growth::SceneParts tile_parts = parts;
+          tile_parts.buildings.clear();
+          std::map<gf::growth::TileKey, std::vector<std::size_t>> by_tile;
+          for (std::size_t g = 0; g < grown.size(); ++g) by_tile[lot_tile[grown_lot[g]]].push_back(g);
+          std::vector<gf::growth::TileRecord> records;
+          for (const auto& [key, members] : by_tile) {
+            std::vector<gf::growth::Grown> subset;
+            gf::growth::TileRecord record;
+            record.key = key;
+            for (std::size_t g : members) {
+              subset.push_back(grown[g]);
+              record.add(grown[g], parts.origin);
+            }
+            fs::create_directories(dir / "tiles" / key.name());
+            gf::OutputSet tile_outputs;
+            for (gf::growth::Lod lod :
+                 {gf::growth::Lod::points, gf::growth::Lod::billboard, gf::growth::Lod::reduced, gf::growth::Lod::full})
+              tile_outputs.add((dir / gf::growth::tile_file(key, lod)).string(),
+                               gf::growth::build_scene(lod, subset, tile_parts));
+            tile_outputs.commit();
+            records.push_back(record);
+          }
+          gf::growth::TilesetFrame tileset_frame;
+          tileset_frame.tile_size = f.tile_size;
+          tileset_frame.generator = parts.generator;
+          tileset_frame.asset_extras = frame;
+          if (projection.units() == gf::geo::Units::lonlat)
+            tileset_frame.transform = projection.local_to_ecef(parts.origin);
+          gf::OutputSet manifest;
+          if (shard) {
+            std::vector<std::string> files = {f.input, f.lots};
+            for (const std::string* path : {&f.buildings, &f.species})
+              if (!path->empty()) files.push_back(*path);
+            if (f.species.empty()) files.push_back(gf::config_file("species.json"));
+            Json record = gf::growth::tile_records_json(records, tileset_frame);
+            record["shard"] = {
+                {"k", shard->k},
+                {"n", shard->n},
+                {"input", gf::ppm::shard_input_hash(files, gf::ppm::without_shard_flags(common.arguments))}};
+            fs::create_directories(dir / "shards");
+            manifest.add(
+                (dir / "shards" / (std::to_string(shard->k) + "-of-" + std::to_string(shard->n) + ".json")).string(),
+                record.dump(1) + "\n");
+          } else {
+            manifest.add((dir / "tileset.json").string(), gf::growth::tileset_json(records, tileset_frame));
+          }
+          manifest.commit();
+          common.info("tiles: " + std::to_string(records.size()) + " in " + f.tiles);
+        }
 
         gf::OutputSet outputs;
         using gf::growth::build_scene;
         using gf::growth::Lod;
-        if (f.lod == "all") {
+        if (f.output.empty()) {
+          // --tiles only.
+        } else if (f.lod == "all") {
           outputs.add(f.output, build_scene(Lod::full, grown, parts));
           outputs.add(with_suffix(f.output, "-reduced"), build_scene(Lod::reduced, grown, parts));
           outputs.add(with_suffix(f.output, "-billboard"), build_scene(Lod::billboard, grown, parts));
