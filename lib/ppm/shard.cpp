@@ -192,22 +192,34 @@ ShardRecord ShardRecord::from_json(const Json& generator, const std::string& pat
   return r;
 }
 
-std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments) {
+std::vector<std::string> without_flags(const std::vector<std::string>& arguments,
+                                       const std::vector<std::string>& flags) {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& a = arguments[i];
-    if (a == "--shard" || a == "--shard-tile") {
-      ++i;  // and its value
-      continue;
+    bool drop = false;
+    for (const std::string& flag : flags) {
+      if (a == flag) {
+        ++i;  // and its value
+        drop = true;
+      } else if (a.rfind(flag + "=", 0) == 0) {
+        drop = true;
+      }
+      if (drop) break;
     }
-    if (a.rfind("--shard=", 0) == 0 || a.rfind("--shard-tile=", 0) == 0) continue;
-    out.push_back(a);
+    if (!drop) out.push_back(a);
   }
   return out;
 }
 
+std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments) {
+  return without_flags(arguments, {"--shard", "--shard-tile"});
+}
+
 void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record) {
-  record.arguments = without_shard_flags(arguments);
+  // --lots-output is left out too: one shard writes the lots, and the plants
+  // do not depend on it.
+  record.arguments = without_flags(arguments, {"--shard", "--shard-tile", "--lots-output"});
   const std::vector<std::string>& w = record.arguments;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if ((w[i] == "-o" || w[i] == "--output") && i + 1 < w.size()) {

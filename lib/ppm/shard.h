@@ -90,7 +90,8 @@ struct ShardRecord {
   static ShardRecord from_json(const Json& generator, const std::string& path);
 };
 
-// record.arguments = without_shard_flags(arguments), and where the output's
+// record.arguments = the arguments without the shard flags and
+// --lots-output (which one shard writes for all), and where the output's
 // path is in them: for the generator and the merge.
 // UsageError when the output's word cannot be found.
 void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record);
@@ -99,7 +100,10 @@ void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& rec
 // shard flags and the output's path), hex: the shards of one run share it.
 std::string shard_input_hash(const std::vector<std::string>& files, const std::vector<std::string>& words);
 
-// `arguments` without --shard K/N and --shard-tile M (either form).
+// `arguments` without the `flags` and their values ("--flag V" or "--flag=V").
+std::vector<std::string> without_flags(const std::vector<std::string>& arguments,
+                                       const std::vector<std::string>& flags);
+// without_flags(arguments, {"--shard", "--shard-tile"}).
 std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments);
 
 // The words joined by spaces, as CommonOptions::command_line.

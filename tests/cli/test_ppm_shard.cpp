@@ -158,6 +158,23 @@ TEST(PpmPlaceShard, MergeOfSharedCitiesIsTheOneMachineRun) {
   }
 }
 
+TEST(PpmPlaceShard, AShardWritesTheWholeSitesLots) {
+  TempDir t;
+  const std::string d = std::string(GF_SOURCE_DIR) + "/examples/data/berlin-neukoelln/";
+  const std::vector<std::string> args = {"--osm-highways",  d + "highways.geojson",  "--osm-areas", d + "areas.geojson",
+                                         "--osm-buildings", d + "buildings.geojson", "-q"};
+  ASSERT_EQ(cli::run_ppm_place(with(args, {"-o", t.file("p.geojson"), "--lots-output", t.file("one.geojson")}), t).code,
+            0);
+  ASSERT_EQ(cli::run_ppm_place(
+                with(args, {"-o", t.file("s.geojson"), "--lots-output", t.file("shard.geojson"), "--shard", "1/3"}), t)
+                .code,
+            0);
+  const std::string one = cli::read_text(t.file("one.geojson")), shard = cli::read_text(t.file("shard.geojson"));
+  EXPECT_EQ(cli::without_generator_line(shard), cli::without_generator_line(one));
+  EXPECT_GT(cli::read_json(t.file("one.geojson"))["features"].size(), 45u);
+  EXPECT_FALSE(cli::read_json(t.file("shard.geojson"))["generator"].contains("shard"));
+}
+
 TEST(PpmPlaceShard, BadShardFlagsAreUsageErrors) {
   TempDir t;
   const std::string lots = cli::fixture("lots_all_strategies.geojson");
@@ -170,10 +187,9 @@ TEST(PpmPlaceShard, BadShardFlagsAreUsageErrors) {
   const RunResult gpkg =
       cli::run_ppm_place({"--units", "metres", "-i", lots, "-o", t.file("p.gpkg"), "--shard", "0/2"}, t);
   EXPECT_EQ(gpkg.code, 2) << describe(gpkg);
-  const RunResult lots_out = cli::run_ppm_place({"--units", "metres", "-i", lots, "-o", t.file("p.geojson"),
-                                                 "--lots-output", t.file("l.geojson"), "--shard", "0/2"},
-                                                t);
-  EXPECT_EQ(lots_out.code, 2) << describe(lots_out);
+  const RunResult preview = cli::run_ppm_place(
+      {"--units", "metres", "-i", lots, "-o", t.file("p.geojson"), "--preview", t.file("p.png"), "--shard", "0/2"}, t);
+  EXPECT_EQ(preview.code, 2) << describe(preview);
   const RunResult tile =
       cli::run_ppm_place({"--units", "metres", "-i", lots, "-o", t.file("p.geojson"), "--shard-tile", "50"}, t);
   EXPECT_EQ(tile.code, 2) << describe(tile);

@@ -237,10 +237,8 @@ int main(int argc, char** argv) {
             throw gf::UsageError("--shard",
                                  "a shard is written as GeoJSON, which the merge reads; choose the "
                                  "format at the merge (ppm-place merge ... -o PLANTS.gpkg)");
-          if (!f.lots_output.empty() || !f.preview.empty())
-            throw gf::UsageError("--shard",
-                                 "--lots-output and --preview are whole-site outputs: write them "
-                                 "from a run without --shard");
+          if (!f.preview.empty())
+            throw gf::UsageError("--shard", "--preview draws the whole site: write it from a run without --shard");
           record.spec = *shard;
           gf::ppm::shard_arguments(common.arguments, record);
         } else if (common.arguments.end() !=
@@ -327,7 +325,7 @@ int main(int argc, char** argv) {
             shard_plans.push_back(plans[site_index[i]]);
             own[i] = shard_of[site_index[i]] == shard->k;
           }
-          shard_site.buildings = std::move(site.buildings);
+          shard_site.buildings = site.buildings;
           work = &shard_site;
           work_plans = &shard_plans;
           common.info("shard " + f.shard + ", tiles of " + gf::io::Json(record.tile).dump() +
@@ -377,7 +375,10 @@ int main(int argc, char** argv) {
             lots.push_back(lot_feature(site.lots[l], plans[l], projection, decimals));
           for (const auto& b : site.buildings) lots.push_back(building_feature(b, projection, decimals));
           for (const auto& r : site.roads) lots.push_back(road_feature(r, projection, decimals));
-          gf::io::add_vector_output(outputs, f.lots_output, lots, generator, projection, lots_format, warn);
+          // The whole site's lots, the same from every shard (one of them writes it).
+          Json lots_generator = generator;
+          lots_generator.erase("shard");
+          gf::io::add_vector_output(outputs, f.lots_output, lots, lots_generator, projection, lots_format, warn);
         }
         if (!f.preview.empty()) {
           gf::ppm::PreviewOptions po;
