@@ -119,11 +119,11 @@ double largest_radius(const LotPlan& plan) {
 std::vector<std::uint32_t> placement_halo(const Site& site, const std::vector<LotPlan>& plans,
                                           const std::vector<std::uint32_t>& own, bool across_lots) {
   if (!across_lots) return own;
-  // A plant lies within its lot's box inflated by its index's margin
-  // (mu + 3 sigma) and is at most that big: two lots' plants can meet only
-  // where their boxes, each inflated by twice its largest radius, overlap.
+  // A plant lies within its lot's box (free space is tested against it)
+  // and its radius is at most its lot's largest: two lots' plants can clash
+  // only where their boxes, each inflated by its largest radius, overlap.
   std::vector<double> reach(site.lots.size());
-  for (std::size_t l = 0; l < site.lots.size(); ++l) reach[l] = 2.0 * largest_radius(plans[l]);
+  for (std::size_t l = 0; l < site.lots.size(); ++l) reach[l] = largest_radius(plans[l]);
   const std::vector<std::vector<std::uint32_t>> near = lots_near_lots(site, reach);
   // resolve_across_lots's order: street lots first, then by id (ids are unique).
   auto before = [&](std::uint32_t a, std::uint32_t b) {
@@ -158,6 +158,7 @@ Json ShardRecord::to_json() const {
           {"input", input},
           {"lot_count", lot_count},
           {"lots", std::move(lots_json)},
+          {"tail", tail},
           {"arguments", arguments},
           {"output_argument", output_argument},
           {"output_prefix", output_prefix},
@@ -165,10 +166,10 @@ Json ShardRecord::to_json() const {
           {"crs_name", crs.name}};
 }
 
-ShardRecord ShardRecord::from_json(const Json& generator, const std::string& path) {
-  if (!generator.is_object() || generator.value("tool", "") != "ppm-place")
-    throw InputError(path, "not written by ppm-place (its generator names another tool)");
-  if (!generator.contains("shard")) throw InputError(path, "not a shard: ppm-place wrote it without --shard K/N");
+ShardRecord ShardRecord::from_json(const Json& generator, const std::string& path, const std::string& tool) {
+  if (!generator.is_object() || generator.value("tool", "") != tool)
+    throw InputError(path, "not written by " + tool + " (its generator names another tool)");
+  if (!generator.contains("shard")) throw InputError(path, "not a shard: " + tool + " wrote it without --shard K/N");
   const Json& j = generator["shard"];
   ShardRecord r;
   try {
@@ -178,6 +179,7 @@ ShardRecord ShardRecord::from_json(const Json& generator, const std::string& pat
     r.input = j.at("input").get<std::string>();
     r.lot_count = j.at("lot_count").get<std::size_t>();
     for (const Json& e : j.at("lots")) r.lots.emplace_back(e.at(0).get<std::size_t>(), e.at(1).get<std::size_t>());
+    r.tail = j.at("tail").get<std::size_t>();
     r.arguments = j.at("arguments").get<std::vector<std::string>>();
     r.output_argument = j.at("output_argument").get<std::size_t>();
     r.output_prefix = j.at("output_prefix").get<std::string>();
@@ -256,11 +258,11 @@ std::string join_arguments(const std::vector<std::string>& words) {
   return out;
 }
 
-ShardFile read_shard(const std::string& path) {
+ShardFile read_shard(const std::string& path, const std::string& tool) {
   ShardFile f;
   f.path = path;
   f.text = io::split_feature_collection(read_file(path), path);
-  f.record = ShardRecord::from_json(f.text.generator, path);
+  f.record = ShardRecord::from_json(f.text.generator, path, tool);
   std::size_t plants = 0, last = 0;
   for (std::size_t i = 0; i < f.record.lots.size(); ++i) {
     const auto [index, count] = f.record.lots[i];
@@ -269,9 +271,10 @@ ShardFile read_shard(const std::string& path) {
     last = index;
     plants += count;
   }
-  if (plants != f.text.features.size())
-    throw InputError(path, "holds " + std::to_string(f.text.features.size()) + " plants where its shard record says " +
-                               std::to_string(plants) + " (a cut or edited file)");
+  if (plants + f.record.tail != f.text.features.size())
+    throw InputError(path, "holds " + std::to_string(f.text.features.size()) +
+                               " features where its shard record says " + std::to_string(plants + f.record.tail) +
+                               " (a cut or edited file)");
   return f;
 }
 
@@ -292,6 +295,7 @@ MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::strin
     if (s.text.generator.value("frame", "") != first.text.generator.value("frame", "")) differs("frame");
     if (b.tile != a.tile) differs("tile");
     if (b.lot_count != a.lot_count) differs("lot count");
+    if (b.tail != a.tail) differs("trailing features");
     if (s.text.crs != first.text.crs || b.crs.known != a.crs.known || b.crs.name != a.crs.name) differs("CRS");
     if (by_k[b.spec.k])
       throw InputError(s.path, "shard " + std::to_string(b.spec.k) + "/" + std::to_string(b.spec.n) +
@@ -327,6 +331,15 @@ MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::strin
   out.features.reserve(bytes);
   for (const Span& span : spans)
     for (std::size_t i = 0; i < span.count; ++i) out.features.add(span.shard->text.features[span.first + i]);
+  const auto tail_of = [](const ShardFile& s, std::size_t i) {
+    return s.text.features[s.text.features.size() - s.record.tail + i];
+  };
+  for (std::size_t i = 0; i < a.tail; ++i) {
+    for (const ShardFile* s : by_k)
+      if (tail_of(*s, i) != tail_of(first, i))
+        throw InputError(s->path, "its trailing features differ from those of " + first.path);
+    out.features.add(tail_of(first, i));
+  }
   out.generator = first.text.generator;
   out.generator.erase("shard");
   std::vector<std::string> words = a.arguments;
@@ -335,6 +348,18 @@ MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::strin
   out.crs = a.crs;
   out.crs.member = first.text.crs;
   return out;
+}
+
+std::size_t merge_shard_files(const std::vector<std::string>& shards, const std::string& output,
+                              const std::string& format, const std::string& tool, const io::WarnFn& warn) {
+  const io::VectorFormat out_format = io::output_vector_format(output, format);
+  std::vector<ShardFile> files;
+  for (const std::string& path : shards) files.push_back(read_shard(path, tool));
+  const MergedPlants merged = merge_shards(files, output);
+  OutputSet outputs;
+  io::add_vector_output(outputs, output, merged.features, merged.generator, merged.crs, out_format, warn);
+  outputs.commit();
+  return merged.features.size();
 }
 
 }  // namespace gf::ppm

@@ -15,10 +15,11 @@
 //     lots before it in the rule's order (street lots, then id) whose plants
 //     come within r(x) + r(y) of its own. Those lots give way in turn to
 //     lots before them, so the halo is the closure: the lots before a needed
-//     lot whose boxes come within reach of it (2 (mu + 3 sigma) of each, the
-//     largest radius a plant can draw, with the margin of its index), until
-//     nothing is added. The chain only runs down the order, so it stays
-//     short (a lot's earlier neighbours, theirs, ...), and the halo's
+//     lot whose boxes come within reach of it (a plant lies in its lot's box;
+//     each box is inflated by the largest radius its lot can draw, mu + 3
+//     sigma), until nothing is added. The chain only runs down the order,
+//     and lots apart by more than their reach (across a street) cut it, so
+//     it stays short, and the halo's
 //     resolve gives own lots exactly the one-machine result.
 //
 // merge_shards puts the shards' plants back in lot order, line by line (the
@@ -79,15 +80,17 @@ struct ShardRecord {
   double tile = 0.0;
   std::string input;                                      // hash of the inputs and the arguments (hex)
   std::size_t lot_count = 0;                              // lots in the whole site
-  std::vector<std::pair<std::size_t, std::size_t>> lots;  // (site index, plants written), in order
+  std::vector<std::pair<std::size_t, std::size_t>> lots;  // (site index, features written), in order
+  std::size_t tail = 0;  // features after the lots' that every shard writes the same (coverage-infer fit: buildings)
   std::vector<std::string> arguments;                     // the command line without the shard flags
   std::size_t output_argument = 0;                        // the word of `arguments` naming the output
   std::string output_prefix;  // what comes before the path in that word ("", "--output=", "-o")
   io::OutputCrs crs;
 
   Json to_json() const;
-  // InputError naming `path` for a record that is missing or malformed.
-  static ShardRecord from_json(const Json& generator, const std::string& path);
+  // InputError naming `path` for a record that is missing or malformed, or
+  // written by a tool other than `tool`.
+  static ShardRecord from_json(const Json& generator, const std::string& path, const std::string& tool);
 };
 
 // record.arguments = the arguments without the shard flags and
@@ -115,18 +118,24 @@ struct ShardFile {
   io::FeatureCollectionText text;
   ShardRecord record;
 };
-// InputError naming the file when it is not a ppm-place shard.
-ShardFile read_shard(const std::string& path);
+// InputError naming the file when it is not a shard written by `tool`.
+ShardFile read_shard(const std::string& path, const std::string& tool = "ppm-place");
 
 struct MergedPlants {
-  io::FeatureText features;
+  io::FeatureText features;  // plants, or lots
   Json generator;  // the one-machine run's: the shards', without "shard", args naming `output`
   io::OutputCrs crs;
 };
-// The shards (in any order) back in lot order. InputError (exit 1) naming
+// The shards (in any order) back in lot order, then the tail features
+// (from the first shard; every shard must hold the same). InputError (exit 1) naming
 // the file for shards of other inputs, seeds, versions or N than the first,
 // for a shard given twice or whose lots overlap another's, and naming the
 // shard ("shard 3/8") for one that is missing.
 MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::string& output);
+
+// Reads the shards, merges them and queues the result for `output` in
+// `format` (a --format name or ""), committed; returns the features merged.
+std::size_t merge_shard_files(const std::vector<std::string>& shards, const std::string& output,
+                              const std::string& format, const std::string& tool, const io::WarnFn& warn);
 
 }  // namespace gf::ppm

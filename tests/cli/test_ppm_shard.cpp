@@ -274,3 +274,48 @@ TEST(PpmPlaceShard, AShardThatFailedIsRunAgainToTheSameBytes) {
 }
 
 }  // namespace
+
+namespace {
+
+// coverage-infer fit --shard K/N and coverage-infer merge: each lot's fit is
+// its own, so the shards' lots merged are the one-machine lots file.
+TEST(CoverageInferFitShard, MergeOfTheBerlinFitIsTheOneMachineFit) {
+  TempDir t;
+  const std::string d = std::string(GF_SOURCE_DIR) + "/examples/data/berlin-neukoelln/";
+  const RunResult placed = cli::run_ppm_place(
+      {"--osm-highways", d + "highways.geojson", "--osm-areas", d + "areas.geojson", "--osm-buildings",
+       d + "buildings.geojson", "-o", t.file("p.geojson"), "--lots-output", t.file("lots.geojson"), "-q"},
+      t);
+  ASSERT_EQ(placed.code, 0) << describe(placed);
+  const std::vector<std::string> args = {"fit", "-i", d + "trees.geojson", "--lots", t.file("lots.geojson"), "-q"};
+  const std::string out = t.file("fitted.geojson");
+  ASSERT_EQ(cli::run_tool("coverage-infer", with(args, {"-o", out}), t).code, 0);
+  const std::string expected = cli::read_text(out);
+  fs::remove(out);
+  for (int n : {3, 8}) {
+    std::vector<std::string> merge = {"merge", "-q", "-o", out, "-i"};
+    for (int k = 0; k < n; ++k) {
+      const std::string shard = t.file("fit-" + std::to_string(k) + ".geojson");
+      const RunResult r = cli::run_tool(
+          "coverage-infer", with(args, {"-o", shard, "--shard", std::to_string(k) + "/" + std::to_string(n)}), t);
+      ASSERT_EQ(r.code, 0) << describe(r);
+      merge.push_back(shard);
+    }
+    std::swap(merge[5], merge.back());  // any order
+    const RunResult m = cli::run_tool("coverage-infer", merge, t);
+    ASSERT_EQ(m.code, 0) << describe(m);
+    EXPECT_TRUE(cli::read_text(out) == expected) << "N = " << n << ": the merged fit differs from one machine's";
+    fs::remove(out);
+  }
+  // Shards of ppm-place are not shards of a fit.
+  const RunResult wrong = cli::run_ppm_place({"--units", "metres", "-i", cli::fixture("lots_all_strategies.geojson"),
+                                              "-o", t.file("pp.geojson"), "--shard", "0/1"},
+                                             t);
+  ASSERT_EQ(wrong.code, 0) << describe(wrong);
+  const RunResult refused = cli::run_tool("coverage-infer", {"merge", "-o", out, "-i", t.file("pp.geojson")}, t);
+  EXPECT_EQ(refused.code, 1) << describe(refused);
+  EXPECT_NE(refused.err.find("not written by coverage-infer"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <optional>
 #include <unordered_map>
 
@@ -27,6 +28,7 @@
 #include "io/vector.h"
 #include "ppm/place.h"
 #include "ppm/presets.h"
+#include "ppm/shard.h"
 #include "ppm/site.h"
 #include "subcommands.h"
 
@@ -228,14 +230,21 @@ Inputs read_inputs(const FitFlags& f, gf::CommonOptions& common, const std::stri
 }
 
 // Queues the lots output (with the buildings and roads of the lots file) in the format asked for.
+// With a shard record (fit --shard), its generator holds it, the arguments
+// without the shard flags, and the buildings and roads as its tail.
 void add_lots_output(gf::OutputSet& out, const FitFlags& f, const Inputs& in, std::vector<Json> features,
-                     gf::CommonOptions& common) {
+                     gf::CommonOptions& common, gf::ppm::ShardRecord* shard = nullptr) {
   for (const Json& p : in.passthrough) features.push_back(p);
-  const Json generator = {{"tool", "coverage-infer"},
-                          {"version", gf::version_string()},
-                          {"args", common.command_line},
-                          {"seed", common.seed},
-                          {"frame", in.projection.describe()}};
+  Json generator = {{"tool", "coverage-infer"},
+                    {"version", gf::version_string()},
+                    {"args", shard ? gf::ppm::join_arguments(shard->arguments) : common.command_line},
+                    {"seed", common.seed},
+                    {"frame", in.projection.describe()}};
+  if (shard) {
+    shard->tail = in.passthrough.size();
+    shard->crs = gf::io::OutputCrs::of(in.projection);
+    generator["shard"] = shard->to_json();
+  }
   gf::io::add_vector_output(out, f.output, features, generator, in.projection,
                             gf::io::output_vector_format(f.output, f.gis.format),
                             [&](const std::string& w, const std::string& what) { common.warn(w, what); });
@@ -327,11 +336,77 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
   s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres")
       ->check(CLI::IsMember({"lonlat", "metres"}));
   gf::io::add_gis_flags(*s, f.gis, "", {false, true}, "Layer of the lots in a file with several (default: 'lots')");
+  s->add_option("--shard", f.shard,
+                "Fit only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles (each lot's fit "
+                "is its own); 'coverage-infer merge' joins the N outputs byte-identical to one run");
+  s->add_option("--shard-tile", f.shard_tile,
+                "With --shard: edge of the square tiles lots go to by their centre (metres; 0 = by the site and N)")
+      ->check(CLI::Range(0.0, 1.0e6));
   return s;
 }
 
+CLI::App* add_merge_subcommand(CLI::App& app, MergeFlags& f) {
+  CLI::App* s = app.add_subcommand(
+      "merge",
+      "Merges the shards of a 'fit --shard K/N' run (in any order) into one lots file, byte-identical to the\n"
+      "fit on one machine with the same inputs and arguments (its generator names this -o).");
+  s->fallthrough();
+  s->add_option("-i,--input", f.shards, "The shards (GeoJSON written by coverage-infer fit --shard K/N), all N")
+      ->expected(1, -1)
+      ->required()
+      ->check(gf::InputPath);
+  s->add_option("-o,--output", f.output, "Lots to write, format by extension or --format")
+      ->required()
+      ->check(gf::OutputPath);
+  s->add_option("--format", f.format, "Output format: " + gf::io::vector_format_names() + " (default: by extension)");
+  return s;
+}
+
+void run_merge(const MergeFlags& f, gf::CommonOptions& common) {
+  const std::size_t n =
+      gf::ppm::merge_shard_files(f.shards, f.output, f.format, "coverage-infer",
+                                 [&](const std::string& w, const std::string& what) { common.warn(w, what); });
+  common.info("merged " + std::to_string(n) + " features from " + std::to_string(f.shards.size()) + " shards");
+}
+
 void run_fit(const FitFlags& f, gf::CommonOptions& common) {
+  std::optional<gf::ppm::ShardSpec> shard;
+  gf::ppm::ShardRecord record;
+  if (!f.shard.empty()) {
+    shard = gf::ppm::parse_shard(f.shard);
+    if (gf::io::output_vector_format(f.output, f.gis.format) != gf::io::VectorFormat::geojson)
+      throw gf::UsageError("--shard",
+                           "a shard is written as GeoJSON, which the merge reads; choose the format at "
+                           "the merge (coverage-infer merge ... -o LOTS.gpkg)");
+    record.spec = *shard;
+    gf::ppm::shard_arguments(common.arguments, record);
+  }
   Inputs in = read_inputs(f, common, &f.points);
+  // The lots of this shard: tiles by lot centre, cut by area (a lot's fit
+  // costs its raster and its trial plantings, both as its area).
+  std::vector<char> own(in.site.lots.size(), 1);
+  if (shard) {
+    record.tile = gf::ppm::shard_tile(in.site, shard->n, f.shard_tile);
+    std::map<std::pair<double, double>, std::size_t> index;
+    std::vector<gf::ppm::TileWork> tiles;
+    std::vector<std::size_t> tile_of(in.site.lots.size());
+    for (std::size_t l = 0; l < in.site.lots.size(); ++l) {
+      const gf::ppm::Lot& lot = in.site.lots[l];
+      const std::pair<double, double> key{std::floor(lot.centre.x / record.tile),
+                                          std::floor(lot.centre.y / record.tile)};
+      const auto [it, added] = index.emplace(key, tiles.size());
+      if (added) tiles.push_back({key.first, key.second, 0.0});
+      tiles[it->second].work += 1.0 + lot.area / 100.0;
+      tile_of[l] = it->second;
+    }
+    const std::vector<std::uint32_t> shard_of = gf::ppm::cut_tiles(tiles, shard->n);
+    for (std::size_t l = 0; l < own.size(); ++l) own[l] = shard_of[tile_of[l]] == shard->k;
+    record.lot_count = in.site.lots.size();
+    std::vector<std::string> files = {f.points, f.lots, model_path(f.model)};
+    std::vector<std::string> words = record.arguments;
+    words[record.output_argument] = record.output_prefix;
+    record.input = gf::ppm::shard_input_hash(files, words);
+  }
   const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
   const std::string zones_path = gf::config_file("zones.json");
   const gf::ppm::Presets presets =
@@ -354,7 +429,13 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   for (std::size_t k = 0; k < points.size(); ++k)
     grid[key(static_cast<long>(std::floor(points[k].x / cell)), static_cast<long>(std::floor(points[k].y / cell)))]
         .push_back(static_cast<std::uint32_t>(k));
-  for (const gf::ppm::Lot& lot : in.site.lots) {
+  for (std::size_t l = 0; l < in.site.lots.size(); ++l) {
+    if (!own[l]) {
+      progress.advance();
+      continue;
+    }
+    const gf::ppm::Lot& lot = in.site.lots[l];
+    if (shard) record.lots.emplace_back(l, 1);
     std::vector<std::uint32_t> near;
     const gf::geo::Box& b = lot.box;
     const double cells = (std::floor(b.max.x / cell) - std::floor(b.min.x / cell) + 1.0) *
@@ -413,10 +494,10 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   }
   progress.finish();
   gf::OutputSet out;
-  add_lots_output(out, f, in, std::move(features), common);
+  add_lots_output(out, f, in, std::move(features), common, shard ? &record : nullptr);
   out.commit();
   common.info(std::to_string(used) + " of " + std::to_string(points.size()) + " points in " +
-              std::to_string(in.site.lots.size()) + " lots");
+              std::to_string(shard ? record.lots.size() : in.site.lots.size()) + " lots");
 }
 
 CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& f) {

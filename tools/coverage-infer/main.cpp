@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
   CLI::App* train_command = nullptr;
   CLI::App* fit_command = nullptr;
   CLI::App* reconstruct_command = nullptr;
+  CLI::App* merge_command = nullptr;
+  coverage_infer::MergeFlags merge_flags;
   return gf::run_tool(
       "coverage-infer",
       "Maps vegetation coverage in an RGB or RGB+NIR raster (GeoTIFF, PNG or JPEG with a world file).\n"
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
         train_command = coverage_infer::add_train_subcommand(app, train_flags);
         fit_command = coverage_infer::add_fit_subcommand(app, fit_flags);
         reconstruct_command = coverage_infer::add_reconstruct_subcommand(app, fit_flags);
+        merge_command = coverage_infer::add_merge_subcommand(app, merge_flags);
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")
             ->check(gf::InputPath)
@@ -225,6 +228,7 @@ int main(int argc, char** argv) {
         fit_flags.max_pixels = f.max_pixels;
         if (fit_command->parsed()) return coverage_infer::run_fit(fit_flags, common);
         if (reconstruct_command->parsed()) return coverage_infer::run_reconstruct(fit_flags, common);
+        if (merge_command->parsed()) return coverage_infer::run_merge(merge_flags, common);
         if (!f.train_pixels.empty()) return train_pixel_model(f, common);
         if (f.input.empty() || f.output.empty())
           throw gf::UsageError("", "give -i IMAGE -o COVERAGE.png, or a subcommand: stats, fit, reconstruct, train");

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -52,10 +53,20 @@ struct FitFlags {
   gf::io::GisFlags gis;
   bool skip_invalid = false;
   std::uint64_t max_pixels = 0;  // the tool's --max-pixels
+  std::string shard;             // fit: --shard K/N
+  double shard_tile = 0.0;       // fit: --shard-tile (0: by the site and N)
 };
 CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& flags);
 CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& flags);
 void run_fit(const FitFlags& flags, gf::CommonOptions& common);
+
+// coverage-infer merge: the shards of a fit --shard K/N run -> one lots file.
+struct MergeFlags {
+  std::vector<std::string> shards;
+  std::string output, format;
+};
+CLI::App* add_merge_subcommand(CLI::App& app, MergeFlags& flags);
+void run_merge(const MergeFlags& flags, gf::CommonOptions& common);
 void run_reconstruct(const FitFlags& flags, gf::CommonOptions& common);
 
 }  // namespace coverage_infer

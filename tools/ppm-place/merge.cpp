@@ -2,7 +2,6 @@
 // the one-machine run writes (lib/ppm/shard.h).
 #include "merge.h"
 
-#include "core/output.h"
 #include "io/vector.h"
 #include "ppm/shard.h"
 
@@ -28,16 +27,10 @@ CLI::App* add_merge_subcommand(CLI::App& app, MergeFlags& f) {
 
 void run_merge(const MergeFlags& f, gf::CommonOptions& common) {
   if (f.output == "-") common.quiet = true;
-  const gf::io::VectorFormat format = gf::io::output_vector_format(f.output, f.format);
-  std::vector<gf::ppm::ShardFile> shards;
-  for (const std::string& path : f.shards) shards.push_back(gf::ppm::read_shard(path));
-  const gf::ppm::MergedPlants merged = gf::ppm::merge_shards(shards, f.output);
-  gf::OutputSet outputs;
-  gf::io::add_vector_output(outputs, f.output, merged.features, merged.generator, merged.crs, format,
-                            [&](const std::string& w, const std::string& what) { common.warn(w, what); });
-  outputs.commit();
-  common.info("merged " + std::to_string(merged.features.size()) + " plants from " + std::to_string(shards.size()) +
-              " shards");
+  const std::size_t n =
+      gf::ppm::merge_shard_files(f.shards, f.output, f.format, "ppm-place",
+                                 [&](const std::string& w, const std::string& what) { common.warn(w, what); });
+  common.info("merged " + std::to_string(n) + " plants from " + std::to_string(f.shards.size()) + " shards");
 }
 
 }  // namespace ppm_place

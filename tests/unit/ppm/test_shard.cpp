@@ -97,10 +97,9 @@ TEST(Shard, TilesGoToShardsInRunsOfAboutEqualWork) {
 }
 
 TEST(Shard, TheHaloIsTheClosureDownTheOrder) {
-  // A row of 2 m strips, ids in order west to east; mu 1, sigma 0 reaches
-  // 2 m, so a strip's box, inflated by twice that, meets two strips on each
-  // side. The halo of the last strip is every strip before it (each gives
-  // way to the one west of it), and none after.
+  // A row of 2 m strips, ids in order west to east; mu 1, sigma 0: plants
+  // of radius 1, so a strip's box, inflated by 1 m, meets its neighbours' boxes. The halo of the last strip is every
+  // strip before it (each gives way to the one west of it), and none after.
   Site site;
   for (int i = 0; i < 12; ++i) {
     site.lots.push_back(lot_at("s" + std::string(1, static_cast<char>('a' + i)), 2.0 * i, 0, 2, 30));
