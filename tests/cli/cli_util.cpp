@@ -125,6 +125,18 @@ std::string validator_node_path() {
 }
 }  // namespace
 
+std::vector<std::string> files_under(const fs::path& dir, const std::string& skip) {
+  std::vector<std::string> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      const std::string rel = fs::relative(e.path(), dir).string();
+      if (skip.empty() || rel.rfind(skip, 0) != 0) out.push_back(rel);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 Json glb_json(const std::string& bytes) {
   if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF" || u32(bytes, 4) != 2 || u32(bytes, 8) != bytes.size() ||
       u32(bytes, 16) != 0x4E4F534Au)

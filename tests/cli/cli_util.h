@@ -76,6 +76,10 @@ std::string gltf_validator_missing();
 // The validator's errors for the files, one line each ("" when none).
 std::string gltf_validator_errors(const std::vector<std::string>& files, const TempDir& scratch);
 
+// The regular files under `dir`, relative and sorted, but those under
+// `skip` ("shards/": a sharded run's records).
+std::vector<std::string> files_under(const fs::path& dir, const std::string& skip = "");
+
 std::string read_text(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 Json read_json(const std::string& path);

@@ -21,17 +21,6 @@ std::string describe(const RunResult& r) {
   return r.command + "\nexit " + std::to_string(r.code) + "\nstderr: " + r.err + "\nstdout: " + r.out;
 }
 
-std::vector<std::string> files_under(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) {
-      const std::string rel = fs::relative(e.path(), dir).string();
-      if (rel.rfind("shards/", 0) != 0) out.push_back(rel);
-    }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TEST(ForestryChain, EightShardsOnTheBerlinSampleAreTheOneMachineRun) {
   TempDir t;
   const std::string d = std::string(GF_SOURCE_DIR) + "/examples/data/berlin-neukoelln/";
@@ -79,9 +68,9 @@ TEST(ForestryChain, EightShardsOnTheBerlinSampleAreTheOneMachineRun) {
                                         tiles.string(), "--seed", "7", "-q"},
                                        t);
   ASSERT_EQ(grow.code, 0) << describe(grow);
-  const std::vector<std::string> files = files_under(tiles);
+  const std::vector<std::string> files = cli::files_under(tiles, "shards/");
   ASSERT_GT(files.size(), 4u);
-  EXPECT_EQ(files_under(out / "tiles"), files);
+  EXPECT_EQ(cli::files_under(out / "tiles", "shards/"), files);
   for (const std::string& f : files)
     EXPECT_TRUE(cli::read_text((tiles / f).string()) == cli::read_text((out / "tiles" / f).string())) << f;
 }

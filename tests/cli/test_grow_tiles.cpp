@@ -57,19 +57,6 @@ struct Site {
   }
 };
 
-// Files under `dir` (relative, sorted), leaving out shards/.
-std::vector<std::string> tile_files(const fs::path& dir) {
-  std::vector<std::string> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) {
-      const std::string rel = fs::relative(e.path(), dir).string();
-      if (rel.rfind("shards/", 0) != 0) out.push_back(rel);
-    }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 using Box = std::array<double, 6>;  // min x y z, max x y z
 
 Box box_of(const Json& bv) {
@@ -161,7 +148,7 @@ TEST(GrowTreesTiles, ATilesetOfBoundedGlbsOnTheEllipsoid) {
   EXPECT_GE(root.at("children").size(), 4u) << "60 m tiles over a 190 x 130 m site";
   EXPECT_EQ(contents, 4 * root["children"].size());
   // Every file written is content of the tileset.
-  std::vector<std::string> files = tile_files(dir);
+  std::vector<std::string> files = cli::files_under(dir, "shards/");
   files.erase(std::remove(files.begin(), files.end(), "tileset.json"), files.end());
   std::sort(uris.begin(), uris.end());
   EXPECT_EQ(files, uris);
@@ -206,7 +193,7 @@ TEST(GrowTreesTiles, ShardsMergeToTheOneMachineTilesetByteForByte) {
   Site s;
   const fs::path one = s.t.path() / "one";
   ASSERT_EQ(s.grow({"--tiles", one.string()}).code, 0);
-  const std::vector<std::string> files = tile_files(one);
+  const std::vector<std::string> files = cli::files_under(one, "shards/");
   ASSERT_GT(files.size(), 8u);
   for (int n : {1, 3, 8}) {
     const fs::path dir = s.t.path() / ("n" + std::to_string(n));
@@ -217,7 +204,7 @@ TEST(GrowTreesTiles, ShardsMergeToTheOneMachineTilesetByteForByte) {
     EXPECT_FALSE(fs::exists(dir / "tileset.json")) << "the merge writes it";
     const RunResult m = cli::run_tool("grow-trees", {"merge", "--tiles", dir.string()}, s.t);
     ASSERT_EQ(m.code, 0) << describe(m);
-    EXPECT_EQ(tile_files(dir), files) << "N = " << n;
+    EXPECT_EQ(cli::files_under(dir, "shards/"), files) << "N = " << n;
     for (const std::string& f : files)
       EXPECT_TRUE(cli::read_text((dir / f).string()) == cli::read_text((one / f).string())) << "N = " << n << ": " << f;
   }

@@ -336,37 +336,15 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& f) {
   s->add_option("--units", f.units, "Coordinates: lonlat (in their CRS, WGS 84 lon/lat by default) or metres")
       ->check(CLI::IsMember({"lonlat", "metres"}));
   gf::io::add_gis_flags(*s, f.gis, "", {false, true}, "Layer of the lots in a file with several (default: 'lots')");
-  s->add_option("--shard", f.shard,
-                "Fit only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles (each lot's fit "
-                "is its own); 'coverage-infer merge' joins the N outputs byte-identical to one run");
+  CLI::Option* shard = s->add_option("--shard", f.shard,
+                                     "Fit only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles "
+                                     "(each lot's fit is its own); 'coverage-infer merge' joins the N outputs "
+                                     "byte-identical to one run");
   s->add_option("--shard-tile", f.shard_tile,
                 "With --shard: edge of the square tiles lots go to by their centre (metres; 0 = by the site and N)")
-      ->check(CLI::Range(0.0, 1.0e6));
+      ->check(CLI::Range(0.0, 1.0e6))
+      ->needs(shard);
   return s;
-}
-
-CLI::App* add_merge_subcommand(CLI::App& app, MergeFlags& f) {
-  CLI::App* s = app.add_subcommand(
-      "merge",
-      "Merges the shards of a 'fit --shard K/N' run (in any order) into one lots file, byte-identical to the\n"
-      "fit on one machine with the same inputs and arguments (its generator names this -o).");
-  s->fallthrough();
-  s->add_option("-i,--input", f.shards, "The shards (GeoJSON written by coverage-infer fit --shard K/N), all N")
-      ->expected(1, -1)
-      ->required()
-      ->check(gf::InputPath);
-  s->add_option("-o,--output", f.output, "Lots to write, format by extension or --format")
-      ->required()
-      ->check(gf::OutputPath);
-  s->add_option("--format", f.format, "Output format: " + gf::io::vector_format_names() + " (default: by extension)");
-  return s;
-}
-
-void run_merge(const MergeFlags& f, gf::CommonOptions& common) {
-  const std::size_t n =
-      gf::ppm::merge_shard_files(f.shards, f.output, f.format, "coverage-infer",
-                                 [&](const std::string& w, const std::string& what) { common.warn(w, what); });
-  common.info("merged " + std::to_string(n) + " features from " + std::to_string(f.shards.size()) + " shards");
 }
 
 void run_fit(const FitFlags& f, gf::CommonOptions& common) {

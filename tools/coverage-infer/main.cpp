@@ -16,6 +16,7 @@
 #include "coverage/raster.h"
 #include "coverage/regions.h"
 #include "geo/crs.h"
+#include "ppm/merge_command.h"
 #include "subcommands.h"
 
 namespace {
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
   CLI::App* fit_command = nullptr;
   CLI::App* reconstruct_command = nullptr;
   CLI::App* merge_command = nullptr;
-  coverage_infer::MergeFlags merge_flags;
+  gf::ppm::MergeFlags merge_flags;
   return gf::run_tool(
       "coverage-infer",
       "Maps vegetation coverage in an RGB or RGB+NIR raster (GeoTIFF, PNG or JPEG with a world file).\n"
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
         train_command = coverage_infer::add_train_subcommand(app, train_flags);
         fit_command = coverage_infer::add_fit_subcommand(app, fit_flags);
         reconstruct_command = coverage_infer::add_reconstruct_subcommand(app, fit_flags);
-        merge_command = coverage_infer::add_merge_subcommand(app, merge_flags);
+        merge_command = gf::ppm::add_merge_subcommand(app, merge_flags, "lots", "coverage-infer fit --shard K/N");
         const std::string io = "Input and output";
         app.add_option("-i,--input", f.input, "Raster to map (RGB, or RGB+NIR as 4 bands)")
             ->check(gf::InputPath)
@@ -228,7 +229,7 @@ int main(int argc, char** argv) {
         fit_flags.max_pixels = f.max_pixels;
         if (fit_command->parsed()) return coverage_infer::run_fit(fit_flags, common);
         if (reconstruct_command->parsed()) return coverage_infer::run_reconstruct(fit_flags, common);
-        if (merge_command->parsed()) return coverage_infer::run_merge(merge_flags, common);
+        if (merge_command->parsed()) return gf::ppm::run_merge(merge_flags, common, "coverage-infer", "lots");
         if (!f.train_pixels.empty()) return train_pixel_model(f, common);
         if (f.input.empty() || f.output.empty())
           throw gf::UsageError("", "give -i IMAGE -o COVERAGE.png, or a subcommand: stats, fit, reconstruct, train");

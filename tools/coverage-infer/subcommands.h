@@ -60,13 +60,6 @@ CLI::App* add_fit_subcommand(CLI::App& app, FitFlags& flags);
 CLI::App* add_reconstruct_subcommand(CLI::App& app, FitFlags& flags);
 void run_fit(const FitFlags& flags, gf::CommonOptions& common);
 
-// coverage-infer merge: the shards of a fit --shard K/N run -> one lots file.
-struct MergeFlags {
-  std::vector<std::string> shards;
-  std::string output, format;
-};
-CLI::App* add_merge_subcommand(CLI::App& app, MergeFlags& flags);
-void run_merge(const MergeFlags& flags, gf::CommonOptions& common);
 void run_reconstruct(const FitFlags& flags, gf::CommonOptions& common);
 
 }  // namespace coverage_infer

@@ -158,12 +158,14 @@ int main(int argc, char** argv) {
         app.add_option("-o,--output", f.output, "Scene GLB to write ('-' = standard output); needed unless --tiles")
             ->check(gf::OutputPath)
             ->group(io);
-        app.add_option("--tiles", f.tiles,
-                       "Also (or instead) write an OGC 3D Tiles 1.1 tileset into this folder: tileset.json and "
-                       "tiles/X_Y/{points,billboard,reduced,full}.glb, lots in square tiles by their centre")
-            ->group(io);
+        CLI::Option* tiles_flag =
+            app.add_option("--tiles", f.tiles,
+                           "Also (or instead) write an OGC 3D Tiles 1.1 tileset into this folder: tileset.json and "
+                           "tiles/X_Y/{points,billboard,reduced,full}.glb, lots in square tiles by their centre")
+                ->group(io);
         app.add_option("--tile-size", f.tile_size, "With --tiles: edge of the tiles, metres in the lots' frame")
             ->check(CLI::Range(8.0, 100000.0))
+            ->needs(tiles_flag)
             ->group(io);
         app.add_option("--shard", f.shard,
                        "With --tiles: grow only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its "

@@ -15,7 +15,7 @@
 #include "io/geojson.h"
 #include "io/gis_flags.h"
 #include "io/vector.h"
-#include "merge.h"
+#include "ppm/merge_command.h"
 #include "ppm/osm.h"
 #include "ppm/place.h"
 #include "ppm/plant_output.h"
@@ -105,7 +105,7 @@ Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& pro
 
 int main(int argc, char** argv) {
   Flags f;
-  ppm_place::MergeFlags merge_flags;
+  gf::ppm::MergeFlags merge_flags;
   CLI::App* merge_command = nullptr;
   return gf::run_tool(
       "ppm-place",
@@ -196,17 +196,19 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0, 1024))
             ->group(pl);
         const std::string cs = "City scale";
-        app.add_option("--shard", f.shard,
-                       "Place only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles, with the "
-                       "halo their plants depend on; 'merge' joins the N outputs byte-identical to one run")
-            ->group(cs);
+        CLI::Option* shard_flag =
+            app.add_option("--shard", f.shard,
+                           "Place only shard K of N (K from 0, as SLURM_ARRAY_TASK_ID): the lots of its tiles, with "
+                           "the halo their plants depend on; 'merge' joins the N outputs byte-identical to one run")
+                ->group(cs);
         app.add_option("--shard-tile", f.shard_tile,
                        "With --shard: edge of the square tiles lots go to by their centre (metres in the work "
                        "frame; 0 = the largest of 16, 32 ... 1024 m that gives 8 N tiles); tiles go to shards in "
                        "Morton order, cut by estimated work")
             ->check(CLI::Range(0.0, 1.0e6))
+            ->needs(shard_flag)
             ->group(cs);
-        merge_command = ppm_place::add_merge_subcommand(app, merge_flags);
+        merge_command = gf::ppm::add_merge_subcommand(app, merge_flags, "plants", "ppm-place --shard K/N");
         app.add_flag_callback(
                "--help-params",
                [] {
@@ -217,7 +219,7 @@ int main(int argc, char** argv) {
             ->group(pl);
       },
       [&](gf::CommonOptions& common) {
-        if (merge_command->parsed()) return ppm_place::run_merge(merge_flags, common);
+        if (merge_command->parsed()) return gf::ppm::run_merge(merge_flags, common, "ppm-place", "plants");
         if (f.output.empty())
           throw gf::UsageError("--output", "is required: name the plants to write (-o PLANTS.geojson)");
         const bool osm = !f.osm_highways.empty();
@@ -241,9 +243,6 @@ int main(int argc, char** argv) {
             throw gf::UsageError("--shard", "--preview draws the whole site: write it from a run without --shard");
           record.spec = *shard;
           gf::ppm::shard_arguments(common.arguments, record);
-        } else if (common.arguments.end() !=
-                   std::find(common.arguments.begin(), common.arguments.end(), "--shard-tile")) {
-          throw gf::UsageError("--shard-tile", "needs --shard K/N");
         }
         auto warn = [&](const std::string& where, const std::string& what) { common.warn(where, what); };
         std::unique_ptr<tbb::global_control> threads;
