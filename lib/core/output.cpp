@@ -80,7 +80,7 @@ void remove_stale_temporaries(const std::string& target) {
   closedir(dir);
 }
 
-void write_all(int fd, const std::string& bytes, const std::string& where) {
+void write_all(int fd, std::string_view bytes, const std::string& where) {
   const char* p = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
@@ -118,7 +118,7 @@ Planned plan(const std::string& path) {
 
 // Writes the temporary of a planned replacement: created exclusively,
 // written, flushed to the disk and closed, each step checked.
-void write_temporary(Planned& p, const std::string& path, const std::string& bytes) {
+void write_temporary(Planned& p, const std::string& path, const OutputSet::Producer& bytes) {
   remove_stale_temporaries(p.target);
   static unsigned counter = 0;  // temporaries of this process never meet
   int fd = -1;
@@ -141,7 +141,7 @@ void write_temporary(Planned& p, const std::string& path, const std::string& byt
         // Not the owner: the new file is ours, as any rewrite by us would be.
       }
     }
-    write_all(fd, bytes, path);
+    bytes([&](std::string_view piece) { write_all(fd, piece, path); });
     if (fsync(fd) != 0 && errno != EINVAL && errno != EROFS)
       throw WriteError(path, "cannot flush to the disk: " + errno_text());
   } catch (...) {
@@ -153,7 +153,7 @@ void write_temporary(Planned& p, const std::string& path, const std::string& byt
 
 // Writes into a device, FIFO or socket where it stands. A FIFO without a
 // reader is an error, not a wait.
-void write_through(const Planned& p, const std::string& path, const std::string& bytes) {
+void write_through(const Planned& p, const std::string& path, const OutputSet::Producer& bytes) {
   const int fd = open(p.target.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const std::string why = errno == ENXIO ? std::string("nobody reads this FIFO") : errno_text();
@@ -162,7 +162,7 @@ void write_through(const Planned& p, const std::string& path, const std::string&
   const int flags = fcntl(fd, F_GETFL);
   if (flags >= 0) fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   try {
-    write_all(fd, bytes, path);
+    bytes([&](std::string_view piece) { write_all(fd, piece, path); });
   } catch (...) {
     close(fd);
     throw;
@@ -179,7 +179,11 @@ void sync_folder(const std::string& target) {
 
 }  // namespace
 
-void OutputSet::add(std::string path, std::string bytes) { files_.emplace_back(std::move(path), std::move(bytes)); }
+void OutputSet::add(std::string path, std::string bytes) { files_.push_back({std::move(path), std::move(bytes), {}}); }
+
+void OutputSet::add_streamed(std::string path, Producer produce) {
+  files_.push_back({std::move(path), {}, std::move(produce)});
+}
 
 void OutputSet::commit() {
   std::vector<Planned> planned;
@@ -187,33 +191,41 @@ void OutputSet::commit() {
     for (const Planned& p : planned)
       if (!p.temp.empty()) unlink(p.temp.c_str());
   };
+  // A file's bytes as a producer: its own, or the string's in one piece.
+  auto bytes_of = [](const File& f) -> Producer {
+    if (f.produce) return f.produce;
+    return [&f](const Write& write) { write(f.bytes); };
+  };
   try {
-    for (const auto& [path, bytes] : files_) {
-      Planned p = plan(path);
+    for (const File& f : files_) {
+      Planned p = plan(f.path);
       for (std::size_t i = 0; i < planned.size(); ++i)
         if (p.kind == Kind::replace && planned[i].kind == Kind::replace && planned[i].target == p.target)
-          throw WriteError(path, "is also where " + files_[i].first + " goes: two outputs on one file");
+          throw WriteError(f.path, "is also where " + files_[i].path + " goes: two outputs on one file");
       planned.push_back(std::move(p));
-      if (planned.back().kind == Kind::replace) write_temporary(planned.back(), path, bytes);
+      if (planned.back().kind == Kind::replace) write_temporary(planned.back(), f.path, bytes_of(f));
     }
     for (std::size_t i = 0; i < files_.size(); ++i) {
-      const auto& [path, bytes] = files_[i];
-      if (planned[i].kind == Kind::through) write_through(planned[i], path, bytes);
+      const File& f = files_[i];
+      if (planned[i].kind == Kind::through) write_through(planned[i], f.path, bytes_of(f));
       if (planned[i].kind != Kind::standard_output) continue;
       errno = 0;
-      const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), stdout) == bytes.size();
+      bool ok = true;
+      bytes_of(f)([&](std::string_view piece) {
+        ok = ok && std::fwrite(piece.data(), 1, piece.size(), stdout) == piece.size();
+      });
       if (!flush_stdout() || !ok)
         throw WriteError("standard output", "cannot write: " + (errno ? errno_text() : std::string("closed or full")));
     }
     // The manifest (the last file of a set) goes first and comes back last.
     if (files_.size() > 1 && planned.back().kind == Kind::replace && unlink(planned.back().target.c_str()) != 0 &&
         errno != ENOENT)
-      throw WriteError(files_.back().first, "cannot remove the old manifest before the set: " + errno_text());
+      throw WriteError(files_.back().path, "cannot remove the old manifest before the set: " + errno_text());
     for (std::size_t i = 0; i < files_.size(); ++i) {
       Planned& p = planned[i];
       if (p.kind != Kind::replace) continue;
       if (std::rename(p.temp.c_str(), p.target.c_str()) != 0)
-        throw WriteError(files_[i].first, "cannot rename into place: " + errno_text());
+        throw WriteError(files_[i].path, "cannot rename into place: " + errno_text());
       p.temp.clear();
     }
   } catch (...) {

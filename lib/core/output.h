@@ -28,21 +28,38 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gf {
 
 class OutputSet {
  public:
+  // Writes a piece of a streamed file.
+  using Write = std::function<void(std::string_view)>;
+  // Makes a streamed file's bytes, piece by piece, when commit writes it.
+  using Producer = std::function<void(const Write&)>;
+
   // Queues `bytes` for `path` (nothing touches the disk yet).
   void add(std::string path, std::string bytes);
+  // Queues a file too large to hold: commit calls `produce`, which hands
+  // its bytes to the temporary (or device, or standard output) in pieces,
+  // so that they never all sit in memory. Whatever `produce` needs must
+  // live until commit; an exception from it fails the set like a write
+  // error (every temporary removed) and propagates.
+  void add_streamed(std::string path, Producer produce);
   // Writes every queued file to a temporary name, then renames them all.
   // Throws WriteError (exit 3) and removes every temporary on failure.
   void commit();
 
  private:
-  std::vector<std::pair<std::string, std::string>> files_;
+  struct File {
+    std::string path, bytes;
+    Producer produce;  // set for a streamed file
+  };
+  std::vector<File> files_;
 };
 
 // The largest input read whole into memory, bytes.

@@ -413,15 +413,22 @@ Json polygon_geometry(const geo::MultiPolygon& polygons, const geo::Projection& 
   return {{"type", "MultiPolygon"}, {"coordinates", all}};
 }
 
-std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs) {
+std::string feature_collection_head(const Json& generator, const Json& crs) {
   std::string head = "{\"type\":\"FeatureCollection\",\n\"generator\":" + generator.dump() + ",\n";
   if (!crs.is_null()) head += "\"crs\":" + crs.dump() + ",\n";
   head += "\"features\":[\n";
+  return head;
+}
+
+std::string feature_collection_tail(bool any) { return any ? "\n]}\n" : "]}\n"; }
+
+std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs) {
+  const std::string head = feature_collection_head(generator, crs);
   std::string out;
   out.reserve(head.size() + features.body().size() + 4);
   out += head;
   out += features.body();
-  out += features.size() ? "\n]}\n" : "]}\n";
+  out += feature_collection_tail(features.size() > 0);
   return out;
 }
 

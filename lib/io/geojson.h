@@ -142,6 +142,10 @@ class FeatureText {
 
 // The same from features already written as text.
 std::string dump_feature_collection(const FeatureText& features, const Json& generator, const Json& crs = nullptr);
+// The text of such a file before its first feature, and after its last
+// (`any`: whether it has features), for writers that stream the features.
+std::string feature_collection_head(const Json& generator, const Json& crs);
+std::string feature_collection_tail(bool any);
 
 // A file that dump_feature_collection wrote, split back into its parts
 // without parsing the features (each stays the bytes it was written as).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <memory>
 
 #include "core/error.h"
 
@@ -82,40 +83,15 @@ OutputCrs OutputCrs::of(const geo::Projection& projection) {
   return crs;
 }
 
-void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
-                       const Json& generator, const geo::Projection& projection, VectorFormat format,
-                       const WarnFn& warn) {
-  FeatureText text;
-  for (const Json& f : features) text.add(f.dump());
-  add_vector_output(outputs, path, text, generator, OutputCrs::of(projection), format, warn);
-}
+namespace {
 
-void add_vector_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
-                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn) {
-  switch (format) {
-    case VectorFormat::geojson:
-      outputs.add(path, dump_feature_collection(features, generator, crs.member));
-      return;
-    case VectorFormat::geojsonseq: {
-      if (!crs.member.is_null())
-        throw UsageError(path, "GeoJSON text sequences are WGS 84 lon/lat (RFC 8142): write " + crs.name +
-                                   " to another format, or add --output-crs EPSG:4326");
-      // RFC 8142 starts each record with RS (0x1E); .geojsonl and
-      // .geojsonseq are the newline-delimited kind without it, as GDAL does.
-      const bool rs = ends_with(lower(path), ".geojsons");
-      std::string text;
-      text.reserve(features.body().size() + 2 * features.size());
-      features.for_each([&](std::string_view f) {
-        if (rs) text += '\x1e';
-        text += f;
-        text += '\n';
-      });
-      outputs.add(path, std::move(text));
-      return;
-    }
-    default:
-      break;
-  }
+// RFC 8142 starts each record with RS (0x1E); .geojsonl and .geojsonseq are
+// the newline-delimited kind without it, as GDAL does.
+bool record_separator(const std::string& path) { return ends_with(lower(path), ".geojsons"); }
+
+// The formats GDAL writes, from the whole FeatureCollection's text.
+void add_gdal_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
+                     const OutputCrs& crs, VectorFormat format, const WarnFn& warn) {
   if (path == "-") throw UsageError(path, "standard output takes GeoJSON only; name a file for other formats");
   if (format == VectorFormat::shapefile) {
     if (!ends_with(lower(path), ".shp")) throw UsageError(path, "a Shapefile's name ends in .shp");
@@ -132,6 +108,74 @@ void add_vector_output(OutputSet& outputs, const std::string& path, const Featur
   for (auto& [name, bytes] :
        detail::gdal_write(path, dump_feature_collection(features, generator, crs.member), crs.known, format, warn))
     outputs.add(name, std::move(bytes));
+}
+
+}  // namespace
+
+void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
+                       const Json& generator, const geo::Projection& projection, VectorFormat format,
+                       const WarnFn& warn) {
+  auto text = std::make_shared<FeatureText>();
+  for (const Json& f : features) text->add(f.dump());
+  add_vector_output(
+      outputs, path, [text](const auto& emit) { text->for_each(emit); }, generator, OutputCrs::of(projection), format,
+      warn);
+}
+
+void add_vector_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
+                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn) {
+  if (format != VectorFormat::geojson && format != VectorFormat::geojsonseq)
+    return add_gdal_output(outputs, path, features, generator, crs, format, warn);
+  add_vector_output(
+      outputs, path, [&features](const auto& emit) { features.for_each(emit); }, generator, crs, format, warn);
+}
+
+void add_vector_output(OutputSet& outputs, const std::string& path, FeatureProducer produce, const Json& generator,
+                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn) {
+  // Streamed in pieces of about a megabyte.
+  constexpr std::size_t kPiece = std::size_t{1} << 20;
+  if (format == VectorFormat::geojson) {
+    outputs.add_streamed(path, [head = feature_collection_head(generator, crs.member),
+                                produce = std::move(produce)](const OutputSet::Write& write) {
+      std::string piece = head;
+      bool any = false;
+      produce([&](std::string_view f) {
+        if (any) piece += ",\n";
+        any = true;
+        piece += f;
+        if (piece.size() >= kPiece) {
+          write(piece);
+          piece.clear();
+        }
+      });
+      piece += feature_collection_tail(any);
+      write(piece);
+    });
+    return;
+  }
+  if (format == VectorFormat::geojsonseq) {
+    if (!crs.member.is_null())
+      throw UsageError(path, "GeoJSON text sequences are WGS 84 lon/lat (RFC 8142): write " + crs.name +
+                                 " to another format, or add --output-crs EPSG:4326");
+    outputs.add_streamed(path,
+                         [rs = record_separator(path), produce = std::move(produce)](const OutputSet::Write& write) {
+                           std::string piece;
+                           produce([&](std::string_view f) {
+                             if (rs) piece += '\x1e';
+                             piece += f;
+                             piece += '\n';
+                             if (piece.size() >= kPiece) {
+                               write(piece);
+                               piece.clear();
+                             }
+                           });
+                           write(piece);
+                         });
+    return;
+  }
+  FeatureText text;
+  produce([&](std::string_view f) { text.add(f); });
+  add_gdal_output(outputs, path, text, generator, crs, format, warn);
 }
 
 }  // namespace gf::io

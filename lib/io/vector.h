@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/output.h"
@@ -68,8 +69,19 @@ struct OutputCrs {
 void add_vector_output(OutputSet& outputs, const std::string& path, const std::vector<Json>& features,
                        const Json& generator, const geo::Projection& projection, VectorFormat format,
                        const WarnFn& warn);
-// The same for features already written as text (io/geojson.h FeatureText).
+// The same for features already written as text (io/geojson.h FeatureText),
+// which must live until the set is committed (GeoJSON is streamed from it).
 void add_vector_output(OutputSet& outputs, const std::string& path, const FeatureText& features, const Json& generator,
+                       const OutputCrs& crs, VectorFormat format, const WarnFn& warn);
+
+// Features made one at a time as text: produce(emit) calls emit once a
+// feature, in order, with what dump() prints for it.
+using FeatureProducer = std::function<void(const std::function<void(std::string_view)>& emit)>;
+// The same for features too many to hold: GeoJSON and text sequences are
+// streamed into the file as `produce` makes them (OutputSet::add_streamed:
+// it runs at commit, so what it reads must live until then); other formats
+// collect them for GDAL first. Same bytes as the other overloads.
+void add_vector_output(OutputSet& outputs, const std::string& path, FeatureProducer produce, const Json& generator,
                        const OutputCrs& crs, VectorFormat format, const WarnFn& warn);
 
 namespace detail {

@@ -24,7 +24,7 @@ ShardSpec parse_shard(const std::string& text) {
   ShardSpec spec;
   if (slash == std::string::npos || !whole(text.substr(0, slash), spec.k) || !whole(text.substr(slash + 1), spec.n))
     throw UsageError("--shard", "expected K/N (this shard and how many, e.g. 3/8), got '" + text + "'");
-  if (spec.n < 1 || spec.n > 100000) throw UsageError("--shard", "N must be from 1 to 100000, got '" + text + "'");
+  if (spec.n < 1 || spec.n > kMaxShards) throw UsageError("--shard", "N must be from 1 to 100000, got '" + text + "'");
   if (spec.k >= spec.n)
     throw UsageError("--shard", "K counts from 0 to N - 1 (as SLURM_ARRAY_TASK_ID with --array=0-" +
                                     std::to_string(spec.n - 1) + "), got '" + text + "'");
@@ -188,7 +188,9 @@ ShardRecord ShardRecord::from_json(const Json& generator, const std::string& pat
   } catch (const Json::exception& e) {
     throw InputError(path, std::string("its shard record is malformed: ") + e.what());
   }
-  if (r.spec.n < 1 || r.spec.k >= r.spec.n) throw InputError(path, "its shard record has K outside 0 .. N - 1");
+  if (r.spec.n < 1 || r.spec.n > kMaxShards || r.spec.k >= r.spec.n)
+    throw InputError(path, "its shard record has N outside 1 .. 100000 or K outside 0 .. N - 1");
+  if (r.lot_count > kMaxShardLots) throw InputError(path, "its shard record counts more lots than a site can have");
   if (r.output_argument >= r.arguments.size())
     throw InputError(path, "its shard record names an output word it does not have");
   return r;

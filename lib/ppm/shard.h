@@ -43,7 +43,11 @@ struct ShardSpec {
   std::uint32_t k = 0, n = 1;
 };
 
-// "K/N" with 0 <= K < N <= 100000; UsageError naming --shard otherwise.
+inline constexpr std::uint32_t kMaxShards = 100000;
+// The most lots a shard record may count (a merge allocates for them).
+inline constexpr std::size_t kMaxShardLots = 100000000;
+
+// "K/N" with 0 <= K < N <= kMaxShards; UsageError naming --shard otherwise.
 ShardSpec parse_shard(const std::string& text);
 
 // The edge of the tiles, metres: `requested` when above 0, else the largest

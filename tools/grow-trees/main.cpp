@@ -87,9 +87,13 @@ void run_merge(const MergeFlags& m, gf::CommonOptions& common) {
   std::vector<std::string> by_k;
   for (const std::string& path : records) {
     const gf::io::Json j = gf::io::read_json_file(path);
+    if (!j.is_object()) throw gf::InputError(path, "not a grow-trees shard record");
     const gf::io::Json shard = j.value("shard", gf::io::Json());
     if (!shard.is_object() || !shard.contains("k") || !shard.contains("n") || !shard.contains("input"))
       throw gf::InputError(path, "not a grow-trees shard record");
+    if (!shard["k"].is_number_unsigned() || !shard["n"].is_number_unsigned() ||
+        shard["n"].get<std::size_t>() > gf::ppm::kMaxShards || shard["n"].get<std::size_t>() < 1)
+      throw gf::InputError(path, "its shard record has no K and N from 1 to 100000");
     const auto k = shard["k"].get<std::size_t>(), n = shard["n"].get<std::size_t>();
     gf::growth::TilesetFrame this_frame;
     auto these = gf::growth::tile_records_from_json(j, this_frame, path);

@@ -334,18 +334,25 @@ int main(int argc, char** argv) {
         gf::Progress progress(common.progress_mode());
         const auto plants = gf::ppm::place_plants(*work, *work_plans, catalogue, options, progress);
 
-        gf::io::FeatureText features;
         std::size_t total = 0;
-        for (std::size_t l = 0; l < plants.size(); ++l)
-          if (own[l]) total += plants[l].size();
-        features.reserve(total * 300);
-        for (std::size_t l = 0; l < work->lots.size(); ++l) {
+        for (std::size_t l = 0; l < plants.size(); ++l) {
           if (!own[l]) continue;
-          for (std::size_t n = 0; n < plants[l].size(); ++n)
-            gf::ppm::append_plant_feature(features.next(), work->lots[l], n, plants[l][n], catalogue, projection,
-                                          decimals);
+          total += plants[l].size();
           if (shard) record.lots.emplace_back(site_index[l], plants[l].size());
         }
+        // The plants are written as they are turned into text, at commit:
+        // the file is never whole in memory (GeoJSON; other formats collect it).
+        const auto plant_features = [&](const auto& emit) {
+          std::string text;
+          for (std::size_t l = 0; l < work->lots.size(); ++l) {
+            if (!own[l]) continue;
+            for (std::size_t n = 0; n < plants[l].size(); ++n) {
+              text.clear();
+              gf::ppm::append_plant_feature(text, work->lots[l], n, plants[l][n], catalogue, projection, decimals);
+              emit(text);
+            }
+          }
+        };
         Json generator = {{"tool", "ppm-place"},
                           {"version", gf::version_string()},
                           {"args", shard ? gf::ppm::join_arguments(record.arguments) : common.command_line},
@@ -366,8 +373,8 @@ int main(int argc, char** argv) {
           generator["shard"] = record.to_json();
         }
         gf::OutputSet outputs;
-        gf::io::add_vector_output(outputs, f.output, features, generator, gf::io::OutputCrs::of(projection),
-                                  output_format, warn);
+        gf::io::add_vector_output(outputs, f.output, gf::io::FeatureProducer(plant_features), generator,
+                                  gf::io::OutputCrs::of(projection), output_format, warn);
         if (!f.lots_output.empty()) {
           std::vector<Json> lots;
           for (std::size_t l = 0; l < site.lots.size(); ++l)
@@ -386,6 +393,7 @@ int main(int argc, char** argv) {
           outputs.add(f.preview, gf::ppm::render_preview(site, plans, plants, catalogue, po));
         }
         outputs.commit();
-        common.info("placed " + std::to_string(total) + " plants in " + std::to_string(work->lots.size()) + " lots");
+        common.info("placed " + std::to_string(total) + " plants in " +
+                    std::to_string(std::count(own.begin(), own.end(), 1)) + " lots");
       });
 }

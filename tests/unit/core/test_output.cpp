@@ -73,6 +73,41 @@ TEST(Output, AFailingSecondFileKeepsTheFirstAsItWas) {
   EXPECT_EQ(s.names(), (std::vector<std::string>{"a.txt", "folder"}));
 }
 
+TEST(Output, StreamedFilesAreWrittenInPiecesAndAFailingProducerLeavesNothing) {
+  Scratch s;
+  std::string expected;
+  for (int i = 0; i < 3000; ++i) expected += "piece " + std::to_string(i) + "\n";
+  gf::OutputSet set;
+  int calls = 0;
+  set.add_streamed(s.file("big.txt"), [&](const gf::OutputSet::Write& write) {
+    ++calls;
+    for (int i = 0; i < 3000; ++i) write("piece " + std::to_string(i) + "\n");
+  });
+  set.add(s.file("small.txt"), "x");
+  set.commit();
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(slurp(s.file("big.txt")), expected);
+  EXPECT_EQ(s.names(), (std::vector<std::string>{"big.txt", "small.txt"}));
+  // A producer that fails halfway: the old files stay, no temporary is left,
+  // and its error comes out.
+  gf::OutputSet failing;
+  failing.add(s.file("small.txt"), "new");
+  failing.add_streamed(s.file("big.txt"), [&](const gf::OutputSet::Write& write) {
+    write("half");
+    throw gf::InputError("producer", "gave up");
+  });
+  EXPECT_EQ(error_of([&] { failing.commit(); }), "producer: gave up");
+  EXPECT_EQ(slurp(s.file("big.txt")), expected);
+  EXPECT_EQ(slurp(s.file("small.txt")), "x");
+  EXPECT_EQ(s.names(), (std::vector<std::string>{"big.txt", "small.txt"}));
+  // Streamed into a full device: a write error naming it.
+  struct stat st {};
+  if (stat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) GTEST_SKIP() << "no /dev/full here";
+  gf::OutputSet full;
+  full.add_streamed("/dev/full", [&](const gf::OutputSet::Write& write) { write(expected); });
+  EXPECT_NE(error_of([&] { full.commit(); }).find("/dev/full: cannot write"), std::string::npos);
+}
+
 TEST(Output, AFullDeviceIsAnErrorAndStaysADevice) {
   struct stat st {};
   if (stat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) GTEST_SKIP() << "no /dev/full here";
