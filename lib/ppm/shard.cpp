@@ -88,16 +88,36 @@ std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::ui
   return shard;
 }
 
+std::vector<std::pair<double, double>> lot_tiles(const Site& site, double tile, int zoom,
+                                                 const geo::Projection& projection) {
+  std::vector<std::pair<double, double>> out;
+  out.reserve(site.lots.size());
+  if (zoom < 0) {
+    for (const Lot& lot : site.lots) out.emplace_back(std::floor(lot.centre.x / tile), std::floor(lot.centre.y / tile));
+    return out;
+  }
+  if (projection.units() != geo::Units::lonlat)
+    throw UsageError("--shard-zoom", "Web-Mercator tiles need lon/lat data (with --units metres use --shard-tile)");
+  constexpr double kPi = 3.14159265358979323846;
+  const double count = std::ldexp(1.0, zoom);
+  for (const Lot& lot : site.lots) {
+    const geo::Vec2 ll = projection.lonlat(lot.centre);
+    const double lat = std::clamp(ll.y, -85.0511287798, 85.0511287798) * kPi / 180.0;
+    const double x = (ll.x + 180.0) / 360.0 * count;
+    const double y = (1.0 - std::asinh(std::tan(lat)) / kPi) / 2.0 * count;
+    out.emplace_back(std::clamp(std::floor(x), 0.0, count - 1), std::clamp(std::floor(y), 0.0, count - 1));
+  }
+  return out;
+}
+
 std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
-                                         double tile) {
+                                         const std::vector<std::pair<double, double>>& lot_tile) {
   std::map<std::pair<double, double>, std::size_t> index;  // tile -> its place in `tiles`
   std::vector<TileWork> tiles;
   std::vector<std::size_t> tile_of(site.lots.size());
   for (std::size_t l = 0; l < site.lots.size(); ++l) {
-    const std::pair<double, double> key{std::floor(site.lots[l].centre.x / tile),
-                                        std::floor(site.lots[l].centre.y / tile)};
-    const auto [it, added] = index.emplace(key, tiles.size());
-    if (added) tiles.push_back({key.first, key.second, 0.0});
+    const auto [it, added] = index.emplace(lot_tile[l], tiles.size());
+    if (added) tiles.push_back({lot_tile[l].first, lot_tile[l].second, 0.0});
     tile_of[l] = it->second;
     tiles[it->second].work += estimate_plants(site.lots[l], plans[l]) + 1.0;
   }
@@ -155,6 +175,7 @@ Json ShardRecord::to_json() const {
   return {{"k", spec.k},
           {"n", spec.n},
           {"tile", tile},
+          {"zoom", zoom},
           {"input", input},
           {"lot_count", lot_count},
           {"lots", std::move(lots_json)},
@@ -176,6 +197,7 @@ ShardRecord ShardRecord::from_json(const Json& generator, const std::string& pat
     r.spec.k = j.at("k").get<std::uint32_t>();
     r.spec.n = j.at("n").get<std::uint32_t>();
     r.tile = j.at("tile").get<double>();
+    r.zoom = j.at("zoom").get<int>();
     r.input = j.at("input").get<std::string>();
     r.lot_count = j.at("lot_count").get<std::size_t>();
     for (const Json& e : j.at("lots")) r.lots.emplace_back(e.at(0).get<std::size_t>(), e.at(1).get<std::size_t>());
@@ -217,13 +239,13 @@ std::vector<std::string> without_flags(const std::vector<std::string>& arguments
 }
 
 std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments) {
-  return without_flags(arguments, {"--shard", "--shard-tile"});
+  return without_flags(arguments, {"--shard", "--shard-tile", "--shard-zoom"});
 }
 
 void shard_arguments(const std::vector<std::string>& arguments, ShardRecord& record) {
   // --lots-output is left out too: one shard writes the lots, and the plants
   // do not depend on it.
-  record.arguments = without_flags(arguments, {"--shard", "--shard-tile", "--lots-output"});
+  record.arguments = without_flags(arguments, {"--shard", "--shard-tile", "--shard-zoom", "--lots-output"});
   const std::vector<std::string>& w = record.arguments;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if ((w[i] == "-o" || w[i] == "--output") && i + 1 < w.size()) {
@@ -295,7 +317,7 @@ MergedPlants merge_shards(const std::vector<ShardFile>& shards, const std::strin
     if (s.text.generator.value("version", "") != first.text.generator.value("version", "")) differs("version");
     if (b.input != a.input) differs("input (the files, or the arguments but -o)");
     if (s.text.generator.value("frame", "") != first.text.generator.value("frame", "")) differs("frame");
-    if (b.tile != a.tile) differs("tile");
+    if (b.tile != a.tile || b.zoom != a.zoom) differs("tiles");
     if (b.lot_count != a.lot_count) differs("lot count");
     if (b.tail != a.tail) differs("trailing features");
     if (s.text.crs != first.text.crs || b.crs.known != a.crs.known || b.crs.name != a.crs.name) differs("CRS");

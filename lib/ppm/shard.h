@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "geo/projection.h"
 #include "io/geojson.h"
 #include "io/vector.h"
 #include "ppm/place.h"
@@ -64,9 +65,16 @@ struct TileWork {
 // runs of about equal work (a tile goes where the middle of its work falls).
 std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::uint32_t n);
 
-// The shard (0 .. n - 1) of every lot, for tiles of `tile` metres.
+// The tile (column, row) of every lot's centre: a square of `tile` metres
+// in the work frame, or with `zoom` >= 0 the Web-Mercator (slippy map) tile
+// of that zoom level holding it, from `projection` (lon/lat data only;
+// UsageError naming --shard-zoom otherwise).
+std::vector<std::pair<double, double>> lot_tiles(const Site& site, double tile, int zoom,
+                                                 const geo::Projection& projection);
+
+// The shard (0 .. n - 1) of every lot, its tile as lot_tiles gives it.
 std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
-                                         double tile);
+                                         const std::vector<std::pair<double, double>>& tiles);
 
 // The largest radius a plant of the lot can have (the largest of its layers'
 // RadiusDistribution::hi).
@@ -82,6 +90,7 @@ std::vector<std::uint32_t> placement_halo(const Site& site, const std::vector<Lo
 struct ShardRecord {
   ShardSpec spec;
   double tile = 0.0;
+  int zoom = -1;                                          // Web-Mercator zoom of the tiles, -1: tiles of `tile` metres
   std::string input;                                      // hash of the inputs and the arguments (hex)
   std::size_t lot_count = 0;                              // lots in the whole site
   std::vector<std::pair<std::size_t, std::size_t>> lots;  // (site index, features written), in order
@@ -110,7 +119,7 @@ std::string shard_input_hash(const std::vector<std::string>& files, const std::v
 // `arguments` without the `flags` and their values ("--flag V" or "--flag=V").
 std::vector<std::string> without_flags(const std::vector<std::string>& arguments,
                                        const std::vector<std::string>& flags);
-// without_flags(arguments, {"--shard", "--shard-tile"}).
+// without_flags(arguments, {"--shard", "--shard-tile", "--shard-zoom"}).
 std::vector<std::string> without_shard_flags(const std::vector<std::string>& arguments);
 
 // The words joined by spaces, as CommonOptions::command_line.

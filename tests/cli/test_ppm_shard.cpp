@@ -118,6 +118,7 @@ TEST(PpmPlaceShard, MergeOfTheBerlinSampleIsTheOneMachineRun) {
   const std::vector<std::string> args = {"--osm-highways",  d + "highways.geojson",  "--osm-areas", d + "areas.geojson",
                                          "--osm-buildings", d + "buildings.geojson", "--seed",      "7"};
   for (int n : {1, 3, 8}) expect_merge_identical(args, n, "Berlin");
+  expect_merge_identical(args, 3, "Berlin in Web-Mercator tiles", {"--shard-zoom", "17"});
 }
 
 TEST(PpmPlaceShard, MergeOfAbuttingLotsIsTheOneMachineRun) {

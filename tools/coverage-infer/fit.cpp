@@ -365,13 +365,13 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   std::vector<char> own(in.site.lots.size(), 1);
   if (shard) {
     record.tile = gf::ppm::shard_tile(in.site, shard->n, f.shard_tile);
+    const auto lot_tile = gf::ppm::lot_tiles(in.site, record.tile, -1, in.projection);
     std::map<std::pair<double, double>, std::size_t> index;
     std::vector<gf::ppm::TileWork> tiles;
     std::vector<std::size_t> tile_of(in.site.lots.size());
     for (std::size_t l = 0; l < in.site.lots.size(); ++l) {
       const gf::ppm::Lot& lot = in.site.lots[l];
-      const std::pair<double, double> key{std::floor(lot.centre.x / record.tile),
-                                          std::floor(lot.centre.y / record.tile)};
+      const std::pair<double, double>& key = lot_tile[l];
       const auto [it, added] = index.emplace(key, tiles.size());
       if (added) tiles.push_back({key.first, key.second, 0.0});
       tiles[it->second].work += 1.0 + lot.area / 100.0;

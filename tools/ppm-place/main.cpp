@@ -44,6 +44,7 @@ struct Flags {
   double max_plants = gf::ppm::kDefaultMaxPlants;
   std::string shard;
   double shard_tile = 0.0;  // 0: by the site and N (ppm/shard.h shard_tile)
+  int shard_zoom = -1;      // >= 0: Web-Mercator tiles of this zoom instead
 };
 
 void print_params() {
@@ -208,6 +209,13 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0.0, 1.0e6))
             ->needs(shard_flag)
             ->group(cs);
+        app.add_option("--shard-zoom", f.shard_zoom,
+                       "With --shard: Web-Mercator (slippy map) tiles of this zoom level instead of --shard-tile "
+                       "(lon/lat data)")
+            ->check(CLI::Range(0, 30))
+            ->needs(shard_flag)
+            ->excludes("--shard-tile")
+            ->group(cs);
         merge_command = gf::ppm::add_merge_subcommand(app, merge_flags, "plants", "ppm-place --shard K/N");
         app.add_flag_callback(
                "--help-params",
@@ -312,8 +320,10 @@ int main(int argc, char** argv) {
         std::vector<gf::ppm::LotPlan> shard_plans;
         std::vector<std::uint32_t> site_index;
         if (shard) {
-          record.tile = gf::ppm::shard_tile(site, shard->n, f.shard_tile);
-          const std::vector<std::uint32_t> shard_of = gf::ppm::shard_of_lots(site, plans, shard->n, record.tile);
+          record.zoom = f.shard_zoom;
+          record.tile = record.zoom >= 0 ? 0.0 : gf::ppm::shard_tile(site, shard->n, f.shard_tile);
+          const std::vector<std::uint32_t> shard_of = gf::ppm::shard_of_lots(
+              site, plans, shard->n, gf::ppm::lot_tiles(site, record.tile, record.zoom, projection));
           std::vector<std::uint32_t> mine;
           for (std::uint32_t l = 0; l < shard_of.size(); ++l)
             if (shard_of[l] == shard->k) mine.push_back(l);
@@ -327,9 +337,11 @@ int main(int argc, char** argv) {
           shard_site.buildings = site.buildings;
           work = &shard_site;
           work_plans = &shard_plans;
-          common.info("shard " + f.shard + ", tiles of " + gf::io::Json(record.tile).dump() +
-                      " m: " + std::to_string(mine.size()) + " of " + std::to_string(site.lots.size()) + " lots, " +
-                      std::to_string(site_index.size() - mine.size()) + " more in the halo");
+          const std::string tiles = record.zoom >= 0 ? "Web-Mercator tiles of zoom " + std::to_string(record.zoom)
+                                                     : "tiles of " + gf::io::Json(record.tile).dump() + " m";
+          common.info("shard " + f.shard + ", " + tiles + ": " + std::to_string(mine.size()) + " of " +
+                      std::to_string(site.lots.size()) + " lots, " + std::to_string(site_index.size() - mine.size()) +
+                      " more in the halo");
         }
         gf::Progress progress(common.progress_mode());
         const auto plants = gf::ppm::place_plants(*work, *work_plans, catalogue, options, progress);

@@ -70,7 +70,7 @@ TEST(Shard, TilesGoToShardsInRunsOfAboutEqualWork) {
     for (const Lot& l : site.lots)
       tiles.insert({std::lround(std::floor(l.centre.x / tile)), std::lround(std::floor(l.centre.y / tile))});
     EXPECT_GE(tiles.size(), 8u * n) << "n " << n << ", tile " << tile;
-    const auto shard = shard_of_lots(site, plans, n, tile);
+    const auto shard = shard_of_lots(site, plans, n, lot_tiles(site, tile, -1, gf::geo::Projection()));
     std::vector<double> work(n, 0.0);
     double total = 0.0, largest_tile = 0.0;
     std::map<std::pair<long, long>, double> tile_work;
@@ -94,6 +94,31 @@ TEST(Shard, TilesGoToShardsInRunsOfAboutEqualWork) {
     }
   }
   EXPECT_EQ(shard_tile(site, 8, 75.0), 75.0);
+}
+
+TEST(Shard, WebMercatorTilesAreTheSlippyMapTiles) {
+  // Lots in lon/lat in Berlin, against the slippy-map formula written out
+  // (the secant form of the Mercator y).
+  const gf::geo::Projection p = gf::geo::Projection::for_lonlat(13.40, 52.47);
+  Site site;
+  for (auto [lon, lat] : {std::pair{13.3920, 52.4760}, {13.4010, 52.4760}, {13.3920, 52.4690}}) {
+    Lot lot;
+    lot.id = "l";
+    lot.centre = p.forward(lon, lat);
+    site.lots.push_back(lot);
+  }
+  const auto tiles = lot_tiles(site, 0.0, 15, p);
+  auto expect = [](double lon, double lat, int z) {
+    const double n = std::ldexp(1.0, z), r = lat * M_PI / 180;
+    return std::pair<double, double>{std::floor((lon + 180) / 360 * n),
+                                     std::floor((1 - std::log(std::tan(r) + 1 / std::cos(r)) / M_PI) / 2 * n)};
+  };
+  EXPECT_EQ(tiles[0], expect(13.3920, 52.4760, 15));
+  EXPECT_EQ(tiles[1], expect(13.4010, 52.4760, 15));
+  EXPECT_EQ(tiles[2], expect(13.3920, 52.4690, 15));
+  EXPECT_NE(tiles[0], tiles[1]);
+  EXPECT_NE(tiles[0], tiles[2]);
+  EXPECT_THROW(lot_tiles(site, 0.0, 15, gf::geo::Projection()), gf::UsageError);
 }
 
 TEST(Shard, TheHaloIsTheClosureDownTheOrder) {
