@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.h"
+#include "io/geojson.h"
+#include "ppm/shard.h"
 
 namespace gf::growth {
 
@@ -150,6 +153,71 @@ std::vector<TileRecord> tile_records_from_json(const Json& j, TilesetFrame& fram
     throw InputError(path, std::string("not a record of grow-trees tiles: ") + e.what());
   }
   return tiles;
+}
+
+std::string merge_tile_records(const std::string& folder, std::size_t& tile_count, std::size_t& shard_count) {
+  namespace fs = std::filesystem;
+  const fs::path dir(folder);
+  if (!fs::is_directory(dir / "shards"))
+    throw InputError(folder, "no shards/ folder: not the --tiles folder of a sharded grow-trees run");
+  std::vector<std::string> records;
+  for (const auto& e : fs::directory_iterator(dir / "shards"))
+    if (e.path().extension() == ".json") records.push_back(e.path().string());
+  std::sort(records.begin(), records.end());
+  if (records.empty()) throw InputError((dir / "shards").string(), "no shard records");
+  std::vector<TileRecord> tiles;
+  TilesetFrame frame;
+  Json first;
+  std::string first_path;
+  std::vector<std::string> by_k;
+  for (const std::string& path : records) {
+    const Json j = io::read_json_file(path);
+    if (!j.is_object()) throw InputError(path, "not a grow-trees shard record");
+    const Json shard = j.value("shard", Json());
+    if (!shard.is_object() || !shard.contains("k") || !shard.contains("n") || !shard.contains("input"))
+      throw InputError(path, "not a grow-trees shard record");
+    if (!shard["k"].is_number_unsigned() || !shard["n"].is_number_unsigned() ||
+        shard["n"].get<std::size_t>() > ppm::kMaxShards || shard["n"].get<std::size_t>() < 1)
+      throw InputError(path, "its shard record has no K and N from 1 to 100000");
+    const auto k = shard["k"].get<std::size_t>(), n = shard["n"].get<std::size_t>();
+    TilesetFrame this_frame;
+    auto these = tile_records_from_json(j, this_frame, path);
+    if (first.is_null()) {
+      first = j;
+      first_path = path;
+      frame = this_frame;
+      by_k.assign(n, "");
+    } else {
+      const Json& a = first["shard"];
+      if (n != a["n"].get<std::size_t>() || shard["input"] != a["input"] ||
+          j["asset_extras"] != first["asset_extras"] ||
+          j.value("transform", Json()) != first.value("transform", Json()) || j["tile_size"] != first["tile_size"] ||
+          j["generator"] != first["generator"])
+        throw InputError(path, "a shard of another run (its inputs, arguments, N or frame differ from " + first_path +
+                                   "'s): remove it or run the shards again");
+    }
+    if (k >= by_k.size()) throw InputError(path, "its shard record has K outside 0 .. N - 1");
+    if (!by_k[k].empty())
+      throw InputError(path, "shard " + std::to_string(k) + " recorded twice (also " + by_k[k] + ")");
+    by_k[k] = path;
+    for (const auto& t : these) {
+      for (Lod lod : {Lod::points, Lod::billboard, Lod::reduced, Lod::full})
+        if (!fs::is_regular_file(dir / tile_file(t.key, lod)))
+          throw InputError(path, "its tile " + tile_file(t.key, lod) + " is missing");
+      tiles.push_back(t);
+    }
+  }
+  for (std::size_t k = 0; k < by_k.size(); ++k)
+    if (by_k[k].empty())
+      throw InputError("shard " + std::to_string(k) + "/" + std::to_string(by_k.size()),
+                       "missing: no record in " + (dir / "shards").string());
+  std::sort(tiles.begin(), tiles.end(), [](const TileRecord& a, const TileRecord& b) { return a.key < b.key; });
+  for (std::size_t i = 1; i < tiles.size(); ++i)
+    if (tiles[i].key == tiles[i - 1].key)
+      throw InputError(folder, "tile " + tiles[i].key.name() + " is in two shards (shards of another cut)");
+  tile_count = tiles.size();
+  shard_count = by_k.size();
+  return tileset_json(tiles, frame);
 }
 
 }  // namespace gf::growth

@@ -75,4 +75,10 @@ std::string tileset_json(std::vector<TileRecord> tiles, const TilesetFrame& fram
 nlohmann::json tile_records_json(const std::vector<TileRecord>& tiles, const TilesetFrame& frame);
 std::vector<TileRecord> tile_records_from_json(const nlohmann::json& j, TilesetFrame& frame, const std::string& path);
 
+// The tileset of a sharded run's folder: every record in FOLDER/shards/
+// checked (all N present, one run, each tile in one shard, its GLBs there)
+// and their tiles joined, as tileset_json writes them. InputError naming
+// the record or the missing shard ("shard 1/3") otherwise.
+std::string merge_tile_records(const std::string& folder, std::size_t& tile_count, std::size_t& shard_count);
+
 }  // namespace gf::growth

@@ -71,71 +71,12 @@ std::string with_suffix(const std::string& path, const std::string& suffix) {
 }  // namespace
 
 void run_merge(const MergeFlags& m, gf::CommonOptions& common) {
-  namespace fs = std::filesystem;
-  const fs::path dir(m.tiles);
-  if (!fs::is_directory(dir / "shards"))
-    throw gf::InputError(m.tiles, "no shards/ folder: not the --tiles folder of a sharded grow-trees run");
-  std::vector<std::string> records;
-  for (const auto& e : fs::directory_iterator(dir / "shards"))
-    if (e.path().extension() == ".json") records.push_back(e.path().string());
-  std::sort(records.begin(), records.end());
-  if (records.empty()) throw gf::InputError((dir / "shards").string(), "no shard records");
-  std::vector<gf::growth::TileRecord> tiles;
-  gf::growth::TilesetFrame frame;
-  gf::io::Json first;
-  std::string first_path;
-  std::vector<std::string> by_k;
-  for (const std::string& path : records) {
-    const gf::io::Json j = gf::io::read_json_file(path);
-    if (!j.is_object()) throw gf::InputError(path, "not a grow-trees shard record");
-    const gf::io::Json shard = j.value("shard", gf::io::Json());
-    if (!shard.is_object() || !shard.contains("k") || !shard.contains("n") || !shard.contains("input"))
-      throw gf::InputError(path, "not a grow-trees shard record");
-    if (!shard["k"].is_number_unsigned() || !shard["n"].is_number_unsigned() ||
-        shard["n"].get<std::size_t>() > gf::ppm::kMaxShards || shard["n"].get<std::size_t>() < 1)
-      throw gf::InputError(path, "its shard record has no K and N from 1 to 100000");
-    const auto k = shard["k"].get<std::size_t>(), n = shard["n"].get<std::size_t>();
-    gf::growth::TilesetFrame this_frame;
-    auto these = gf::growth::tile_records_from_json(j, this_frame, path);
-    if (first.is_null()) {
-      first = j;
-      first_path = path;
-      frame = this_frame;
-      by_k.assign(n, "");
-    } else {
-      const gf::io::Json& a = first["shard"];
-      if (n != a["n"].get<std::size_t>() || shard["input"] != a["input"] ||
-          j["asset_extras"] != first["asset_extras"] ||
-          j.value("transform", gf::io::Json()) != first.value("transform", gf::io::Json()) ||
-          j["tile_size"] != first["tile_size"] || j["generator"] != first["generator"])
-        throw gf::InputError(path, "a shard of another run (its inputs, arguments, N or frame differ from " +
-                                       first_path + "'s): remove it or run the shards again");
-    }
-    if (k >= by_k.size()) throw gf::InputError(path, "its shard record has K outside 0 .. N - 1");
-    if (!by_k[k].empty())
-      throw gf::InputError(path, "shard " + std::to_string(k) + " recorded twice (also " + by_k[k] + ")");
-    by_k[k] = path;
-    for (const auto& t : these) {
-      for (gf::growth::Lod lod :
-           {gf::growth::Lod::points, gf::growth::Lod::billboard, gf::growth::Lod::reduced, gf::growth::Lod::full})
-        if (!fs::is_regular_file(dir / gf::growth::tile_file(t.key, lod)))
-          throw gf::InputError(path, "its tile " + gf::growth::tile_file(t.key, lod) + " is missing");
-      tiles.push_back(t);
-    }
-  }
-  for (std::size_t k = 0; k < by_k.size(); ++k)
-    if (by_k[k].empty())
-      throw gf::InputError("shard " + std::to_string(k) + "/" + std::to_string(by_k.size()),
-                           "missing: no record in " + (dir / "shards").string());
-  std::sort(tiles.begin(), tiles.end(),
-            [](const gf::growth::TileRecord& a, const gf::growth::TileRecord& b) { return a.key < b.key; });
-  for (std::size_t i = 1; i < tiles.size(); ++i)
-    if (tiles[i].key == tiles[i - 1].key)
-      throw gf::InputError(m.tiles, "tile " + tiles[i].key.name() + " is in two shards (shards of another cut)");
+  std::size_t tiles = 0, shards = 0;
+  const std::string tileset = gf::growth::merge_tile_records(m.tiles, tiles, shards);
   gf::OutputSet outputs;
-  outputs.add((dir / "tileset.json").string(), gf::growth::tileset_json(tiles, frame));
+  outputs.add((std::filesystem::path(m.tiles) / "tileset.json").string(), tileset);
   outputs.commit();
-  common.info("tileset of " + std::to_string(tiles.size()) + " tiles from " + std::to_string(by_k.size()) + " shards");
+  common.info("tileset of " + std::to_string(tiles) + " tiles from " + std::to_string(shards) + " shards");
 }
 
 int main(int argc, char** argv) {
