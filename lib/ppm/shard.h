@@ -1,9 +1,13 @@
-// City scale: ppm-place cut into shards that cannot change the answer.
+// City scale: the forestry tools cut into shards that cannot change the
+// answer (ppm-place here; coverage-infer fit and grow-trees use the same
+// tiles, cut and records, and need no halo: a lot's fit and a lot's growth
+// are its own).
 //
-// Lots go to square tiles by their centre (`tile` metres in the work
-// frame), tiles to shards in Morton order, cut into N runs of about equal
-// work (estimate_plants + 1 a lot). Shard K writes the plants of its own
-// lots only, and they are the bytes the one-machine run writes for them:
+// Lots go to square tiles by their centre (`tile` metres in the work frame,
+// or Web-Mercator tiles of a zoom level), tiles to shards in Morton order,
+// cut into N runs of about equal work (estimate_plants + 1 a lot). Shard K
+// writes the plants of its own lots only, and they are the bytes the
+// one-machine run writes for them:
 //
 //   - parameters: every shard reads the whole input and plans every lot
 //     (plan_lots is cheap: presets and the context smoothing of eq. 5.4), so
@@ -18,13 +22,13 @@
 //     lot whose boxes come within reach of it (a plant lies in its lot's box;
 //     each box is inflated by the largest radius its lot can draw, mu + 3
 //     sigma), until nothing is added. The chain only runs down the order,
-//     and lots apart by more than their reach (across a street) cut it, so
-//     it stays short, and the halo's
-//     resolve gives own lots exactly the one-machine result.
+//     and lots apart by more than their reach (across a street) cut it, so it
+//     stays short; the halo's resolve gives the own lots exactly the
+//     one-machine result.
 //
-// merge_shards puts the shards' plants back in lot order, line by line (the
-// features are copied as written, never parsed): the merged file is
-// byte-identical to the one-machine run for any N.
+// merge_shards puts the shards' features back in lot order, line by line
+// (copied as written, never parsed): the merged file is byte-identical to
+// the one-machine run for any N.
 #pragma once
 
 #include <cstdint>

@@ -143,6 +143,39 @@ TEST(PpmPlaceOutput, EveryPlantLineIsTheDumpOfItsFeature) {
   EXPECT_EQ(features, cli::load_plants(out).size());
 }
 
+TEST(PpmPlaceOutput, TheLotsOutputPlantsTheSameAgain) {
+  // A lot with its own species list, beside a building with a door and a
+  // window: the lots as placed (--lots-output) keep all three, so planting
+  // them again gives the same plants.
+  TempDir t;
+  const Json doc = {
+      {"type", "FeatureCollection"},
+      {"features",
+       {{{"type", "Feature"},
+         {"properties", {{"id", "a"}, {"zone", "residential"}, {"species", {"tilia_cordata", "buxus_sempervirens"}}}},
+         {"geometry", {{"type", "Polygon"}, {"coordinates", {rect(0, 0, 50, 40)}}}}},
+        {{"type", "Feature"},
+         {"properties",
+          {{"kind", "building"}, {"height", 9}, {"doors", {{20, 10}}}, {"windows", {{30, 10}, {25, 10}}}}},
+         {"geometry", {{"type", "Polygon"}, {"coordinates", {rect(18, 10, 34, 22)}}}}}}}};
+  const std::string in = write_input(t, "lots.geojson", doc);
+  const RunResult first = place(t, in, t.file("p1.geojson"), {"--lots-output", t.file("placed.geojson")});
+  ASSERT_EQ(first.code, 0) << describe(first);
+  const RunResult again = place(t, t.file("placed.geojson"), t.file("p2.geojson"));
+  ASSERT_EQ(again.code, 0) << describe(again);
+  const std::vector<Plant> a = cli::load_plants(t.file("p1.geojson")), b = cli::load_plants(t.file("p2.geojson"));
+  ASSERT_GT(a.size(), 5u);
+  EXPECT_EQ(cli::without_generator_line(cli::read_text(t.file("p2.geojson"))),
+            cli::without_generator_line(cli::read_text(t.file("p1.geojson"))));
+  for (const Plant& p : a) EXPECT_TRUE(p.species == "tilia_cordata" || p.species == "buxus_sempervirens") << p.species;
+  const Json placed = cli::read_json(t.file("placed.geojson"));
+  for (const Json& f : placed["features"])
+    if (f["properties"].value("kind", "") == "building") {
+      EXPECT_EQ(f["properties"]["doors"].size(), 1u);
+      EXPECT_EQ(f["properties"]["windows"].size(), 2u);
+    }
+}
+
 TEST(PpmPlaceOutput, RadiiFollowMuAndSigma) {
   // sigma = 0: every radius is exactly mu (regular-lot: mu 2, equidistant-lot: mu 1.5).
   TempDir t;

@@ -77,6 +77,7 @@ Json lot_feature(const gf::ppm::Lot& lot, const gf::ppm::LotPlan& plan, const gf
   }
   Json props = {{"id", lot.id}, {"zone", lot.zone}, {"strategy", layers}, {"ppm", ppm}};
   if (lot.edge_clearance) props["edge_clearance"] = *lot.edge_clearance;
+  if (!lot.species.empty()) props["species"] = lot.species;
   return {{"type", "Feature"},
           {"geometry", gf::io::polygon_geometry(lot.shape, projection, decimals)},
           {"properties", std::move(props)}};
@@ -97,6 +98,14 @@ Json building_feature(const gf::ppm::Building& b, const gf::geo::Projection& pro
   Json props = {{"kind", "building"}};
   if (!b.id.empty()) props["id"] = b.id;
   if (b.height) props["height"] = *b.height;
+  // Doors and windows too: they keep plants off (the building envelope).
+  auto positions = [&](const std::vector<gf::geo::Vec2>& points) {
+    Json list = Json::array();
+    for (gf::geo::Vec2 p : points) list.push_back(gf::io::point_geometry(p, projection, decimals)["coordinates"]);
+    return list;
+  };
+  if (!b.doors.empty()) props["doors"] = positions(b.doors);
+  if (!b.windows.empty()) props["windows"] = positions(b.windows);
   return {{"type", "Feature"},
           {"geometry", gf::io::polygon_geometry(b.footprint, projection, decimals)},
           {"properties", std::move(props)}};
