@@ -291,6 +291,53 @@ std::vector<geo::Crs> source_crss(const std::vector<const GeoJsonDocument*>& doc
 
 }  // namespace
 
+namespace {
+
+// The middle longitude of lon/lat documents: the middle of the shortest arc
+// that holds every longitude, across the antimeridian when that arc is the
+// shorter (a town in Fiji spans 179.99 E to 179.99 W, not the globe), in
+// [-180, 180); the middle of the bounds (`box`) when they span at most 180
+// degrees or no arc of 180 degrees holds the data.
+double centre_longitude(const std::vector<const GeoJsonDocument*>& docs, const geo::Box& box) {
+  const double plain = 0.5 * (box.min.x + box.max.x);
+  if (box.max.x - box.min.x <= 180.0) return plain;
+  // Occupied tenths of a degree, then the longest empty run around the circle.
+  constexpr int kBins = 3600;
+  std::vector<char> used(kBins, 0);
+  auto bin = [](double lon) { return std::clamp(static_cast<int>(std::floor((lon + 180.0) * 10.0)), 0, kBins - 1); };
+  auto each_lon = [&](auto&& f) {
+    for (const GeoJsonDocument* d : docs)
+      for_each_geometry(*d, [&](const Json& coords, int depth) {
+        for_each_position(coords, depth, [&](const Json& p) {
+          if (p.size() >= 2 && p[0].is_number()) f(p[0].get<double>());
+        });
+      });
+  };
+  each_lon([&](double lon) { used[static_cast<std::size_t>(bin(lon))] = 1; });
+  int best = 0, best_end = -1;  // the longest empty run, and the bin after it
+  for (int start = 0; start < kBins; ++start) {
+    if (used[static_cast<std::size_t>(start)] || !used[static_cast<std::size_t>((start + kBins - 1) % kBins)])
+      continue;  // runs start just after a used bin
+    int length = 0;
+    while (length < kBins && !used[static_cast<std::size_t>((start + length) % kBins)]) ++length;
+    if (length > best) best = length, best_end = (start + length) % kBins;
+  }
+  if (best_end < 0) return plain;  // every tenth of a degree is used: the data go around the globe
+  const double arc_start = -180.0 + best_end / 10.0;
+  double lo = 1e300, hi = -1e300;
+  each_lon([&](double lon) {
+    const double shifted = lon < arc_start ? lon + 360.0 : lon;
+    lo = std::min(lo, shifted);
+    hi = std::max(hi, shifted);
+  });
+  if (hi - lo > 180.0) return plain;  // no hemisphere holds them: nothing to gain
+  double centre = 0.5 * (lo + hi);
+  if (centre >= 180.0) centre -= 360.0;
+  return centre;
+}
+
+}  // namespace
+
 std::vector<geo::Projection> choose_projections(const std::vector<const GeoJsonDocument*>& docs, geo::Units units,
                                                 const CrsOptions& options) {
   if (units == geo::Units::metres) {
@@ -315,7 +362,7 @@ std::vector<geo::Projection> choose_projections(const std::vector<const GeoJsonD
                        "coordinates are outside lon/lat range; for data in another CRS name it with --crs, for data "
                        "in metres use --units metres");
     return std::vector<geo::Projection>(
-        docs.size(), geo::Projection::for_lonlat(0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)));
+        docs.size(), geo::Projection::for_lonlat(centre_longitude(docs, box), 0.5 * (box.min.y + box.max.y)));
   }
   // The common centre in lon/lat: every document's bounds, corner by corner.
   geo::Box lonlat;

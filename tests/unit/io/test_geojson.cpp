@@ -65,3 +65,39 @@ TEST(GeoJson, RejectsMetresAsLonLat) {
 }
 
 }  // namespace
+
+namespace {
+
+// Lots on both sides of the antimeridian (a town in Fiji) share one UTM
+// frame: zone 1 or 60, not the zone of longitude 0 that the middle of the
+// bounds would give, and the two lots lie metres apart in it.
+TEST(GeoJson, LotsAcrossTheAntimeridianShareOneFrame) {
+  const GeoJsonDocument doc = parse_geojson(R"({"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {"id": "east"}, "geometry": {"type": "Polygon", "coordinates":
+      [[[179.9990, -16.5], [179.9999, -16.5], [179.9999, -16.4992], [179.9990, -16.4992], [179.9990, -16.5]]]}},
+    {"type": "Feature", "properties": {"id": "west"}, "geometry": {"type": "Polygon", "coordinates":
+      [[[-179.9999, -16.5], [-179.9990, -16.5], [-179.9990, -16.4992], [-179.9999, -16.4992], [-179.9999, -16.5]]]}}]})",
+                                            "fiji.geojson");
+  const gf::geo::Projection p = choose_projection({&doc}, gf::geo::Units::lonlat);
+  EXPECT_TRUE(p.zone() == 1 || p.zone() == 60) << p.describe();
+  EXPECT_FALSE(p.north());
+  const std::vector<Feature> lots = read_features(doc, p);
+  ASSERT_EQ(lots.size(), 2u);
+  const gf::geo::Box east = gf::geo::bounds(lots[0].polygons), west = gf::geo::bounds(lots[1].polygons);
+  // East lot's south-east corner (179.9999 E) and west lot's south-west
+  // corner (179.9999 W): 0.0002 degrees of longitude at 16.5 S, 21.35 m on
+  // the ground (times the UTM scale 3 degrees off the central meridian).
+  const gf::geo::Vec2 se = lots[0].polygons[0].outer[1], sw = lots[1].polygons[0].outer[0];
+  EXPECT_NEAR(gf::geo::distance(se, sw), 21.35 * 1.0009, 0.05);
+  EXPECT_GT(west.min.x, east.max.x - 2.0) << "west of the line lies east of the east lot in the frame";
+  // Round trip back to lon/lat keeps each side's sign.
+  EXPECT_GT(p.reverse(gf::geo::Vec2{east.min.x, east.min.y}).x, 179.0);
+  EXPECT_LT(p.reverse(gf::geo::Vec2{west.max.x, west.min.y}).x, -179.0);
+  // Data that do go around the globe keep the plain middle.
+  const GeoJsonDocument wide = parse_geojson(R"({"type": "Feature", "properties": {}, "geometry": {"type":
+    "MultiPoint", "coordinates": [[-170, 10], [-60, 10], [50, 10], [160, 10]]}})",
+                                             "wide.geojson");
+  EXPECT_EQ(choose_projection({&wide}, gf::geo::Units::lonlat).zone(), 30);
+}
+
+}  // namespace
