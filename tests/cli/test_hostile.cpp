@@ -20,7 +20,10 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -254,6 +257,59 @@ TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
         << c << ": exit " << code << "\n"
         << cli::read_text(scratch.file("err"));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A set whose manifest readers trust (lod-chain: PREFIX-lodK.glb, then
+// PREFIX.lod.json) killed with SIGKILL at any moment of its run, the
+// renames included: whenever a manifest is there, every level it names is
+// there with the bytes it records; the next run leaves no temporary behind.
+std::string set_problem(const cli::TempDir& t) {
+  const std::string manifest = t.file("set.lod.json");
+  if (!std::filesystem::exists(manifest)) return "";
+  const Json m = cli::read_json(manifest);
+  for (const Json& level : m.at("levels")) {
+    const std::string file = t.file(level.at("file").get<std::string>());
+    if (!std::filesystem::exists(file)) return "the manifest names " + file + ", which is not there";
+    if (std::filesystem::file_size(file) != level.at("bytes").get<std::uintmax_t>())
+      return file + " is not the file the manifest describes (a mixed set)";
+  }
+  return "";
+}
+
+TEST(HostileOutput, ASetKilledAtAnyMomentStaysConsistent) {
+  cli::TempDir t;
+  const std::string model = std::string(GF_SOURCE_DIR) + "/examples/data/ingolstadt-4018257/4018257.obj";
+  auto args = [&](int levels) {
+    return std::vector<std::string>{"-i", model,     "-o", t.file("set"), "--levels", std::to_string(levels),
+                                    "-q", "--views", "2",  "--samples",   "500"};
+  };
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(cli::run_tool("lod-chain", args(3), t).code, 0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(set_problem(t).empty()) << set_problem(t);
+  const std::string tool = std::string(GF_BIN_DIR) + "/lod-chain";
+  int killed = 0;
+  for (int i = 0; i < 8; ++i) {
+    // Runs of 2 and 3 levels in turn, killed from half their time to past its end.
+    std::string cmd = "GF_CONFIG_DIR='" + cli::config_dir() + "' '" + tool + "'";
+    for (const std::string& a : args(2 + i % 2)) cmd += " '" + a + "'";
+    char delay[32];
+    std::snprintf(delay, sizeof delay, "%.3f", seconds * (0.55 + 0.07 * i));
+    const std::string script = cmd + " & p=$!; sleep " + delay + "; kill -9 $p 2>/dev/null && echo killed; wait $p";
+    const cli::RunResult r = cli::run_program("sh", {"-c", script}, t);
+    if (r.out.find("killed") != std::string::npos) ++killed;
+    const std::string problem = set_problem(t);
+    EXPECT_TRUE(problem.empty()) << "killed after " << delay << " s: " << problem;
+  }
+  EXPECT_GE(killed, 3) << "the kills came too late to test anything";
+  ASSERT_EQ(cli::run_tool("lod-chain", args(3), t).code, 0);
+  EXPECT_TRUE(set_problem(t).empty()) << set_problem(t);
+  for (const std::string& name : t.entries())
+    EXPECT_EQ(name.find(".gf-tmp"), std::string::npos) << "a temporary left behind: " << name;
 }
 
 }  // namespace
