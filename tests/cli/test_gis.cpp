@@ -282,6 +282,28 @@ TEST(GisFormats, GrowTreesFromGeoPackages) {
   for (const auto& [id, p] : plants) EXPECT_NE(mixed_glb.find("\"" + id + "\""), std::string::npos) << id;
 }
 
+// GeoJSON text sequences in and out of every tool: plants and lots written
+// as .geojsons (RS records) grow the same scene as the same files in GeoJSON.
+TEST(GisFormats, GeoJsonSequencesGoFromToolToTool) {
+  TempDir t;
+  cli::write_text(t.file("block.geojson"), cambridge_block().dump());
+  for (const std::string ext : {".geojson", ".geojsons"}) {
+    const RunResult place = cli::run_ppm_place(
+        {"-i", t.file("block.geojson"), "-o", t.file("plants" + ext), "--lots-output", t.file("placed" + ext)}, t);
+    ASSERT_EQ(place.code, 0) << describe(place);
+    const RunResult grow = cli::run_tool("grow-trees",
+                                         {"-i", t.file("plants" + ext), "--lots", t.file("placed" + ext), "--lod",
+                                          "points", "-o", t.file("scene" + ext + ".glb")},
+                                         t);
+    ASSERT_EQ(grow.code, 0) << describe(grow);
+  }
+  EXPECT_EQ(cli::read_text(t.file("scene.geojsons.glb")), cli::read_text(t.file("scene.geojson.glb")));
+  const RunResult stats = cli::run_tool(
+      "coverage-infer",
+      {"stats", "-i", t.file("plants.geojsons"), "--lots", t.file("placed.geojsons"), "-o", t.file("stats.json")}, t);
+  EXPECT_EQ(stats.code, 0) << describe(stats);
+}
+
 // Planar metres of no known CRS are written as such (an engineering CRS),
 // never labelled WGS 84; GeoJSON text sequences are one feature a line and
 // WGS 84 only; a Shapefile holds one kind of geometry.
