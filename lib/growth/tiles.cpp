@@ -109,10 +109,8 @@ std::string tileset_json(std::vector<TileRecord> tiles, const TilesetFrame& fram
   for (const TileRecord& t : tiles) children.push_back(tile_json(t));
   // The root is shown as nothing: its error is that of leaving a whole tile out.
   const double root_error = frame.tile_size;
-  Json root = {{"boundingVolume", {{"box", box_json(all)}}},
-               {"geometricError", root_error},
-               {"refine", "REPLACE"},
-               {"children", std::move(children)}};
+  Json root = {{"boundingVolume", {{"box", box_json(all)}}}, {"geometricError", root_error}, {"refine", "REPLACE"}};
+  if (!children.empty()) root["children"] = std::move(children);  // the schema wants at least one, or none at all
   if (frame.transform) root["transform"] = *frame.transform;
   Json asset = {{"version", "1.1"}, {"generator", frame.generator}};
   if (!frame.asset_extras.is_null()) asset["extras"] = frame.asset_extras;

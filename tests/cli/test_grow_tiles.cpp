@@ -130,6 +130,7 @@ void check_tile(const Json& tile, const Box* parent, double parent_error, const 
     EXPECT_EQ(error, 0.0) << "a leaf tile is the full detail";
     return;
   }
+  EXPECT_FALSE(tile["children"].empty()) << "the schema wants children to hold one tile at least, or be left out";
   for (const Json& c : tile["children"]) check_tile(c, &box, error, dir, depth + 1, contents, uris);
 }
 
@@ -141,6 +142,7 @@ TEST(GrowTreesTiles, ATilesetOfBoundedGlbsOnTheEllipsoid) {
   const Json ts = cli::read_json((dir / "tileset.json").string());
   EXPECT_EQ(ts.at("asset").at("version"), "1.1");
   const Json& root = ts.at("root");
+  EXPECT_TRUE(root.contains("refine")) << "the schema wants refine on the root tile";
   const double top = ts.at("geometricError").get<double>();
   std::size_t contents = 0;
   std::vector<std::string> uris;
