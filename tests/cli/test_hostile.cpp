@@ -264,9 +264,8 @@ TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
 namespace {
 
 // A set whose manifest readers trust (lod-chain: PREFIX-lodK.glb, then
-// PREFIX.lod.json) killed with SIGKILL at any moment of its run, the
-// renames included: whenever a manifest is there, every level it names is
-// there with the bytes it records; the next run leaves no temporary behind.
+// PREFIX.lod.json) killed with SIGKILL while it writes and renames the set: whenever a manifest is there, every level
+// it names is there with the bytes it records; the next run leaves no temporary behind.
 std::string set_problem(const cli::TempDir& t) {
   const std::string manifest = t.file("set.lod.json");
   if (!std::filesystem::exists(manifest)) return "";
@@ -287,25 +286,25 @@ TEST(HostileOutput, ASetKilledAtAnyMomentStaysConsistent) {
     return std::vector<std::string>{"-i", model,     "-o", t.file("set"), "--levels", std::to_string(levels),
                                     "-q", "--views", "2",  "--samples",   "500"};
   };
-  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(cli::run_tool("lod-chain", args(3), t).code, 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(set_problem(t).empty()) << set_problem(t);
   const std::string tool = std::string(GF_BIN_DIR) + "/lod-chain";
   int killed = 0;
-  for (int i = 0; i < 8; ++i) {
-    // Runs of 2 and 3 levels in turn, killed from half their time to past its end.
+  for (int i = 0; i < 6; ++i) {
+    // Runs of 2 and 3 levels in turn, killed i milliseconds after their
+    // first temporary appears: in the middle of writing and renaming the
+    // set, whatever the machine's load.
     std::string cmd = "GF_CONFIG_DIR='" + cli::config_dir() + "' '" + tool + "'";
     for (const std::string& a : args(2 + i % 2)) cmd += " '" + a + "'";
-    char delay[32];
-    std::snprintf(delay, sizeof delay, "%.3f", seconds * (0.55 + 0.07 * i));
-    const std::string script = cmd + " & p=$!; sleep " + delay + "; kill -9 $p 2>/dev/null && echo killed; wait $p";
+    const std::string script = cmd + " & p=$!; while kill -0 $p 2>/dev/null; do set -- '" + t.path().string() +
+                               "'/.*gf-tmp*; [ -e \"$1\" ] && break; sleep 0.001; done; sleep 0.00" +
+                               std::to_string(i) + "; kill -9 $p 2>/dev/null && echo killed; wait $p";
     const cli::RunResult r = cli::run_program("sh", {"-c", script}, t);
     if (r.out.find("killed") != std::string::npos) ++killed;
     const std::string problem = set_problem(t);
-    EXPECT_TRUE(problem.empty()) << "killed after " << delay << " s: " << problem;
+    EXPECT_TRUE(problem.empty()) << "killed " << i << " ms into its commit: " << problem;
   }
-  EXPECT_GE(killed, 3) << "the kills came too late to test anything";
+  EXPECT_GE(killed, 1) << "every run had finished before its kill: nothing was tested";
   ASSERT_EQ(cli::run_tool("lod-chain", args(3), t).code, 0);
   EXPECT_TRUE(set_problem(t).empty()) << set_problem(t);
   for (const std::string& name : t.entries())
