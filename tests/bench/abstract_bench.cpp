@@ -81,7 +81,7 @@ struct Timing {
 // and left out; calls the budget leaves unreached in the first sweep are
 // counted, and a sweep starts only if one more fits the budget. The first
 // call runs once untimed: it pays one-time costs (allocation pools, CGAL's
-// statics, cold caches) that a session pays once.
+// statics, cold caches) that a process pays once.
 Timing time_calls(const std::vector<Call>& calls) {
   Timing t;
   if (calls.empty()) return t;
