@@ -21,13 +21,13 @@ namespace gf {
 
 struct CommonOptions {
   std::string tool;
-  std::string config;             // --config FILE (JSON)
-  std::vector<std::string> sets;  // --set name=value, repeatable
-  std::uint64_t seed = 1;         // --seed
-  bool quiet = false;             // -q
-  int verbose = 0;                // -v (repeatable)
-  std::string progress = "auto";  // --progress[=json]
-  std::string command_line;       // the arguments, for the generator block
+  std::string config;                  // --config FILE (JSON)
+  std::vector<std::string> sets;       // --set name=value, repeatable
+  std::uint64_t seed = 1;              // --seed
+  bool quiet = false;                  // -q
+  int verbose = 0;                     // -v (repeatable)
+  std::string progress = "auto";       // --progress[=json]
+  std::string command_line;            // the arguments, for the generator block
   std::vector<std::string> arguments;  // the same, one a word (argv[1..])
 
   ProgressMode progress_mode() const { return parse_progress_mode(progress, quiet); }

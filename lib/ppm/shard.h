@@ -99,9 +99,9 @@ struct ShardRecord {
   std::size_t lot_count = 0;                              // lots in the whole site
   std::vector<std::pair<std::size_t, std::size_t>> lots;  // (site index, features written), in order
   std::size_t tail = 0;  // features after the lots' that every shard writes the same (coverage-infer fit: buildings)
-  std::vector<std::string> arguments;                     // the command line without the shard flags
-  std::size_t output_argument = 0;                        // the word of `arguments` naming the output
-  std::string output_prefix;  // what comes before the path in that word ("", "--output=", "-o")
+  std::vector<std::string> arguments;  // the command line without the shard flags
+  std::size_t output_argument = 0;     // the word of `arguments` naming the output
+  std::string output_prefix;           // what comes before the path in that word ("", "--output=", "-o")
   io::OutputCrs crs;
 
   Json to_json() const;
@@ -140,7 +140,7 @@ ShardFile read_shard(const std::string& path, const std::string& tool = "ppm-pla
 
 struct MergedPlants {
   io::FeatureText features;  // plants, or lots
-  Json generator;  // the one-machine run's: the shards', without "shard", args naming `output`
+  Json generator;            // the one-machine run's: the shards', without "shard", args naming `output`
   io::OutputCrs crs;
 };
 // The shards (in any order) back in lot order, then the tail features
