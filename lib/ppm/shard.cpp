@@ -61,6 +61,14 @@ double shard_tile(const Site& site, std::uint32_t n, double requested) {
   return 16.0;
 }
 
+namespace {
+
+struct TileWork {
+  double x = 0.0, y = 0.0;
+  double work = 0.0;
+};
+
+// The shard of every tile (see shard_by_tiles).
 std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::uint32_t n) {
   std::vector<std::uint32_t> shard(tiles.size(), 0);
   if (tiles.empty() || n <= 1) return shard;
@@ -88,6 +96,25 @@ std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::ui
   return shard;
 }
 
+}  // namespace
+
+std::vector<std::uint32_t> shard_by_tiles(const std::vector<std::pair<double, double>>& tile_of,
+                                          const std::vector<double>& work, std::uint32_t n) {
+  std::map<std::pair<double, double>, std::size_t> index;  // tile -> its place in `tiles`
+  std::vector<TileWork> tiles;
+  std::vector<std::size_t> tile_of_item(tile_of.size());
+  for (std::size_t i = 0; i < tile_of.size(); ++i) {
+    const auto [it, added] = index.emplace(tile_of[i], tiles.size());
+    if (added) tiles.push_back({tile_of[i].first, tile_of[i].second, 0.0});
+    tile_of_item[i] = it->second;
+    tiles[it->second].work += work[i];
+  }
+  const std::vector<std::uint32_t> shard_of_tile = cut_tiles(tiles, n);
+  std::vector<std::uint32_t> shard(tile_of.size());
+  for (std::size_t i = 0; i < tile_of.size(); ++i) shard[i] = shard_of_tile[tile_of_item[i]];
+  return shard;
+}
+
 std::vector<std::pair<double, double>> lot_tiles(const Site& site, double tile, int zoom,
                                                  const geo::Projection& projection) {
   std::vector<std::pair<double, double>> out;
@@ -112,19 +139,9 @@ std::vector<std::pair<double, double>> lot_tiles(const Site& site, double tile, 
 
 std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
                                          const std::vector<std::pair<double, double>>& lot_tile) {
-  std::map<std::pair<double, double>, std::size_t> index;  // tile -> its place in `tiles`
-  std::vector<TileWork> tiles;
-  std::vector<std::size_t> tile_of(site.lots.size());
-  for (std::size_t l = 0; l < site.lots.size(); ++l) {
-    const auto [it, added] = index.emplace(lot_tile[l], tiles.size());
-    if (added) tiles.push_back({lot_tile[l].first, lot_tile[l].second, 0.0});
-    tile_of[l] = it->second;
-    tiles[it->second].work += estimate_plants(site.lots[l], plans[l]) + 1.0;
-  }
-  const std::vector<std::uint32_t> shard_of_tile = cut_tiles(tiles, n);
-  std::vector<std::uint32_t> shard(site.lots.size());
-  for (std::size_t l = 0; l < site.lots.size(); ++l) shard[l] = shard_of_tile[tile_of[l]];
-  return shard;
+  std::vector<double> work(site.lots.size());
+  for (std::size_t l = 0; l < site.lots.size(); ++l) work[l] = estimate_plants(site.lots[l], plans[l]) + 1.0;
+  return shard_by_tiles(lot_tile, work, n);
 }
 
 double largest_radius(const LotPlan& plan) {
@@ -167,6 +184,12 @@ std::vector<std::uint32_t> placement_halo(const Site& site, const std::vector<Lo
   for (std::uint32_t l = 0; l < needed.size(); ++l)
     if (needed[l]) out.push_back(l);
   return out;
+}
+
+void ShardRecord::hash_inputs(const std::vector<std::string>& files) {
+  std::vector<std::string> words = arguments;
+  if (output_argument < words.size()) words[output_argument] = output_prefix;
+  input = shard_input_hash(files, words);
 }
 
 Json ShardRecord::to_json() const {

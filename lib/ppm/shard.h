@@ -60,14 +60,13 @@ ShardSpec parse_shard(const std::string& text);
 // (16 m when none does), so that the cut has tiles enough to balance.
 double shard_tile(const Site& site, std::uint32_t n, double requested);
 
-// A tile (its column and row, any integers) and its estimated work.
-struct TileWork {
-  double x = 0.0, y = 0.0;
-  double work = 0.0;
-};
-// The shard (0 .. n - 1) of every tile: tiles in Morton order, cut into n
-// runs of about equal work (a tile goes where the middle of its work falls).
-std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::uint32_t n);
+// The shard (0 .. n - 1) of every item (a lot): items go to their tiles
+// (`tile_of[i]`: column and row, any integers), tiles to shards in Morton
+// order, cut into n runs of about equal work (`work[i]` summed per tile; a
+// tile goes where the middle of its work falls). The items of one tile share
+// a shard.
+std::vector<std::uint32_t> shard_by_tiles(const std::vector<std::pair<double, double>>& tile_of,
+                                          const std::vector<double>& work, std::uint32_t n);
 
 // The tile (column, row) of every lot's centre: a square of `tile` metres
 // in the work frame, or with `zoom` >= 0 the Web-Mercator (slippy map) tile
@@ -76,7 +75,8 @@ std::vector<std::uint32_t> cut_tiles(const std::vector<TileWork>& tiles, std::ui
 std::vector<std::pair<double, double>> lot_tiles(const Site& site, double tile, int zoom,
                                                  const geo::Projection& projection);
 
-// The shard (0 .. n - 1) of every lot, its tile as lot_tiles gives it.
+// shard_by_tiles for placement: a lot's work is estimate_plants + 1, its
+// tile as lot_tiles gives it.
 std::vector<std::uint32_t> shard_of_lots(const Site& site, const std::vector<LotPlan>& plans, std::uint32_t n,
                                          const std::vector<std::pair<double, double>>& tiles);
 
@@ -103,6 +103,10 @@ struct ShardRecord {
   std::size_t output_argument = 0;     // the word of `arguments` naming the output
   std::string output_prefix;           // what comes before the path in that word ("", "--output=", "-o")
   io::OutputCrs crs;
+
+  // Sets `input`: the hash of the files' bytes and of the arguments, the
+  // output's path left out (shard_input_hash).
+  void hash_inputs(const std::vector<std::string>& files);
 
   Json to_json() const;
   // InputError naming `path` for a record that is missing or malformed, or

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <map>
 #include <optional>
 #include <unordered_map>
 
@@ -365,25 +364,13 @@ void run_fit(const FitFlags& f, gf::CommonOptions& common) {
   std::vector<char> own(in.site.lots.size(), 1);
   if (shard) {
     record.tile = gf::ppm::shard_tile(in.site, shard->n, f.shard_tile);
-    const auto lot_tile = gf::ppm::lot_tiles(in.site, record.tile, -1, in.projection);
-    std::map<std::pair<double, double>, std::size_t> index;
-    std::vector<gf::ppm::TileWork> tiles;
-    std::vector<std::size_t> tile_of(in.site.lots.size());
-    for (std::size_t l = 0; l < in.site.lots.size(); ++l) {
-      const gf::ppm::Lot& lot = in.site.lots[l];
-      const std::pair<double, double>& key = lot_tile[l];
-      const auto [it, added] = index.emplace(key, tiles.size());
-      if (added) tiles.push_back({key.first, key.second, 0.0});
-      tiles[it->second].work += 1.0 + lot.area / 100.0;
-      tile_of[l] = it->second;
-    }
-    const std::vector<std::uint32_t> shard_of = gf::ppm::cut_tiles(tiles, shard->n);
-    for (std::size_t l = 0; l < own.size(); ++l) own[l] = shard_of[tile_of[l]] == shard->k;
+    std::vector<double> work;
+    for (const gf::ppm::Lot& lot : in.site.lots) work.push_back(1.0 + lot.area / 100.0);
+    const std::vector<std::uint32_t> shard_of =
+        gf::ppm::shard_by_tiles(gf::ppm::lot_tiles(in.site, record.tile, -1, in.projection), work, shard->n);
+    for (std::size_t l = 0; l < own.size(); ++l) own[l] = shard_of[l] == shard->k;
     record.lot_count = in.site.lots.size();
-    std::vector<std::string> files = {f.points, f.lots, model_path(f.model)};
-    std::vector<std::string> words = record.arguments;
-    words[record.output_argument] = record.output_prefix;
-    record.input = gf::ppm::shard_input_hash(files, words);
+    record.hash_inputs({f.points, f.lots, model_path(f.model)});
   }
   const cov::ParamModel model = cov::ParamModel::load(model_path(f.model));
   const std::string zones_path = gf::config_file("zones.json");

@@ -252,20 +252,17 @@ int main(int argc, char** argv) {
         if (!f.tiles.empty()) {
           for (std::size_t l : lots) lot_tile.push_back(gf::growth::tile_of(site.lots[l].centre, f.tile_size));
           if (shard) {
-            std::map<gf::growth::TileKey, std::size_t> index;
-            std::vector<gf::ppm::TileWork> work;
-            std::vector<std::size_t> tile_index;
+            std::vector<std::pair<double, double>> tile_of;
+            std::vector<double> work;
             for (std::size_t k = 0; k < lots.size(); ++k) {
-              const auto [it, added] = index.emplace(lot_tile[k], work.size());
-              if (added) work.push_back({static_cast<double>(lot_tile[k].x), static_cast<double>(lot_tile[k].y), 0.0});
-              work[it->second].work += static_cast<double>(by_lot[lots[k]].size()) + 1.0;
-              tile_index.push_back(it->second);
+              tile_of.emplace_back(static_cast<double>(lot_tile[k].x), static_cast<double>(lot_tile[k].y));
+              work.push_back(static_cast<double>(by_lot[lots[k]].size()) + 1.0);
             }
-            const std::vector<std::uint32_t> shard_of = gf::ppm::cut_tiles(work, shard->n);
+            const std::vector<std::uint32_t> shard_of = gf::ppm::shard_by_tiles(tile_of, work, shard->n);
             std::vector<std::size_t> mine;
             std::vector<gf::growth::TileKey> mine_tiles;
             for (std::size_t k = 0; k < lots.size(); ++k)
-              if (shard_of[tile_index[k]] == shard->k) {
+              if (shard_of[k] == shard->k) {
                 mine.push_back(lots[k]);
                 mine_tiles.push_back(lot_tile[k]);
               }

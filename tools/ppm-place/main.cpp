@@ -386,9 +386,7 @@ int main(int argc, char** argv) {
             if (!path->empty()) files.push_back(*path);
           files.push_back(zones_path);
           if (f.species.empty()) files.push_back(gf::config_file("species.json"));
-          std::vector<std::string> words = record.arguments;
-          words[record.output_argument] = record.output_prefix;
-          record.input = gf::ppm::shard_input_hash(files, words);
+          record.hash_inputs(files);
           record.lot_count = site.lots.size();
           record.crs = gf::io::OutputCrs::of(projection);
           generator["shard"] = record.to_json();
