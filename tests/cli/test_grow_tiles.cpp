@@ -50,8 +50,11 @@ struct Site {
         cli::run_ppm_place({"-i", t.file("in.geojson"), "-o", plants, "--lots-output", lots, "--seed", "4"}, t);
     EXPECT_EQ(r.code, 0) << describe(r);
   }
+  // 60 m tiles unless `extra` gives --tile-size.
   RunResult grow(const std::vector<std::string>& extra) const {
-    std::vector<std::string> args = {"-i", plants, "--lots", lots, "--seed", "4", "-q", "--tile-size", "60"};
+    std::vector<std::string> args = {"-i", plants, "--lots", lots, "--seed", "4", "-q"};
+    if (std::find(extra.begin(), extra.end(), "--tile-size") == extra.end())
+      args.insert(args.end(), {"--tile-size", "60"});
     args.insert(args.end(), extra.begin(), extra.end());
     return cli::run_tool("grow-trees", args, t);
   }
@@ -210,6 +213,26 @@ TEST(GrowTreesTiles, ShardsMergeToTheOneMachineTilesetByteForByte) {
     for (const std::string& f : files)
       EXPECT_TRUE(cli::read_text((dir / f).string()) == cli::read_text((one / f).string())) << "N = " << n << ": " << f;
   }
+}
+
+TEST(GrowTreesTiles, ShardsWithoutTilesMergeToo) {
+  // One tile over the whole site: of three shards two grow nothing and
+  // record no tiles; the merge is still the one-machine tileset.
+  Site s;
+  const fs::path one = s.t.path() / "one", dir = s.t.path() / "three";
+  ASSERT_EQ(s.grow({"--tiles", one.string(), "--tile-size", "5000"}).code, 0);
+  for (int k = 0; k < 3; ++k)
+    ASSERT_EQ(s.grow({"--tiles", dir.string(), "--tile-size", "5000", "--shard", std::to_string(k) + "/3"}).code, 0);
+  ASSERT_EQ(cli::run_tool("grow-trees", {"merge", "--tiles", dir.string()}, s.t).code, 0);
+  const std::vector<std::string> files = cli::files_under(one, "shards/");
+  EXPECT_EQ(files.size(), 5u) << "one tile of four levels, and the tileset";
+  EXPECT_EQ(cli::files_under(dir, "shards/"), files);
+  for (const std::string& f : files)
+    EXPECT_TRUE(cli::read_text((dir / f).string()) == cli::read_text((one / f).string())) << f;
+  std::size_t empty = 0;
+  for (int k = 0; k < 3; ++k)
+    if (cli::read_json((dir / "shards" / (std::to_string(k) + "-of-3.json")).string())["tiles"].empty()) ++empty;
+  EXPECT_EQ(empty, 2u);
 }
 
 TEST(GrowTreesTiles, BadShardsAndMergesFailAndWriteNoTileset) {

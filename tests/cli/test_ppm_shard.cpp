@@ -119,6 +119,9 @@ TEST(PpmPlaceShard, MergeOfTheBerlinSampleIsTheOneMachineRun) {
                                          "--osm-buildings", d + "buildings.geojson", "--seed",      "7"};
   for (int n : {1, 3, 8}) expect_merge_identical(args, n, "Berlin");
   expect_merge_identical(args, 3, "Berlin in Web-Mercator tiles", {"--shard-zoom", "17"});
+  // Tiles wider than the sample: one shard holds every lot, the others none.
+  const std::string messages = expect_merge_identical(args, 3, "Berlin in one tile", {"--shard-tile", "5000"}, true);
+  EXPECT_NE(messages.find(": 0 of 45 lots"), std::string::npos) << messages;
 }
 
 TEST(PpmPlaceShard, MergeOfAbuttingLotsIsTheOneMachineRun) {
