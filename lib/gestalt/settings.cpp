@@ -113,7 +113,8 @@ void apply_grouping_config(const Json& doc, const std::string& where, GroupingSe
           {{"views", whole(v.views, 1, 4096)},
            {"resolution", whole(v.resolution, 8, 4096)},
            {"rays_per_element", whole(v.rays_per_element, 1, 65536)},
-           {"layer_depth", num(v.layer_depth, 0, 1e6)}});
+           {"layer_depth", num(v.layer_depth, 0, 1e6)},
+           {"eye_height", num(v.eye_height, 0, 1e6)}});
 }
 
 void apply_camera(const Json& doc, const std::string& where, VisibilityOptions& v) {

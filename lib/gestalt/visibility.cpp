@@ -60,6 +60,7 @@ struct Bounds {
   Vec3 centre{0, 0, 0};
   double radius = 0.0;  // of the bounding sphere around the box centre
   double diagonal = 0.0;
+  double ground = 0.0;  // the lowest z
 };
 
 Bounds model_bounds(const mesh::Model& model) {
@@ -74,6 +75,7 @@ Bounds model_bounds(const mesh::Model& model) {
   Bounds b;
   if (lo[0] > hi[0]) return b;
   for (int k = 0; k < 3; ++k) b.centre[k] = 0.5 * (lo[k] + hi[k]);
+  b.ground = lo[2];
   for (const mesh::Element& e : model.elements)
     for (const Vec3& p : e.positions) {
       const Vec3 d{p[0] - b.centre[0], p[1] - b.centre[1], p[2] - b.centre[2]};
@@ -177,6 +179,7 @@ std::vector<double> element_visibility(const mesh::Model& model, const std::vect
   if (n == 0) return visibility;
   const Bounds bounds = model_bounds(model);
   const double offset = 1e-4 * bounds.diagonal;  // off the own surface: touching neighbours still block
+  const double reach = std::max(0.0, o.eye_height);
   const std::size_t rays = static_cast<std::size_t>(std::max(1, o.rays_per_element));
   const detail::ElementScene scene(model);
   const detail::ElementScene::Layers layers = scene_layers(model, o);
@@ -190,18 +193,27 @@ std::vector<double> element_visibility(const mesh::Model& model, const std::vect
       const std::array<Vec3, 3> rot = random_rotation(rng);
       const std::vector<Vec3> points = mesh::surface_samples(e, rays, rng);
       if (!points.empty()) {
-        std::size_t open = 0;
+        std::size_t open = 0, seen = 0;
         Vec3 seen_from{0, 0, 0};
         for (std::size_t i = 0; i < points.size(); ++i) {
           const Vec3 f = fibonacci_direction(i, points.size());
           const Vec3 d{dot(rot[0], f), dot(rot[1], f), dot(rot[2], f)};
           if (!scene.blocked(add(points[i], scale(d, offset)), d, static_cast<std::uint32_t>(p), group_of, &layers)) {
             ++open;
-            seen_from = add(seen_from, d);
+            if (d[2] >= 0.0 || points[i][2] - bounds.ground >= -d[2] * reach) {  // not in the ground within reach
+              ++seen;
+              seen_from = add(seen_from, d);
+            }
           }
         }
         visibility[p] = static_cast<double>(open) / static_cast<double>(points.size());
-        if (facing && open > 0) (*facing)[p] = scale(seen_from, 1.0 / static_cast<double>(open));
+        if (facing && seen > 0) {
+          const Vec3 mean = scale(seen_from, 1.0 / static_cast<double>(seen));
+          // Rayleigh's test on the sphere: for k uniform directions 3 k R^2
+          // follows chi-squared with 3 degrees of freedom; 11.34 is its 1 %
+          // point. A few open rays point somewhere by chance.
+          if (3.0 * static_cast<double>(seen) * dot(mean, mean) > 11.34) (*facing)[p] = mean;
+        }
       }
     }
     progress.advance();

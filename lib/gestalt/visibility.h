@@ -53,6 +53,16 @@ struct VisibilityOptions {
   // element visibility. Metres; <= 0: min(0.01 x the bounding sphere's
   // radius, 0.3 m), the depth of a window reveal.
   double layer_depth = 0.0;
+  // Where a part is seen from (the facing of element_visibility) is where an
+  // eye can be, above the ground: the model's lowest point. A ray that goes
+  // down from height h above it meets the ground after h / |d_z|; where that
+  // is less than this reach, the ray ends in the ground beside the part, where
+  // no eye is, and is left out of the facing (not of A(p), eq. 3.7). So a
+  // step, a plinth or a slab on the ground is seen from the front and from
+  // above, not from underneath through itself, while a window 2 m up keeps
+  // the street below it. Metres, a person's eye height; 0: every open ray
+  // counts.
+  double eye_height = 1.6;
 };
 
 // One layer per factor 4 of surface area below the largest element (0 for
@@ -65,12 +75,16 @@ double layer_depth(const mesh::Model& model, const VisibilityOptions& options);
 
 // A(p) for every element; `group_of[p]` names p's group (elements of one
 // group do not occlude each other); -1 = p is alone. With `facing`, also per
-// element the mean of the unit directions of its rays that leave the scene:
-// where the element is seen from. Its length is (1 + cos b) / 2 for a part
-// seen from a cap of directions of half-angle b: 1/2 for a flat part seen
-// from one half-space (a window in a wall), near 0 for one seen evenly from
-// all around (a free-standing column); the zero vector for one seen from
-// nowhere.
+// element the mean of the unit directions of its rays that leave the scene
+// and can meet an eye (eye_height): where the element is seen from. Its
+// length is (1 + cos b) / 2 for a part seen from a cap of directions of
+// half-angle b: 1/2 for a flat part seen from one half-space (a window in a
+// wall), near 0 for one seen evenly from all around (a free-standing
+// column). It is the zero vector for a part seen from nowhere, and for one
+// whose few rays could point one way by chance: k such rays count as a side
+// only where Rayleigh's test rejects uniform directions at 1 % (3 k R^2 >
+// 11.34, R the mean's length), so a part glimpsed through 5 of 64 rays
+// constrains nothing.
 std::vector<double> element_visibility(const mesh::Model& model, const std::vector<std::int32_t>& group_of,
                                        const VisibilityOptions& options, Progress& progress,
                                        std::vector<mesh::Vec3>* facing = nullptr);

@@ -5,8 +5,7 @@
 // person would not accept: front and back rows merged, a row broken by its
 // door, small stacks lost, neighbouring grids of other sizes merged, one
 // facade split by a small size difference, a facade of windows of several
-// shapes split by shape. Kinds the method does not solve
-// yet keep a floor instead (kKnownGaps). The tool runs with --views 16
+// shapes split by shape, the lowest of a flight of steps left out. The tool runs with --views 16
 // --rays 64 (instead of 64 / 256) so that the 120 runs stay short.
 #include <gtest/gtest.h>
 
@@ -79,23 +78,6 @@ SceneScore score_scene(const gs::SyntheticScene& scene, const std::string& tag, 
   return {m.mean_f1, note};
 }
 
-// Kinds that miss the targets today, with the floor they must keep so that
-// a regression still fails (issue 11, left open): the portico's steps,
-// slabs of several depths seen from different sides, no longer join the
-// wall behind them (t_plane, candidates.h: 0.825 -> 0.904), but the lowest
-// step still falls out of their group in some seeds.
-struct KnownGap {
-  gs::SceneKind kind;
-  double floor;
-};
-constexpr KnownGap kKnownGaps[] = {{gs::SceneKind::portico, 0.85}};
-
-double floor_of(gs::SceneKind kind, double target) {
-  for (const KnownGap& g : kKnownGaps)
-    if (g.kind == kind) return std::min(g.floor, target);
-  return target;
-}
-
 // Scores every kind over kSeeds, prints the figures, checks the mean.
 void check_accuracy(const gs::SceneOptions& options, double target, const char* label) {
   double total = 0.0;
@@ -112,10 +94,8 @@ void check_accuracy(const gs::SceneOptions& options, double target, const char* 
       notes += "\n    " + s.note;
     }
     const double mean = sum / std::size(kSeeds);
-    const double want = floor_of(kind, target);
-    std::printf("%s %-10s mean best-match F1 %.3f%s\n", label, gs::scene_kind_name(kind), mean,
-                want < target ? " (known gap: kept above its floor)" : "");
-    if (mean < want) below += std::string("\n  ") + gs::scene_kind_name(kind) + " " + std::to_string(mean) + notes;
+    std::printf("%s %-10s mean best-match F1 %.3f\n", label, gs::scene_kind_name(kind), mean);
+    if (mean < target) below += std::string("\n  ") + gs::scene_kind_name(kind) + " " + std::to_string(mean) + notes;
     total += sum, count += static_cast<int>(std::size(kSeeds));
   }
   const double overall = total / count;
@@ -150,6 +130,7 @@ TEST(GestaltF1, EachRuleIsWhatItsHardSceneStandsOn) {
       {gs::SceneKind::balconies, R"({"energy": {"repetition_allowance": 0}})"},  // small stacks
       {gs::SceneKind::mixed_kinds, R"({"candidates": {"region_host": 0}})"},     // common region
       {gs::SceneKind::portico, R"({"candidates": {"t_plane": 3.14159}})"},       // steps are not the wall
+      {gs::SceneKind::portico, R"({"visibility": {"eye_height": 0}})"},          // no step is seen from below
   };
   for (const Case& c : cases) {
     double with = 0, without = 0;

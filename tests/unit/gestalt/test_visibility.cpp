@@ -249,3 +249,49 @@ TEST(Visibility, WindowsJustBehindTheirWallAreSeenAndFaceTheirSide) {
   o.layer_depth = 1e-6;
   EXPECT_LT(gf::gestalt::group_dominance(m, {{1}}, o, quiet)[0], 0.05);
 }
+
+// Facing is where a person can stand. A flight of two steps on the ground:
+// the lower slab, its top mostly under the upper one, is seen from the front
+// and from above; through itself and its underside it would face down,
+// which is what the facing said before the eye rule (eye_height 0).
+TEST(Visibility, AStepOnTheGroundIsSeenFromTheFrontNotFromBelow) {
+  Model m;
+  add(m, box({0, -0.7, 0}, {8, 4.7, 0.17}));       // the lower step, 0.35 m in front of the upper one
+  add(m, box({0, -0.35, 0.17}, {8, 4.35, 0.17}));  // the upper step
+  add(m, box({0, 3.6, 0.34}, {8, 0.4, 4}));        // the wall behind them
+  VisibilityOptions o;
+  o.rays_per_element = 1024;
+  gf::Progress quiet;
+  std::vector<Vec3> facing;
+  gf::gestalt::element_visibility(m, {-1, -1, -1}, o, quiet, &facing);
+  EXPECT_GT(facing[0][2], 0.2) << "seen from above its front strip";
+  std::printf("lower step facing %.2f %.2f %.2f\n", facing[0][0], facing[0][1], facing[0][2]);
+  EXPECT_LT(facing[0][1], -0.03) << "and from the front more than from behind";
+  o.eye_height = 0;
+  gf::gestalt::element_visibility(m, {-1, -1, -1}, o, quiet, &facing);
+  EXPECT_LT(facing[0][2], -0.2) << "with every open ray counted, the step faces the ground under it";
+}
+
+// A part glimpsed through a handful of rays shows no side: its few open
+// rays point one way by chance (Rayleigh's test), so its facing is zero,
+// while the same part with the view opened faces its side.
+TEST(Visibility, AFacingFromAFewRaysIsNoSide) {
+  Model m;
+  add(m, box({0, 0, 2}, {10, 0.3, 6}));            // a wall
+  add(m, box({4, -0.2, 4}, {1, 0.2, 1}));          // a plaque on its front face
+  add(m, box({3.7, -0.5, 3.7}, {1.6, 0.3, 1.6}));  // a screen just in front, a slit round the plaque's edge
+  VisibilityOptions o;
+  o.rays_per_element = 64;
+  o.layer_depth = 1e-6;
+  gf::Progress quiet;
+  std::vector<Vec3> facing;
+  const auto a = gf::gestalt::element_visibility(m, {-1, -1, -1}, o, quiet, &facing);
+  ASSERT_GT(a[1], 0.0) << "the plaque is glimpsed through the slit";
+  ASSERT_LT(a[1], 0.12);
+  EXPECT_EQ(facing[1][0], 0.0);
+  EXPECT_EQ(facing[1][1], 0.0);
+  EXPECT_EQ(facing[1][2], 0.0);
+  m.elements.pop_back();
+  gf::gestalt::element_visibility(m, {-1, -1}, o, quiet, &facing);
+  EXPECT_LT(facing[1][1], -0.35) << "in the open it faces the front";
+}
