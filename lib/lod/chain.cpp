@@ -110,6 +110,56 @@ mesh::Model renumbered(mesh::Model m) {
   return m;
 }
 
+// One attempt at a level: `groups` found on `current` (n elements) cut to
+// the region, split into runs, ordered by their cost to the eye and
+// abstracted until at most ao.stop_at_elements are left.
+struct Attempt {
+  abstraction::AbstractResult result;
+  std::size_t groups = 0;
+  std::vector<std::string> notes;
+};
+
+Attempt attempt_step(const mesh::Model& current, std::vector<abstraction::Group> groups,
+                     abstraction::AbstractOptions ao, const std::vector<bool>& region, int k, const ChainOptions& o,
+                     const abstraction::Features& reference, Progress& progress) {
+  const std::size_t n = current.elements.size();
+  if (!region.empty()) {
+    // Groups cut to their members inside the region; what lies outside is frozen.
+    std::vector<abstraction::Group> inside;
+    for (auto& g : groups)
+      if (cut_to_region(g, region)) inside.push_back(std::move(g));
+    groups = std::move(inside);
+    ao.frozen.resize(region.size());
+    for (std::size_t i = 0; i < region.size(); ++i) ao.frozen[i] = !region[i];
+  }
+  std::vector<std::size_t> runs;
+  groups = in_runs(current, std::move(groups), std::max<std::size_t>(1, n - ao.stop_at_elements), runs);
+  if (!runs.empty() && o.grouping.visibility) {
+    // Each run is seen as itself (the camera's view where there is one):
+    // its own dominance, so the runs a viewer sees least go first.
+    std::vector<std::vector<std::uint32_t>> lists;
+    for (const std::size_t i : runs) lists.push_back(groups[i].elements);
+    gestalt::VisibilityOptions vo = o.grouping.settings.visibility;
+    vo.seed = derive_seed(o.grouping.seed, "visibility");
+    const std::vector<double> d = gestalt::group_dominance(current, lists, vo, progress);
+    for (std::size_t j = 0; j < runs.size(); ++j) groups[runs[j]].dominance = d[j];
+  }
+  set_costs(current, groups);
+  ao.strength = o.strength;
+  if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];
+  ao.keep_triangles = true;
+  ao.summary_above = o.summary_above;
+  Attempt a;
+  if (o.category && o.rules) {
+    groups = abstraction::constrain_groups(current, groups, *o.rules, *o.category, a.notes);
+    a.result = abstraction::abstract_in_category(current, groups, ao, *o.rules, *o.category, a.notes, &reference);
+  } else {
+    a.result = abstraction::abstract_model(current, groups, ao);
+  }
+  a.groups = groups.size();
+  return a;
+}
+
 }  // namespace
 
 std::size_t triangle_count(const mesh::Model& model) {
@@ -138,51 +188,35 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     if (k >= bound) return chain.stop = o.levels > 0 ? "levels" : "max_levels", chain;
     if (n < 2) return chain.stop = "no_progress", chain;
 
-    std::vector<abstraction::Group> groups;
     abstraction::AbstractOptions ao;
+    ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
+    double t_p = 0;  // the proximity threshold of the level's grouping (0: not grouped here)
+    Attempt best;
     if (k == 0 && first_grouped) {
-      groups = first_groups;
       ao.hidden = o.first_hidden;
+      best = attempt_step(current, first_groups, ao, region, k, o, reference, progress);
     } else {
       const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
-      groups = abstraction::groups_of(grouping);
+      t_p = grouping.t_p;
       ao.hidden = abstraction::hidden_of(grouping);
+      best = attempt_step(current, abstraction::groups_of(grouping), ao, region, k, o, reference, progress);
     }
-    if (!region.empty()) {
-      // Groups cut to their members inside the region; what lies outside is frozen.
-      std::vector<abstraction::Group> inside;
-      for (auto& g : groups)
-        if (cut_to_region(g, region)) inside.push_back(std::move(g));
-      groups = std::move(inside);
-      ao.frozen.resize(region.size());
-      for (std::size_t i = 0; i < region.size(); ++i) ao.frozen[i] = !region[i];
+    // Forced steps: where the level's groups cannot make the step, it is
+    // grouped again at twice, four, ... times the proximity threshold.
+    double scale = 1.0;
+    for (int c = 1; c <= o.coarsen && best.result.model.elements.size() > ao.stop_at_elements; ++c) {
+      if (t_p <= 0) t_p = gestalt::group_model(current, o.grouping, progress).t_p;
+      gestalt::GroupingOptions coarse = o.grouping;
+      coarse.settings.candidates.t_p = std::ldexp(t_p, c);
+      const gestalt::Grouping grouping = gestalt::group_model(current, coarse, progress);
+      ao.hidden = abstraction::hidden_of(grouping);
+      Attempt a = attempt_step(current, abstraction::groups_of(grouping), ao, region, k, o, reference, progress);
+      if (a.result.model.elements.size() < best.result.model.elements.size()) {
+        best = std::move(a);
+        scale = std::ldexp(1.0, c);
+      }
     }
-    ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
-    std::vector<std::size_t> runs;
-    groups = in_runs(current, std::move(groups), std::max<std::size_t>(1, n - ao.stop_at_elements), runs);
-    if (!runs.empty() && o.grouping.visibility) {
-      // Each run is seen as itself (the camera's view where there is one):
-      // its own dominance, so the runs a viewer sees least go first.
-      std::vector<std::vector<std::uint32_t>> lists;
-      for (const std::size_t i : runs) lists.push_back(groups[i].elements);
-      gestalt::VisibilityOptions vo = o.grouping.settings.visibility;
-      vo.seed = derive_seed(o.grouping.seed, "visibility");
-      const std::vector<double> d = gestalt::group_dominance(current, lists, vo, progress);
-      for (std::size_t j = 0; j < runs.size(); ++j) groups[runs[j]].dominance = d[j];
-    }
-    set_costs(current, groups);
-    ao.strength = o.strength;
-    if (!o.directions.empty()) ao.summary_direction = o.directions[std::min<std::size_t>(k, o.directions.size() - 1)];
-    ao.keep_triangles = true;
-    ao.summary_above = o.summary_above;
-    std::vector<std::string> notes;
-    abstraction::AbstractResult r;
-    if (o.category && o.rules) {
-      groups = abstraction::constrain_groups(current, groups, *o.rules, *o.category, notes);
-      r = abstraction::abstract_in_category(current, groups, ao, *o.rules, *o.category, notes, &reference);
-    } else {
-      r = abstraction::abstract_model(current, groups, ao);
-    }
+    abstraction::AbstractResult& r = best.result;
     if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;
     if (!region.empty()) {
       // Untouched elements keep their ids (the level before's indices); new parts come from the region.
@@ -192,8 +226,9 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       region = std::move(next_region);
     }
     Level next;
-    next.groups = groups.size();
-    next.category_notes = std::move(notes);
+    next.groups = best.groups;
+    next.proximity_scale = scale;
+    next.category_notes = std::move(best.notes);
     next.model = renumbered(std::move(r.model));
     next.operations = std::move(r.operations);
     next.extras = std::move(r.extras);

@@ -16,7 +16,20 @@
 // run gets its own dominance (from the camera where there is one). An operation that would
 // add triangles is left out (abstract.h keep_triangles), so triangles never
 // rise. Hidden parts an embracing shape buries are taken in (abstract.h
-// AbstractOptions::hidden), so a level can close up a building's inside. The chain ends at the first of: `levels`
+// AbstractOptions::hidden), so a level can close up a building's inside.
+//
+// Forced steps. In 3.7.2 the user "forces the system to apply a number of
+// Gestalt abstractions": where the minimal solution's groups cannot make the
+// step (they are refused: a wrap would bury the parts between a frame's
+// beams, a triangle count would rise), the level is grouped again with the
+// proximity threshold t_p doubled, up to `coarsen` times. Nearness is a
+// matter of scale (Wertheimer): the beams and columns of one bay, apart at
+// the scale of a beam, are one proximity group at the scale of the frame,
+// and embracing them together buries nothing else. The first scale that
+// makes the step is taken, else the one that removes the most; the level
+// records it (Level::proximity_scale).
+//
+// The chain ends at the first of: `levels`
 // levels after level 0, at most `target_elements` elements, at most `target_triangles` triangles, or a step that
 // removes no element; `stop` says which.
 //
@@ -62,6 +75,9 @@ struct ChainOptions {
   // features (abstraction/categories.h). Null = none.
   const abstraction::CategoryRules* rules = nullptr;
   const abstraction::CategoryRule* category = nullptr;
+  // Forced steps: times the proximity threshold t_p may double on a level
+  // whose groups cannot make the step (0: never).
+  int coarsen = 3;
 };
 
 struct Level {
@@ -70,6 +86,7 @@ struct Level {
   std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
                                                          // ({group, operation, label, level, source_count})
   std::size_t groups = 0;                                // final groups found on the level before
+  double proximity_scale = 1.0;                          // t_p of its grouping / the level before's default
   std::vector<std::string> category_notes;               // what the category kept whole or undone
 };
 

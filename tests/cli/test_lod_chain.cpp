@@ -132,33 +132,91 @@ TEST(LodChain, SharedModels) {
   // The Rotterdam block's 15 row houses are one similarity group: the chain
   // cuts it into runs of neighbours (chain.cpp in_runs), so each level hulls
   // a few houses and the block keeps its look; strict: five levels, each step
-  // at least 15 %.
+  // at least 15 %. 4018128 is strict too since forced steps (chain.h) group
+  // a level again at a coarser proximity scale when its groups cannot make
+  // the step: 82/61/32/22/11 where it stopped at 82/61/32/30.
   // Known gap: since similarity joins the parts of a facade's rows that other
   // parts break (candidates.h), 4018115 has one group of 12 windows where it
   // had 4 + 8, and its level 1 is 4.2 % of the diagonal off the model
   // (silhouettes 0.9997) where it was 0.6 %: the shape that embraces the
   // sparse windows most likely spans the wall between them. Embracing such
-  // groups row by row is not done yet.
+  // groups row by row is not done yet. Forced steps take it to five levels,
+  // 241/179/142/121/116, but the third step cuts 14.8 %.
   // Known gap: the duplex's level 1 boxes hidden rooms and takes in the
   // hidden furniture they bury (abstract.h AbstractOptions::hidden). No view
   // changes (silhouette 0.999), but the symmetric Hausdorff distance counts
   // the insides: 2.8-3.2 % of the diagonal (about 0.9 m) where it was 1.6 %,
   // for 171 elements instead of 182 and two more levels. The bound guards
   // against worse; the 2 % is not met there.
-  const std::vector<std::tuple<std::string, std::string, std::vector<std::string>, bool, double>> cases = {
-      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, false, 5.0},
-      {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, false, 2.0},
-      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, false, 3.5},
-      {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, true, 2.0},
+  // Known gap: the steel frame's level 1 is 2.2 % off (hulls of beams that
+  // meet at a column), and its later steps cut 6-11 %: a wrap or hull of
+  // beams far apart would bury the others, at every scale tried.
+  // Known gap: the north span's level 1 is a forced step (scale 4, 28 -> 20
+  // parts, silhouette 0.92), its coarsest 0.75: the arch's frames make no
+  // group at the finest scale whose shape buries nothing, so only the
+  // level counts and triangles are checked there.
+  struct Case {
+    std::string name, path;
+    std::vector<std::string> extra;
+    bool strict, looks;
+    double hausdorff;
+  };
+  const std::vector<Case> cases = {
+      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, false, true, 5.0},
+      {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, true, true, 2.0},
+      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, false, true, 3.5},
+      {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, true, true, 2.0},
+      {"steel", "meshes/ifc-steel-frame/example.obj", {}, false, true, 3.0},
+      {"north span",
+       "meshes/bridge-thousand-islands/1000i-north-span.obj",
+       {"--elements", "components"},
+       false,
+       false,
+       0.0},
   };
   int ran = 0;
-  for (const auto& [name, rel, extra, strict, hausdorff] : cases) {
-    const std::string p = cli::shared_data(rel);
+  for (const Case& c : cases) {
+    const std::string p = cli::shared_data(c.path);
     if (!fs::exists(p)) continue;
     ++ran;
-    check_chain(name, p, extra, strict, true, hausdorff);
+    check_chain(c.name, p, c.extra, c.strict, c.looks, c.hausdorff);
   }
   if (ran == 0) GTEST_SKIP() << "no shared data";
+}
+
+// Forced steps (chain.h): with --coarsen 0 the chain on 4018128 stops after
+// three levels, its groups unable to make a fourth step; with them it goes
+// on to the five levels asked for, every step at least 15 %, and the levels
+// the coarser scales made say so.
+TEST(LodChain, ForcedStepsGoOnWhereTheGroupsStall) {
+  const std::string p = cli::shared_data("meshes/ingolstadt-lod3/4018128.obj");
+  if (!fs::exists(p)) GTEST_SKIP() << "no shared data: " << p;
+  cli::TempDir tmp;
+  auto chain = [&](const std::string& coarsen) {
+    const std::string out = tmp.file("c" + coarsen);
+    const auto r = cli::run_tool(
+        "lod-chain", {"-i", p, "-o", out, "--levels", "4", "--no-metrics", "--views", "16", "--coarsen", coarsen}, tmp);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return cli::read_json(out + ".lod.json");
+  };
+  const Json off = chain("0"), on = chain("3");
+  EXPECT_EQ(off["stop"], "no_progress");
+  EXPECT_LT(off["levels"].size(), 5u);
+  EXPECT_EQ(on["stop"], "levels");
+  ASSERT_EQ(on["levels"].size(), 5u);
+  int forced = 0;
+  for (std::size_t k = 1; k < on["levels"].size(); ++k) {
+    EXPECT_LE(on["levels"][k]["elements"].get<double>(), 0.85 * on["levels"][k - 1]["elements"].get<double>()) << k;
+    EXPECT_LE(on["levels"][k]["triangles"].get<int>(), on["levels"][k - 1]["triangles"].get<int>()) << k;
+    if (on["levels"][k]["proximity_scale"].get<double>() > 1) ++forced;
+    // Where the finest scale made the step, the level is the one without forcing.
+    if (k < off["levels"].size() && on["levels"][k]["proximity_scale"].get<double>() == 1 &&
+        on["levels"][k - 1]["elements"] == off["levels"][k - 1]["elements"]) {
+      EXPECT_EQ(on["levels"][k]["elements"], off["levels"][k]["elements"]) << k;
+    }
+  }
+  EXPECT_GE(forced, 1);
+  EXPECT_EQ(on["parameters"]["coarsen"], 3);
 }
 
 // A row of like houses at gaps too uneven for a lattice is one similarity

@@ -50,7 +50,7 @@ struct Flags {
                                      up = "auto", camera, region_box, region_elements, region_lasso,
                                      directions = "auto";
   double step = 0.2, strength = 0.5;
-  int levels = 0, views = 32, resolution = 256, threads = 0;
+  int levels = 0, views = 32, resolution = 256, threads = 0, coarsen = 3;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
   bool no_metrics = false, preview = false;
   gf::mesh::ReadOptions read;  // --allow-external-uris, --max-elements
@@ -380,6 +380,12 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0, 64))
             ->capture_default_str()
             ->group(c);
+        app.add_option("--coarsen", f.coarsen,
+                       "Forced steps: times the proximity threshold may double on a level whose groups cannot "
+                       "make the step (0 = never; lib/lod/chain.h)")
+            ->check(CLI::Range(0, 8))
+            ->capture_default_str()
+            ->group(c);
         app.add_option("--target-elements", f.target_elements, "Stop at this many elements or fewer")->group(c);
         app.add_option("--target-triangles", f.target_triangles, "Stop at this many triangles or fewer")->group(c);
         app.add_option(
@@ -523,6 +529,7 @@ int main(int argc, char** argv) {
         o.target_elements = f.target_elements;
         o.target_triangles = f.target_triangles;
         o.strength = f.strength;
+        o.coarsen = f.coarsen;
         o.grouping = f.groups.empty() ? gf::gestalt::GroupingOptions{} : gf::gestalt::grouping_options_of(file);
         o.region = region;
         if (first_grouped) o.first_hidden = ab::hidden_of(file);
@@ -589,6 +596,7 @@ int main(int argc, char** argv) {
                         {"bytes", bytes.size()},
                         {"operations", ops},
                         {"groups", L.groups}};
+          if (k > 0) level["proximity_scale"] = L.proximity_scale;
           if (!f.category.empty() && k > 0) level["category_notes"] = L.category_notes;
           if (!f.no_metrics) {
             const Json ours =
@@ -634,6 +642,7 @@ int main(int argc, char** argv) {
             {"parameters",
              {{"step", f.step},
               {"levels", f.levels},
+              {"coarsen", f.coarsen},
               {"target_elements", f.target_elements},
               {"target_triangles", f.target_triangles},
               {"strength", f.strength},
