@@ -160,6 +160,31 @@ Attempt attempt_step(const mesh::Model& current, std::vector<abstraction::Group>
   return a;
 }
 
+// `second` made from renumbered(first.model), as one result from the model
+// `first` was made from: operations in turn, made_by, extras and the ids of
+// untouched parts (the first model's indices) followed back through both.
+abstraction::AbstractResult then(abstraction::AbstractResult first, abstraction::AbstractResult second) {
+  abstraction::AbstractResult out;
+  const auto offset = static_cast<std::int32_t>(first.operations.size());
+  out.operations = std::move(first.operations);
+  for (auto& op : second.operations) out.operations.push_back(std::move(op));
+  out.model = std::move(second.model);
+  for (std::size_t j = 0; j < out.model.elements.size(); ++j) {
+    const std::int32_t made = second.made_by[j];
+    if (made >= 0) {
+      out.made_by.push_back(made + offset);
+      out.extras.push_back(std::move(second.extras[j]));
+      continue;
+    }
+    const std::uint32_t i = out.model.elements[j].id;  // index into first.model
+    const std::int32_t before = first.made_by.at(i);
+    out.made_by.push_back(before >= 0 ? before : std::min(made, before));  // -2 where either filled it
+    out.extras.push_back(std::move(first.extras[i]));
+    out.model.elements[j].id = first.model.elements[i].id;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::size_t triangle_count(const mesh::Model& model) {
@@ -201,20 +226,36 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
       ao.hidden = abstraction::hidden_of(grouping);
       best = attempt_step(current, abstraction::groups_of(grouping), ao, region, k, o, reference, progress);
     }
-    // Forced steps: where the level's groups cannot make the step, it is
-    // grouped again at twice, four, ... times the proximity threshold.
+    // Forced steps: where the level's groups cannot make the step, what is
+    // left is grouped again at twice, four, ... times the proximity
+    // threshold and abstracted further (chain.h).
     double scale = 1.0;
     for (int c = 1; c <= o.coarsen && best.result.model.elements.size() > ao.stop_at_elements; ++c) {
       if (t_p <= 0) t_p = gestalt::group_model(current, o.grouping, progress).t_p;
+      const bool moved = best.result.model.elements.size() < n;
+      const mesh::Model left = moved ? renumbered(best.result.model) : current;
+      std::vector<bool> left_region;
+      if (!region.empty()) {
+        left_region.assign(left.elements.size(), true);
+        for (std::size_t j = 0; j < left.elements.size(); ++j)
+          if (!moved || best.result.made_by[j] < 0)
+            left_region[j] = region.at(moved ? best.result.model.elements[j].id : static_cast<std::uint32_t>(j));
+      }
       gestalt::GroupingOptions coarse = o.grouping;
       coarse.settings.candidates.t_p = std::ldexp(t_p, c);
-      const gestalt::Grouping grouping = gestalt::group_model(current, coarse, progress);
-      ao.hidden = abstraction::hidden_of(grouping);
-      Attempt a = attempt_step(current, abstraction::groups_of(grouping), ao, region, k, o, reference, progress);
-      if (a.result.model.elements.size() < best.result.model.elements.size()) {
-        best = std::move(a);
-        scale = std::ldexp(1.0, c);
+      const gestalt::Grouping grouping = gestalt::group_model(left, coarse, progress);
+      abstraction::AbstractOptions more = ao;
+      more.hidden = abstraction::hidden_of(grouping);
+      Attempt a = attempt_step(left, abstraction::groups_of(grouping), more, left_region, k, o, reference, progress);
+      if (a.result.model.elements.size() >= left.elements.size()) continue;
+      scale = std::ldexp(1.0, c);
+      if (moved) {
+        a.result = then(std::move(best.result), std::move(a.result));
+        a.groups += best.groups;
+        best.notes.insert(best.notes.end(), a.notes.begin(), a.notes.end());
+        a.notes = std::move(best.notes);
       }
+      best = std::move(a);
     }
     abstraction::AbstractResult& r = best.result;
     if (r.model.elements.size() >= n) return chain.stop = "no_progress", chain;

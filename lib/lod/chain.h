@@ -21,13 +21,14 @@
 // Forced steps. In 3.7.2 the user "forces the system to apply a number of
 // Gestalt abstractions": where the minimal solution's groups cannot make the
 // step (they are refused: a wrap would bury the parts between a frame's
-// beams, a triangle count would rise), the level is grouped again with the
-// proximity threshold t_p doubled, up to `coarsen` times. Nearness is a
-// matter of scale (Wertheimer): the beams and columns of one bay, apart at
-// the scale of a beam, are one proximity group at the scale of the frame,
-// and embracing them together buries nothing else. The first scale that
-// makes the step is taken, else the one that removes the most; the level
-// records it (Level::proximity_scale).
+// beams, a triangle count would rise), what is left of the level is grouped
+// again with the proximity threshold t_p doubled and abstracted further,
+// then at four times t_p, up to `coarsen` doublings or until the step is
+// made. Nearness is a matter of scale (Wertheimer): the beams and columns
+// of one bay, apart at the scale of a beam, are one proximity group at the
+// scale of the frame, and embracing them together buries nothing else. The
+// level records the coarsest scale that removed a part
+// (Level::proximity_scale).
 //
 // The chain ends at the first of: `levels`
 // levels after level 0, at most `target_elements` elements, at most `target_triangles` triangles, or a step that
@@ -86,7 +87,7 @@ struct Level {
   std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
                                                          // ({group, operation, label, level, source_count})
   std::size_t groups = 0;                                // final groups found on the level before
-  double proximity_scale = 1.0;                          // t_p of its grouping / the level before's default
+  double proximity_scale = 1.0;                          // coarsest t_p that made a part / the default t_p
   std::vector<std::string> category_notes;               // what the category kept whole or undone
 };
 

@@ -132,16 +132,19 @@ TEST(LodChain, SharedModels) {
   // The Rotterdam block's 15 row houses are one similarity group: the chain
   // cuts it into runs of neighbours (chain.cpp in_runs), so each level hulls
   // a few houses and the block keeps its look; strict: five levels, each step
-  // at least 15 %. 4018128 is strict too since forced steps (chain.h) group
-  // a level again at a coarser proximity scale when its groups cannot make
-  // the step: 82/61/32/22/11 where it stopped at 82/61/32/30.
+  // but the last at least 15 %. 4018128, the duplex and the steel frame are
+  // strict too since forced steps (chain.h) group what a level's groups
+  // could not take again at coarser proximity scales: 4018128
+  // 82/61/32/20/12 where it stopped at 82/61/32/30, the duplex
+  // 215/171/135/108/93 (was 215/171/135/130/126), the steel frame
+  // 115/92/71/56/44 (was 115/92/86/82, then a stall).
   // Known gap: since similarity joins the parts of a facade's rows that other
   // parts break (candidates.h), 4018115 has one group of 12 windows where it
-  // had 4 + 8, and its level 1 is 4.2 % of the diagonal off the model
+  // had 4 + 8, and its level 1 is 4.1 % of the diagonal off the model
   // (silhouettes 0.9997) where it was 0.6 %: the shape that embraces the
   // sparse windows most likely spans the wall between them. Embracing such
   // groups row by row is not done yet. Forced steps take it to five levels,
-  // 241/179/142/121/116, but the third step cuts 14.8 %.
+  // 241/179/142/121/96, but the third step cuts 14.8 %.
   // Known gap: the duplex's level 1 boxes hidden rooms and takes in the
   // hidden furniture they bury (abstract.h AbstractOptions::hidden). No view
   // changes (silhouette 0.999), but the symmetric Hausdorff distance counts
@@ -149,11 +152,10 @@ TEST(LodChain, SharedModels) {
   // for 171 elements instead of 182 and two more levels. The bound guards
   // against worse; the 2 % is not met there.
   // Known gap: the steel frame's level 1 is 2.2 % off (hulls of beams that
-  // meet at a column), and its later steps cut 6-11 %: a wrap or hull of
-  // beams far apart would bury the others, at every scale tried.
-  // Known gap: the north span's level 1 is a forced step (scale 4, 28 -> 20
-  // parts, silhouette 0.92), its coarsest 0.75: the arch's frames make no
-  // group at the finest scale whose shape buries nothing, so only the
+  // meet at a column).
+  // Known gap: the north span's arch frames make no group at the finest
+  // scale whose shape buries nothing: its level 1 is a forced step (28 -> 22
+  // parts, silhouette 0.92) and its coarsest falls to 0.72, so only the
   // level counts and triangles are checked there.
   struct Case {
     std::string name, path;
@@ -164,9 +166,9 @@ TEST(LodChain, SharedModels) {
   const std::vector<Case> cases = {
       {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, false, true, 5.0},
       {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, true, true, 2.0},
-      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, false, true, 3.5},
+      {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, true, true, 3.5},
       {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, true, true, 2.0},
-      {"steel", "meshes/ifc-steel-frame/example.obj", {}, false, true, 3.0},
+      {"steel", "meshes/ifc-steel-frame/example.obj", {}, true, true, 3.0},
       {"north span",
        "meshes/bridge-thousand-islands/1000i-north-span.obj",
        {"--elements", "components"},
