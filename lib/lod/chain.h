@@ -78,7 +78,7 @@ struct ChainOptions {
   const abstraction::CategoryRule* category = nullptr;
   // Forced steps: times the proximity threshold t_p may double on a level
   // whose groups cannot make the step (0: never).
-  int coarsen = 3;
+  int coarsen = 5;
 };
 
 struct Level {

@@ -132,19 +132,18 @@ TEST(LodChain, SharedModels) {
   // The Rotterdam block's 15 row houses are one similarity group: the chain
   // cuts it into runs of neighbours (chain.cpp in_runs), so each level hulls
   // a few houses and the block keeps its look; strict: five levels, each step
-  // but the last at least 15 %. 4018128, the duplex and the steel frame are
-  // strict too since forced steps (chain.h) group what a level's groups
-  // could not take again at coarser proximity scales: 4018128
-  // 82/61/32/20/12 where it stopped at 82/61/32/30, the duplex
-  // 215/171/135/108/93 (was 215/171/135/130/126), the steel frame
-  // 115/92/71/56/44 (was 115/92/86/82, then a stall).
+  // but the last at least 15 %. The other models are strict too since
+  // forced steps (chain.h) group what a level's groups could not take again
+  // at coarser proximity scales: 4018115 241/179/142/119/95 where it stopped
+  // at 241/179/165, 4018128 82/61/32/20/12 where it stopped at 82/61/32/30,
+  // the duplex 215/171/135/108/93 (was 215/171/135/130/126), the steel
+  // frame 115/92/71/56/44 (was 115/92/86/82, then a stall).
   // Known gap: since similarity joins the parts of a facade's rows that other
   // parts break (candidates.h), 4018115 has one group of 12 windows where it
   // had 4 + 8, and its level 1 is 4.1 % of the diagonal off the model
   // (silhouettes 0.9997) where it was 0.6 %: the shape that embraces the
   // sparse windows most likely spans the wall between them. Embracing such
-  // groups row by row is not done yet. Forced steps take it to five levels,
-  // 241/179/142/121/96, but the third step cuts 14.8 %.
+  // groups row by row is not done yet.
   // Known gap: the duplex's level 1 boxes hidden rooms and takes in the
   // hidden furniture they bury (abstract.h AbstractOptions::hidden). No view
   // changes (silhouette 0.999), but the symmetric Hausdorff distance counts
@@ -155,8 +154,8 @@ TEST(LodChain, SharedModels) {
   // meet at a column).
   // Known gap: the north span's arch frames make no group at the finest
   // scale whose shape buries nothing: its level 1 is a forced step (28 -> 22
-  // parts, silhouette 0.92) and its coarsest falls to 0.72, so only the
-  // level counts and triangles are checked there.
+  // parts, silhouette 0.92) and its coarsest, at 16 times t_p, falls to
+  // 0.46, so only the level counts and triangles are checked there.
   struct Case {
     std::string name, path;
     std::vector<std::string> extra;
@@ -164,7 +163,7 @@ TEST(LodChain, SharedModels) {
     double hausdorff;
   };
   const std::vector<Case> cases = {
-      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, false, true, 5.0},
+      {"4018115", "meshes/ingolstadt-lod3/4018115.obj", {}, true, true, 5.0},
       {"4018128", "meshes/ingolstadt-lod3/4018128.obj", {}, true, true, 2.0},
       {"duplex", "meshes/ifc-duplex/duplex.obj", {"--up", "y"}, true, true, 3.5},
       {"rotterdam", "meshes/cityjson-cjio/rotterdam_subset.obj", {}, true, true, 2.0},
@@ -189,19 +188,30 @@ TEST(LodChain, SharedModels) {
 // Forced steps (chain.h): with --coarsen 0 the chain on 4018128 stops after
 // three levels, its groups unable to make a fourth step; with them it goes
 // on to the five levels asked for, every step at least 15 %, and the levels
-// the coarser scales made say so.
+// the coarser scales made say so; on one thread or two, the same bytes.
 TEST(LodChain, ForcedStepsGoOnWhereTheGroupsStall) {
   const std::string p = cli::shared_data("meshes/ingolstadt-lod3/4018128.obj");
   if (!fs::exists(p)) GTEST_SKIP() << "no shared data: " << p;
   cli::TempDir tmp;
-  auto chain = [&](const std::string& coarsen) {
-    const std::string out = tmp.file("c" + coarsen);
-    const auto r = cli::run_tool(
-        "lod-chain", {"-i", p, "-o", out, "--levels", "4", "--no-metrics", "--views", "16", "--coarsen", coarsen}, tmp);
+  auto chain = [&](const std::string& coarsen, const std::string& threads = "0") {
+    const std::string out = tmp.file("c" + coarsen + "-" + threads);
+    const auto r = cli::run_tool("lod-chain",
+                                 {"-i", p, "-o", out, "--levels", "4", "--no-metrics", "--views", "16", "--coarsen",
+                                  coarsen, "--threads", threads},
+                                 tmp);
     EXPECT_EQ(r.code, 0) << r.err;
     return cli::read_json(out + ".lod.json");
   };
-  const Json off = chain("0"), on = chain("3");
+  const Json off = chain("0"), on = chain("5");
+  // The forced levels are the same bytes on one thread.
+  Json one = chain("5", "1")["levels"], two = on["levels"];
+  for (std::size_t k = 0; k < one.size() && k < two.size(); ++k) one[k].erase("file"), two[k].erase("file");
+  EXPECT_EQ(one, two);
+  for (std::size_t k = 0; k < on["levels"].size(); ++k) {
+    const std::string file = on["levels"][k]["file"].get<std::string>();
+    EXPECT_EQ(cli::read_text(tmp.file(file)), cli::read_text(tmp.file("c5-1" + file.substr(file.find("-lod")))))
+        << file;
+  }
   EXPECT_EQ(off["stop"], "no_progress");
   EXPECT_LT(off["levels"].size(), 5u);
   EXPECT_EQ(on["stop"], "levels");
@@ -218,7 +228,7 @@ TEST(LodChain, ForcedStepsGoOnWhereTheGroupsStall) {
     }
   }
   EXPECT_GE(forced, 1);
-  EXPECT_EQ(on["parameters"]["coarsen"], 3);
+  EXPECT_EQ(on["parameters"]["coarsen"], 5);
 }
 
 // A row of like houses at gaps too uneven for a lattice is one similarity

@@ -50,7 +50,7 @@ struct Flags {
                                      up = "auto", camera, region_box, region_elements, region_lasso,
                                      directions = "auto";
   double step = 0.2, strength = 0.5;
-  int levels = 0, views = 32, resolution = 256, threads = 0, coarsen = 3;
+  int levels = 0, views = 32, resolution = 256, threads = 0, coarsen = 5;
   std::size_t target_elements = 0, target_triangles = 0, samples = 50000;
   bool no_metrics = false, preview = false;
   gf::mesh::ReadOptions read;  // --allow-external-uris, --max-elements
