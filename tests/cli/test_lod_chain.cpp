@@ -137,7 +137,8 @@ TEST(LodChain, SharedModels) {
   // at coarser proximity scales: 4018115 241/179/142/119/95 where it stopped
   // at 241/179/165, 4018128 82/61/32/20/12 where it stopped at 82/61/32/30,
   // the duplex 215/171/135/108/93 (was 215/171/135/130/126), the steel
-  // frame 115/92/71/56/44 (was 115/92/86/82, then a stall).
+  // frame 115/92/71/56/44 (was 115/92/86/82, then a stall), the north span
+  // 28/22/17/13/10 (was 28/26).
   // Known gap: since similarity joins the parts of a facade's rows that other
   // parts break (candidates.h), 4018115 has one group of 12 windows where it
   // had 4 + 8, and its level 1 is 4.1 % of the diagonal off the model
@@ -155,7 +156,7 @@ TEST(LodChain, SharedModels) {
   // Known gap: the north span's arch frames make no group at the finest
   // scale whose shape buries nothing: its level 1 is a forced step (28 -> 22
   // parts, silhouette 0.92) and its coarsest, at 16 times t_p, falls to
-  // 0.46, so only the level counts and triangles are checked there.
+  // 0.46, so only its levels, steps and triangles are checked.
   struct Case {
     std::string name, path;
     std::vector<std::string> extra;
@@ -171,7 +172,7 @@ TEST(LodChain, SharedModels) {
       {"north span",
        "meshes/bridge-thousand-islands/1000i-north-span.obj",
        {"--elements", "components"},
-       false,
+       true,
        false,
        0.0},
   };
