@@ -38,9 +38,9 @@ class Mask {
   std::vector<std::uint8_t> bits_;
 };
 
-// The interior triangles of the 2D alpha shape of `points` (CGAL
-// Alpha_shape_2 in REGULARIZED mode, squared radius alpha^2;
-// adapters/cgal_alpha_shape_2.cpp). Fewer than 3 points: none. Each
+// The interior triangles of the 2D alpha shape of `points`, snapped to a
+// grid of 1/1024 pixel (CGAL Alpha_shape_2 in REGULARIZED mode, squared
+// radius alpha^2; adapters/cgal_alpha_shape_2.cpp). Fewer than 3 points: none. Each
 // triangle counter-clockwise from its smallest vertex, the list sorted.
 // A non-finite point or an alpha < 0 or non-finite throws InputError.
 std::vector<std::array<Pixel2, 3>> alpha_shape_triangles(const std::vector<Pixel2>& points, double alpha);

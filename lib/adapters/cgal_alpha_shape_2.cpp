@@ -26,6 +26,7 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Delaunay = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
 using AlphaShape = CGAL::Alpha_shape_2<Delaunay>;
 using Point = Kernel::Point_2;
+constexpr double kGrid = 1024.0;
 
 }  // namespace
 
@@ -37,7 +38,11 @@ std::vector<std::array<Pixel2, 3>> alpha_shape_triangles(const std::vector<Pixel
   for (const Pixel2& p : points) {
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
       throw InputError("", "alpha_shape_triangles: a point has a non-finite coordinate");
-    pts.emplace_back(p[0], p[1]);
+    // On a grid of 1/1024 pixel the differences and 2 x 2 determinants of
+    // pixel coordinates are exact in doubles, so a face the exact
+    // orientation test keeps never has a zero denominator in its
+    // circumcentre (inexact constructions; CGAL asserts on it).
+    pts.emplace_back(std::nearbyint(p[0] * kGrid) / kGrid, std::nearbyint(p[1] * kGrid) / kGrid);
   }
   std::vector<std::array<Pixel2, 3>> out;
   if (pts.size() < 3) return out;

@@ -86,7 +86,7 @@ struct Level {
   std::vector<abstraction::OperationRecord> operations;  // that made it from the level before (empty for 0)
   std::vector<nlohmann::json> extras;                    // per element: glTF extras of parts made at this level
                                                          // ({group, operation, label, level, source_count})
-  std::size_t groups = 0;                                // final groups found on the level before
+  std::size_t groups = 0;                                // final groups found on the level before (all passes)
   double proximity_scale = 1.0;                          // coarsest t_p that made a part / the default t_p
   std::vector<std::string> category_notes;               // what the category kept whole or undone
 };

@@ -137,4 +137,24 @@ TEST(AlphaShape, FewerThanThreePointsGiveNone) {
   EXPECT_THROW(alpha_shape_triangles({{0, 0}, {1, 0}, {0, NAN}}, 2), gf::InputError);
 }
 
+// Three projected corners nearly on one line: the exact orientation test
+// keeps their triangle, but the circumcentre's denominator, from rounded
+// differences, is exactly zero in doubles (CGAL asserts on it where its
+// assertions are on, as in the sanitizer build). On the 1/1024-pixel grid
+// it is exact: a thin triangle with a huge circumradius, interior only for
+// an alpha as large.
+TEST(AlphaShape, NearlyCollinearCornersAreNoZeroDivision) {
+  const std::vector<Pixel2> pts{{127.5225363465799, 164.64151756425883},
+                                {124.99008062757193, 162.23996653032762},
+                                {118.98490435475507, 156.54520267772534},
+                                {0, 0},
+                                {0, 300}};
+  const double dqx = pts[1][0] - pts[0][0], dqy = pts[1][1] - pts[0][1], drx = pts[2][0] - pts[0][0],
+               dry = pts[2][1] - pts[0][1];
+  ASSERT_EQ(dqx * dry - dqy * drx, 0.0) << "the case: a zero determinant of rounded differences";
+  EXPECT_NO_THROW(alpha_shape_triangles(pts, 10));
+  EXPECT_NO_THROW(alpha_shape_triangles(pts, 1e9));
+  for (const auto& t : alpha_shape_triangles(pts, 1e9)) EXPECT_GT(triangle_area(t), 0.0);
+}
+
 }  // namespace

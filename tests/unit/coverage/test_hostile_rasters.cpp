@@ -63,7 +63,8 @@ TEST(HostileRaster, GeoTiffTagsMustGiveAUsableTransform) {
       {"transform-zero.tif", "ModelTransformation"}, {"transform-inf.tif", "not a finite number"},
       {"tiepoint-huge.tif", "beyond any map"},       {"map-scale-nan.tif", "not a finite number"}};
   for (const auto& [name, part] : cases) {
-    const std::string e = input_error([&] { read_raster(kSamples + name); });
+    const std::string file = kSamples + name;  // a lambda may not capture a structured binding before C++20
+    const std::string e = input_error([&] { read_raster(file); });
     EXPECT_TRUE(has(e, name)) << e;
     EXPECT_TRUE(has(e, part)) << name << ": " << e;
   }
