@@ -784,7 +784,8 @@ TEST(PpmPlaceLayers, LayerObjectsUseTheirOwnParameters) {
   ASSERT_EQ(r.code, 0) << describe(r);
   const std::vector<std::string> names = {"boundary", "cluster", "random"};
   std::map<int, std::vector<double>> radii;
-  for (const Plant& p : cli::by_lot(cli::load_plants(out)).at("layered-objects")) {
+  const auto lots = cli::by_lot(cli::load_plants(out));  // held: a range-for keeps no temporary but the last
+  for (const Plant& p : lots.at("layered-objects")) {
     ASSERT_GE(p.layer, 0);
     ASSERT_LE(p.layer, 2);
     EXPECT_EQ(p.strategy, names[p.layer]) << p.id;
@@ -795,7 +796,7 @@ TEST(PpmPlaceLayers, LayerObjectsUseTheirOwnParameters) {
   EXPECT_NEAR(cli::mean(radii[1]), 1.0, 0.15) << "cluster layer: mu 1";
   EXPECT_NEAR(cli::mean(radii[2]), 1.0, 0.15) << "random layer: mu 1";
   // Boundary layer: within its beta (4) of the lot edge (200..260 x 0..40).
-  for (const Plant& p : cli::by_lot(cli::load_plants(out)).at("layered-objects"))
+  for (const Plant& p : lots.at("layered-objects"))
     if (p.layer == 0) {
       const double d = std::min({p.p.x - 200, 260 - p.p.x, p.p.y, 40 - p.p.y});
       EXPECT_LE(d, 4 + cli::kTol) << p.id;
