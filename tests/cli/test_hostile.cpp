@@ -225,8 +225,18 @@ TEST(HostileOutput, ClosedOrFullStandardOutputIsExitThree) {
 
 // Each tool on its largest bundled input under a 2 GiB address-space limit
 // (ulimit -v): a success, or exit 1 with a message, never a signal.
-TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
+// GCC says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GF_TEST_ASAN 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__)
+#define GF_TEST_ASAN 1
+#endif
+
+TEST(HostileOutput, EveryToolWithinTwoGigabytesOfAddressSpace) {
+#if defined(GF_TEST_ASAN)
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
 #endif
   cli::TempDir scratch;

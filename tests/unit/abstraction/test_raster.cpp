@@ -138,20 +138,20 @@ TEST(AlphaShape, FewerThanThreePointsGiveNone) {
 }
 
 // Three projected corners nearly on one line: the exact orientation test
-// keeps their triangle, but the circumcentre's denominator, from rounded
-// differences, is exactly zero in doubles (CGAL asserts on it where its
-// assertions are on, as in the sanitizer build). On the 1/1024-pixel grid
-// it is exact: a thin triangle with a huge circumradius, interior only for
-// an alpha as large.
+// makes them a triangle, but the circumcentre's denominator, from rounded
+// differences, is exactly zero in doubles from each of the three corners
+// (CGAL asserts on it where its assertions are on, as in the sanitizer
+// build). On the 1/1024-pixel grid it is exact: a thin triangle with a huge
+// circumradius, interior only for an alpha as large.
 TEST(AlphaShape, NearlyCollinearCornersAreNoZeroDivision) {
-  const std::vector<Pixel2> pts{{127.5225363465799, 164.64151756425883},
-                                {124.99008062757193, 162.23996653032762},
-                                {118.98490435475507, 156.54520267772534},
-                                {0, 0},
-                                {0, 300}};
-  const double dqx = pts[1][0] - pts[0][0], dqy = pts[1][1] - pts[0][1], drx = pts[2][0] - pts[0][0],
-               dry = pts[2][1] - pts[0][1];
-  ASSERT_EQ(dqx * dry - dqy * drx, 0.0) << "the case: a zero determinant of rounded differences";
+  const std::vector<Pixel2> pts{{112.70557341574873, 102.80295245667499},
+                                {111.32397548271435, 101.49908021453136},
+                                {109.87804127686663, 100.13449111817238}};
+  for (int i = 0; i < 3; ++i) {
+    const Pixel2 &p = pts[i], &q = pts[(i + 1) % 3], &r = pts[(i + 2) % 3];
+    ASSERT_EQ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]), 0.0)
+        << "the case: a zero determinant of rounded differences from corner " << i;
+  }
   EXPECT_NO_THROW(alpha_shape_triangles(pts, 10));
   EXPECT_NO_THROW(alpha_shape_triangles(pts, 1e9));
   for (const auto& t : alpha_shape_triangles(pts, 1e9)) EXPECT_GT(triangle_area(t), 0.0);
