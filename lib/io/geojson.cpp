@@ -289,10 +289,6 @@ std::vector<geo::Crs> source_crss(const std::vector<const GeoJsonDocument*>& doc
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // The middle longitude of lon/lat documents: the middle of the shortest arc
 // that holds every longitude, across the antimeridian when that arc is the
 // shorter (a town in Fiji spans 179.99 E to 179.99 W, not the globe), in

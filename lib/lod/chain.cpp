@@ -110,6 +110,22 @@ mesh::Model renumbered(mesh::Model m) {
   return m;
 }
 
+// The t_p group_model uses on `m`: proximity_threshold reads only the
+// elements' boxes, so no grouping is needed for it.
+double grouping_threshold(const mesh::Model& m, const gestalt::CandidateOptions& options) {
+  std::vector<mesh::Descriptor> boxes(m.elements.size());
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    const auto& ps = m.elements[i].positions;
+    if (ps.empty()) continue;
+    boxes[i].aabb_min = boxes[i].aabb_max = ps[0];
+    for (const mesh::Vec3& p : ps)
+      for (int k = 0; k < 3; ++k)
+        boxes[i].aabb_min[k] = std::min(boxes[i].aabb_min[k], p[k]),
+        boxes[i].aabb_max[k] = std::max(boxes[i].aabb_max[k], p[k]);
+  }
+  return gestalt::proximity_threshold(boxes, options);
+}
+
 // One attempt at a level: `groups` found on `current` (n elements) cut to
 // the region, split into runs, ordered by their cost to the eye and
 // abstracted until at most ao.stop_at_elements are left.
@@ -215,14 +231,12 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
 
     abstraction::AbstractOptions ao;
     ao.stop_at_elements = static_cast<std::size_t>(std::floor((1.0 - o.step) * static_cast<double>(n)));
-    double t_p = 0;  // the proximity threshold of the level's grouping (0: not grouped here)
     Attempt best;
     if (k == 0 && first_grouped) {
       ao.hidden = o.first_hidden;
       best = attempt_step(current, first_groups, ao, region, k, o, reference, progress);
     } else {
       const gestalt::Grouping grouping = gestalt::group_model(current, o.grouping, progress);
-      t_p = grouping.t_p;
       ao.hidden = abstraction::hidden_of(grouping);
       best = attempt_step(current, abstraction::groups_of(grouping), ao, region, k, o, reference, progress);
     }
@@ -230,8 +244,8 @@ Chain build_chain(const mesh::Model& level0, const std::vector<abstraction::Grou
     // left is grouped again at twice, four, ... times the proximity
     // threshold and abstracted further (chain.h).
     double scale = 1.0;
+    const double t_p = o.coarsen > 0 ? grouping_threshold(current, o.grouping.settings.candidates) : 0.0;
     for (int c = 1; c <= o.coarsen && best.result.model.elements.size() > ao.stop_at_elements; ++c) {
-      if (t_p <= 0) t_p = gestalt::group_model(current, o.grouping, progress).t_p;
       const bool moved = best.result.model.elements.size() < n;
       const mesh::Model left = moved ? renumbered(best.result.model) : current;
       std::vector<bool> left_region;
